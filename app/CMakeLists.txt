@@ -1,0 +1,15 @@
+# The `fluidize` command line: one short file per verb family over the library.
+add_executable(fluidize
+  main.cpp
+  cli.cpp
+  analytic_verbs.cpp
+  deposit_verb.cpp
+  bench_dem_verb.cpp
+  permeability_verb.cpp
+  bench_pfv_verb.cpp
+)
+target_link_libraries(fluidize PRIVATE
+  fluidize_core fluidize_io fluidize_analytic fluidize_dem fluidize_pfv
+  CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt fluidize_warnings)
+target_include_directories(fluidize PRIVATE ${PROJECT_SOURCE_DIR})
+set_target_properties(fluidize PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

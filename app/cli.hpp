@@ -1,0 +1,33 @@
+// Shared pieces of the command line: verb registration, range validators whose messages follow
+// the project's rule (option, value, accepted range), and the common flags.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace fluidize::app {
+
+/// A verb's body; returns the process exit status. Set by the subcommand's callback, run by main
+/// inside the handler that turns InputError into exit status 2.
+using Action = std::function<int()>;
+
+/// Each verb family registers its subcommands on `parent` and, when one is selected, stores its
+/// body in `action`.
+void register_analytic(CLI::App& parent, Action& action);
+void register_deposit(CLI::App& parent, Action& action);
+void register_permeability(CLI::App& parent, Action& action);
+void register_bench_dem(CLI::App& bench, Action& action);
+void register_bench_pfv(CLI::App& bench, Action& action);
+
+/// Number validators. `open_lo`/`open_hi` exclude the end; the error names the value and the
+/// interval, e.g. "value 1.5 must be in (0, 1]"; CLI11 prefixes the option name. NaN and inf are
+/// refused.
+CLI::Validator in_range(double lo, double hi, bool open_lo = false, bool open_hi = false,
+                        const std::string& unit = "");
+/// x > 0 (finite).
+CLI::Validator positive(const std::string& unit = "");
+/// x >= 0 (finite).
+CLI::Validator non_negative(const std::string& unit = "");
+
+}  // namespace fluidize::app

@@ -1,0 +1,6 @@
+// Placeholder until the verb lands; its owner replaces this file.
+#include "app/cli.hpp"
+
+namespace fluidize::app {
+void register_deposit(CLI::App& /*parent*/, Action& /*action*/) {}
+}  // namespace fluidize::app

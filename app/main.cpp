@@ -1,0 +1,54 @@
+// fluidize: command-line front end. Each verb is a short function over the library (see the
+// *_verb(s).cpp files beside this one). Exit status: 0 success, 2 bad input (before any work),
+// 1 failure during the run.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <exception>
+
+#include "app/cli.hpp"
+#include "core/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace fluidize;
+  CLI::App app{
+      "fluidize: localized fluidization of granular layers (closed-form Darcy model, coupled "
+      "DEM-PFV particle model, measurements).\nUnits are SI throughout."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "fluidize 0.1.0");
+
+  app::Action action;
+  app::register_analytic(app, action);
+  app::register_deposit(app, action);
+  app::register_permeability(app, action);
+  auto* bench = app.add_subcommand("bench", "Benchmarks (timings; not tests)");
+  bench->require_subcommand(1);
+  app::register_bench_dem(*bench, action);
+  app::register_bench_pfv(*bench, action);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    fmt::print(stderr, "fluidize: {}\nRun with --help for the accepted options and ranges.\n", e.what());
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    fmt::print(stderr, "fluidize: {}\n", e.what());
+    return kExitBadInput;
+  }
+  if (!action) return 0;
+  try {
+    return action();
+  } catch (const InputError& e) {
+    fmt::print(stderr, "fluidize: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "fluidize: error: {}\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,1 @@
+# Benchmarks of the analytic module (owner fills in).

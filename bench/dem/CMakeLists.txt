@@ -1,0 +1,1 @@
+# Benchmarks of the dem module (owner fills in).

@@ -1,0 +1,1 @@
+# Benchmarks of the pfv module (owner fills in).

@@ -1,0 +1,39 @@
+# Shared by scripts/demo and scripts/test: install what is missing (Debian packages only), then
+# configure and build. Idempotent; works as root with no prompt.
+set -euo pipefail
+
+FLUIDIZE_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+FLUIDIZE_BUILD="${FLUIDIZE_BUILD:-$FLUIDIZE_ROOT/build}"
+# Debian's interpreter: its python3-matplotlib and python3-vtk9 live there (a pyenv python3 on
+# PATH would not see them).
+FLUIDIZE_PYTHON="${FLUIDIZE_PYTHON:-/usr/bin/python3}"
+export FLUIDIZE_PYTHON
+
+FLUIDIZE_PACKAGES=(
+  build-essential cmake pkg-config
+  libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libsuitesparse-dev
+  python3 python3-numpy python3-matplotlib python3-vtk9
+)
+
+fluidize_install() {
+  local missing=()
+  for p in "${FLUIDIZE_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "fluidize: installing ${missing[*]}" >&2
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  if ! $sudo apt-get install -y -q --no-install-recommends "${missing[@]}" >&2; then
+    $sudo apt-get update -q >&2
+    $sudo apt-get install -y -q --no-install-recommends "${missing[@]}" >&2
+  fi
+}
+
+fluidize_build() {
+  cmake -S "$FLUIDIZE_ROOT" -B "$FLUIDIZE_BUILD" -DCMAKE_BUILD_TYPE=Release >&2
+  cmake --build "$FLUIDIZE_BUILD" -j "$(nproc)" >&2
+}

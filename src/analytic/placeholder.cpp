@@ -1,0 +1,2 @@
+// Placeholder until the module lands; its owner replaces this file.
+namespace fluidize::analytic {}

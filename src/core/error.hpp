@@ -1,0 +1,27 @@
+// Error types shared by every module.
+//
+// InputError is the one error a user can cause: a bad option, key or file. Front ends catch it,
+// print its message (which names the file or option, the key, the value and the accepted range)
+// and exit with status 2 before any output is written.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace fluidize {
+
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Builds the project's standard bad-input message:
+///   "<where>: <key> = <value>: <rule>"
+/// where `where` is a file name or "option", `rule` the accepted range ("must be in (0, 1]").
+[[nodiscard]] InputError bad_input(const std::string& where, const std::string& key,
+                                   const std::string& value, const std::string& rule);
+
+/// Exit status of every front end for bad input.
+inline constexpr int kExitBadInput = 2;
+
+}  // namespace fluidize

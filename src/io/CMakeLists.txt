@@ -1,0 +1,10 @@
+add_library(fluidize_io
+  atomic_file.cpp
+  csv.cpp
+  packing_file.cpp
+  scenario.cpp
+  vtk.cpp
+)
+target_link_libraries(fluidize_io
+  PUBLIC fluidize_core nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus fluidize_warnings)

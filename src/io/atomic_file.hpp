@@ -1,0 +1,37 @@
+// Outputs are written to a temporary name beside the target and renamed when complete, so a
+// crash or an error never leaves a half-written file and never damages an existing one.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace fluidize::io {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path target);
+  ~AtomicFile();  ///< removes the temporary file unless commit() was called
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::ostream& stream() { return out_; }
+  /// Flushes, closes and renames onto the target. Throws std::runtime_error on I/O failure.
+  void commit();
+  [[nodiscard]] const std::filesystem::path& target() const { return target_; }
+
+ private:
+  std::filesystem::path target_, temp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+void write_text_atomic(const std::filesystem::path& target, const std::string& text);
+/// Pretty-printed JSON (2-space indent) with a trailing newline.
+void write_json_atomic(const std::filesystem::path& target, const nlohmann::json& j);
+/// Creates `dir` (and parents); throws InputError naming `option` if it is not a writable folder.
+void ensure_output_dir(const std::filesystem::path& dir, const std::string& option = "--out");
+
+}  // namespace fluidize::io

@@ -1,0 +1,33 @@
+// CSV output with a header row. Rows are streamed to a temporary file and the file appears under
+// its name only on close(), complete. Numbers are written with 17 significant digits so a reader
+// recovers the doubles exactly; a non-finite value is refused (a NaN in an output is a defect).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/atomic_file.hpp"
+
+namespace fluidize::io {
+
+class CsvWriter {
+ public:
+  CsvWriter(const std::filesystem::path& path, std::vector<std::string> header);
+  /// One row; size must match the header. Throws std::runtime_error on a non-finite value.
+  void row(const std::vector<double>& values);
+  /// Makes the file visible under its name. Rows written so far become the file.
+  void close();
+  /// Rows written so far become visible now, and writing goes on (for long runs: a consistent
+  /// file exists after each level).
+  void checkpoint();
+
+ private:
+  std::filesystem::path path_;
+  std::vector<std::string> header_;
+  std::string buffer_;
+  std::size_t rows_ = 0;
+};
+
+}  // namespace fluidize::io

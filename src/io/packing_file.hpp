@@ -1,0 +1,37 @@
+// Packing files.
+//
+// fluidize packing v1 (what `fluidize deposit` writes and every later command reads):
+//
+//   # fluidize packing v1 period_x=<l> period_z=<s>
+//   x,y,z,radius
+//   <x>,<y>,<z>,<r>          one row per sphere, metres, bottom at y = 0, y up,
+//   ...                      x in [0, l), z in [0, s)
+//
+// Other lines starting with '#' are comments. Files written by other tools can be imported:
+// YADE's text export (`x y z r` per line, whitespace separated, '#' comments; YADE usually has z
+// up) with read_xyzr_text(), given the vertical axis and the periods.
+#pragma once
+
+#include <filesystem>
+
+#include "core/packing.hpp"
+
+namespace fluidize::io {
+
+/// Reads a fluidize v1 packing. Throws InputError naming the file, line and value on bad input
+/// (missing header, non-numeric or non-finite value, radius <= 0, period <= 0, sphere outside
+/// the period or below the bottom).
+Packing read_packing(const std::filesystem::path& path);
+
+/// Writes a fluidize v1 packing atomically (17 significant digits).
+void write_packing(const std::filesystem::path& path, const Packing& packing);
+
+/// Imports an `x y z r` text file. `up_axis` is 'x', 'y' or 'z' (the file's vertical axis); the
+/// two other axes become fluidize's x and z in cyclic order (z up: file x -> x, file y -> z).
+/// Coordinates are shifted so the lowest sphere bottom is at y = `bottom_gap` and wrapped into
+/// [0, period). Periods <= 0 mean "use the horizontal extent of the centres plus one mean
+/// diameter" (for walled packings, stated in the summary of the command that imports).
+Packing read_xyzr_text(const std::filesystem::path& path, char up_axis, double period_x,
+                       double period_z, double bottom_gap = 0.0);
+
+}  // namespace fluidize::io

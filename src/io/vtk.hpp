@@ -1,0 +1,46 @@
+// VTK XML output for ParaView and Python (vtk's XMLPolyDataReader): `.vtp` PolyData for particles
+// and pore networks, `.pvd` collections for time series. Arrays are Float64 in ASCII; every point
+// is also a vertex cell so ParaView shows it without a filter. Written atomically.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/vec3.hpp"
+
+namespace fluidize::io {
+
+struct VtkArray {
+  std::string name;
+  int components = 1;          ///< 1 scalar, 3 vector
+  std::vector<double> values;  ///< size = components * count
+};
+
+struct VtkPolyData {
+  std::vector<Vec3> points;
+  std::vector<std::array<long, 2>> lines;  ///< optional segments between points (throats)
+  std::vector<VtkArray> point_data;        ///< one value (tuple) per point
+  std::vector<VtkArray> line_data;         ///< one value per line; written as cell data
+  std::vector<std::pair<std::string, double>> field_data;  ///< e.g. {"time", t}
+};
+
+/// Writes `data` to `path`. Throws std::runtime_error on a non-finite value or a size mismatch.
+/// Cells are the vertices (one per point) followed by the lines; the cell data of vertex cells is
+/// 0 for line arrays, so a line array has one value per line in the second block.
+void write_vtp(const std::filesystem::path& path, const VtkPolyData& data);
+
+/// A `.pvd` collection: a list of (time, file relative to the .pvd) rewritten on each add.
+class PvdWriter {
+ public:
+  explicit PvdWriter(std::filesystem::path path) : path_(std::move(path)) {}
+  void add(double time, const std::string& relative_file);  ///< rewrites the .pvd atomically
+
+ private:
+  std::filesystem::path path_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+}  // namespace fluidize::io

@@ -1,0 +1,1 @@
+# Tests of the analytic module (owner fills in).

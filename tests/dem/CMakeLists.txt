@@ -1,0 +1,1 @@
+# Tests of the dem module (owner fills in).

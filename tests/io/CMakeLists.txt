@@ -1,0 +1,2 @@
+fluidize_add_test(io_tests SOURCES test_scenario.cpp test_packing_file.cpp test_csv_vtk.cpp
+                  LIBS fluidize_io LABELS "unit;io")

@@ -1,0 +1,66 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "io/packing_file.hpp"
+
+using namespace fluidize;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path temp(const std::string& name) {
+  auto d = fs::temp_directory_path() / ("fluidize_io_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d / name;
+}
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+std::string message_of(const fs::path& p) {
+  try {
+    (void)io::read_packing(p);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(PackingFile, RoundTripIsExact) {
+  Packing p;
+  p.period_x = 0.5312;
+  p.period_z = 0.1162;
+  p.centers = {{0.1, 0.0083, 0.05}, {0.3 + 1e-13, 0.02, 0.1}};
+  p.radii = {0.0083, 0.00812345678901234};
+  const auto path = temp("roundtrip.csv");
+  io::write_packing(path, p);
+  const auto q = io::read_packing(path);
+  ASSERT_EQ(q.size(), 2u);
+  EXPECT_EQ(q.period_x, p.period_x) << "17 digits give the same double back";
+  EXPECT_EQ(q.centers[1].x, p.centers[1].x);
+  EXPECT_EQ(q.radii[1], p.radii[1]);
+  EXPECT_FALSE(fs::exists(path.string() + ".tmp" + std::to_string(::getpid()))) << "no temporary left";
+}
+
+TEST(PackingFile, BadInputNamesFileLineAndRule) {
+  const auto path = temp("bad.csv");
+  write(path, "# fluidize packing v1 period_x=1 period_z=1\nx,y,z,radius\n0.5,0.5,0.5,-1\n");
+  EXPECT_EQ(message_of(path), path.string() + ": line 3 radius = -1: must be > 0 m");
+  write(path, "# fluidize packing v1 period_x=1 period_z=1\nx,y,z,radius\n1.5,0.5,0.5,0.1\n");
+  EXPECT_EQ(message_of(path), path.string() + ": line 3 x = 1.5: must be in [0, period_x=1)");
+  write(path, "1 2 3 4\n");
+  EXPECT_NE(message_of(path).find("fluidize import"), std::string::npos);
+  EXPECT_NE(message_of(temp("missing.csv")).find("must be a readable file"), std::string::npos);
+}
+
+TEST(PackingFile, ImportXyzrZUp) {
+  const auto path = temp("yade.txt");
+  // YADE text export: x y z r, z up.
+  write(path, "# x y z r\n0.25 0.75 0.30 0.1\n1.25 -0.25 0.50 0.1\n");
+  const auto p = io::read_xyzr_text(path, 'z', 1.0, 1.0, 0.0);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_NEAR(p.centers[0].y, 0.1, 1e-15) << "lowest sphere bottom moved to y = 0";
+  EXPECT_NEAR(p.centers[1].y, 0.3, 1e-15) << "vertical offsets kept";
+  EXPECT_NEAR(p.centers[1].x, 0.25, 1e-15) << "file x wrapped into [0, period_x)";
+  EXPECT_NEAR(p.centers[1].z, 0.75, 1e-15) << "file y becomes z, wrapped into [0, period_z)";
+}

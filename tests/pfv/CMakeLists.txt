@@ -1,0 +1,1 @@
+# Tests of the pfv module (owner fills in).
