@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "fluidize: localized fluidization of granular layers (closed-form Darcy model, coupled "
       "DEM-PFV particle model, measurements).\nUnits are SI throughout."};
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
   app.set_version_flag("--version", "fluidize 0.1.0");
 
   app::Action action;
@@ -41,7 +41,10 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "fluidize: {}\n", e.what());
     return kExitBadInput;
   }
-  if (!action) return 0;
+  if (!action) {
+    fmt::print(stderr, "fluidize: a verb is required\n{}", app.help());
+    return kExitBadInput;
+  }
   try {
     return action();
   } catch (const InputError& e) {
