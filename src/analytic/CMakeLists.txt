@@ -1,4 +1,5 @@
 add_library(fluidize_analytic
-  placeholder.cpp
+  band.cpp
+  special.cpp
 )
 target_link_libraries(fluidize_analytic PUBLIC fluidize_core PRIVATE fluidize_warnings)

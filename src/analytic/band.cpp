@@ -1,0 +1,271 @@
+// Band-aperture pressure field by two independent evaluations of the same exact solution.
+#include "analytic/band.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
+#include "analytic/special.hpp"
+#include "core/constants.hpp"
+#include "core/error.hpp"
+
+namespace fluidize::analytic {
+
+namespace {
+
+using cd = std::complex<double>;
+constexpr double kTol = 1e-16;  // truncation target, relative to the O(1) coefficient scale
+
+// Number of direct Fourier modes before the Euler-transformed tail takes over; large enough
+// that the sinh/cosh mode profile equals exp(-k y) to round-off beyond it.
+int fourier_direct_modes(double aspect) {
+  const int n = static_cast<int>(std::ceil(40.0 / (2.0 * kPi * aspect)));
+  return std::max(256, n);
+}
+
+// Mode profile sinh(k (H - y)) / cosh(k H) written stably with k in units of 1/H:
+// kh = 2 pi n H/l, s = 1 - y*.
+inline double mode_profile(double kh, double y_star) {
+  const double s = 1.0 - y_star;
+  // e^{-kh y*} (1 - e^{-2 kh s}) / (1 + e^{-2 kh})
+  return std::exp(-kh * y_star) * (-std::expm1(-2.0 * kh * s)) / (1.0 + std::exp(-2.0 * kh));
+}
+
+// Tail sum_{n > N} r^n / n^2 by Euler's transformation of a power series:
+// sum_{m>=0} r^m f(m) = 1/(1-r) sum_k (r/(1-r))^k Delta^k f(0), f(m) = 1/(N+1+m)^2.
+// Asymptotic; stops at the smallest term. Returns the sum including the factor r^{N+1}.
+cd euler_tail_inv_sq(cd r, int n_direct) {
+  constexpr int kK = 24;
+  double f[kK + 1];
+  for (int m = 0; m <= kK; ++m) {
+    const double d = static_cast<double>(n_direct + 1 + m);
+    f[m] = 1.0 / (d * d);
+  }
+  const cd one_minus = 1.0 - r;
+  const cd w = r / one_minus;
+  cd sum = 0.0, wk = 1.0;
+  double prev = std::numeric_limits<double>::infinity();
+  // Forward-difference table in place: after step k, f[0] = Delta^k f(0).
+  for (int k = 0; k <= kK; ++k) {
+    const cd term = wk * f[0];
+    const double mag = std::abs(term);
+    if (mag > prev) break;  // asymptotic series: stop before it grows
+    sum += term;
+    prev = mag;
+    if (mag < 1e-18 * std::abs(sum)) break;
+    for (int m = 0; m < kK - k; ++m) f[m] = f[m + 1] - f[m];
+    wk *= w;
+  }
+  return std::pow(r, n_direct + 1) * sum / one_minus;
+}
+
+// Fourier evaluation at one point, fully general.
+double fourier_point(const Band& b, double x, double y) {
+  const double a = b.aperture, asp = b.aspect;
+  double p = asp * (1.0 - y);
+  if (a >= 1.0) return b.qk * p;
+  const int n_direct = fourier_direct_modes(asp);
+  const double t = 2.0 * kPi * asp * y;  // decay per mode index
+  // Number of modes needed for the direct sum alone.
+  int n_need = n_direct;
+  bool need_tail = true;
+  if (t > 0.0) {
+    const double n_exp = 40.0 / t + 1.0;
+    if (n_exp < n_direct) {
+      n_need = static_cast<int>(n_exp);
+      need_tail = false;
+    }
+  }
+  const double cx = std::cos(2.0 * kPi * x);
+  double cos_prev = 1.0, cos_n = cx;  // cos(0), cos(2 pi x)
+  const double sa = std::sin(kPi * a), ca = std::cos(kPi * a);
+  double sin_prev = 0.0, sin_n = sa;  // sin(0), sin(pi a)
+  double s = 0.0;
+  for (int n = 1; n <= n_need; ++n) {
+    const double nn = static_cast<double>(n);
+    s += sin_n * cos_n * mode_profile(2.0 * kPi * nn * asp, y) / (nn * nn);
+    const double cn = 2.0 * cx * cos_n - cos_prev;
+    cos_prev = cos_n;
+    cos_n = cn;
+    const double sn = 2.0 * ca * sin_n - sin_prev;
+    sin_prev = sin_n;
+    sin_n = sn;
+  }
+  if (need_tail) {
+    // sin(pi n a) cos(2 pi n x) e^{-n t} = (1/2) Im[(e^{-t + i alpha})^n + (e^{-t + i beta})^n]
+    const double alpha = kPi * (a + 2.0 * x), beta = kPi * (a - 2.0 * x);
+    const cd ra = std::polar(std::exp(-t), alpha), rb = std::polar(std::exp(-t), beta);
+    s += 0.5 * (euler_tail_inv_sq(ra, n_need) + euler_tail_inv_sq(rb, n_need)).imag();
+  }
+  p += s / (kPi * kPi * a);
+  return b.qk * p;
+}
+
+// Image rows: p*/q*_k = (H/l)(1 - y*) + 1/(2 pi^2 a*) sum_j (-1)^j
+//   [Im Li2(zeta_j(x* + a*/2)) - Im Li2(zeta_j(x* - a*/2))],
+// zeta_j(u) = exp(-2 pi (H/l) |y* - 2 j|) e^{2 pi i u}: row j holds the sources of sign (-1)^j
+// at height 2 j H; the periodic sum over the horizontal images of a row is ln|2 sin(pi z/l)|,
+// whose linear part (pi |Y| / l) sums over the rows to the mean gradient (H/l)(1 - y*).
+double images_point(const Band& b, double x, double y) {
+  const double a = b.aperture, asp = b.aspect;
+  const double lin = asp * (1.0 - y);
+  if (a >= 1.0) return b.qk * lin;
+  const cd ep = std::polar(1.0, 2.0 * kPi * (x + 0.5 * a));
+  const cd em = std::polar(1.0, 2.0 * kPi * (x - 0.5 * a));
+  auto row = [&](double dist) {  // dist = |y* - 2j| >= 0
+    const double rho = std::exp(-2.0 * kPi * asp * dist);
+    return im_li2(rho * ep) - im_li2(rho * em);
+  };
+  double s = row(y);  // j = 0
+  // Rows j = 1, -1, 2, -2, ...: distances 2j - y and 2j + y.
+  const double ratio = std::exp(-4.0 * kPi * asp);
+  for (int j = 1; j < 100000; ++j) {
+    const double sign = (j % 2 == 0) ? 1.0 : -1.0;
+    const double d1 = 2.0 * j - y, d2 = 2.0 * j + y;
+    s += sign * (row(d1) + row(d2));
+    // |Im Li2(z)| <= |z| / (1 - |z|) and the row weights decay geometrically: bound the rest.
+    const double rho_next = std::exp(-2.0 * kPi * asp * (2.0 * (j + 1) - y));
+    const double bound = 4.0 * rho_next / ((1.0 - rho_next) * (1.0 - ratio));
+    if (bound < kTol * std::max(1.0, std::abs(s))) break;
+  }
+  return b.qk * (lin + s / (2.0 * kPi * kPi * a));
+}
+
+}  // namespace
+
+Band make_band(double aperture, double aspect, double qk, const char* where) {
+  auto num = [](double v) { return fmt::format("{:g}", v); };
+  if (!(aperture > 0.0 && aperture <= 1.0))
+    throw bad_input(where, "aperture a*", num(aperture), "must be in (0, 1]");
+  if (!(aspect >= 0.02 && aspect <= 50.0))
+    throw bad_input(where, "aspect H/l", num(aspect), "must be in [0.02, 50]");
+  if (!(qk >= 0.0 && std::isfinite(qk)))
+    throw bad_input(where, "qk q*_k", num(qk), "must be a finite number >= 0");
+  return Band{aperture, aspect, qk};
+}
+
+double band_pressure(const Band& b, double x_star, double y_star, Method m) {
+  return m == Method::images ? images_point(b, x_star, y_star) : fourier_point(b, x_star, y_star);
+}
+
+double band_sigma(const Band& b, double x_star, double y_star, Method m) {
+  return (y_star - 1.0) + band_pressure(b, x_star, y_star, m);
+}
+
+double band_inlet_pressure(const Band& b) {
+  // Mean over the band of cos(2 pi n x*) is sin(pi n a*)/(pi n a*):
+  // p_in/q*_k = H/l + sum_n sin^2(pi n a*) tanh(2 pi n H/l) / (pi^3 n^3 a*^2).
+  const double a = b.aperture, asp = b.aspect;
+  double p = asp;
+  if (a < 1.0) {
+    constexpr int kN = 20000;
+    double s = 0.0;
+    for (int n = kN; n >= 1; --n) {  // small terms first
+      const double nn = n, sn = std::sin(kPi * nn * a);
+      s += sn * sn * std::tanh(2.0 * kPi * nn * asp) / (nn * nn * nn);
+    }
+    // Tail n > N: tanh = 1 to round-off; sin^2 = (1 - cos(2 pi n a))/2; the cosine part is an
+    // oscillating O(1/N^3) sum, neglected; sum_{n>N} 1/n^3 ~ 1/(2N^2) - 1/(2N^3) + 1/(4N^4).
+    const double N = kN;
+    s += 0.5 * (1.0 / (2.0 * N * N) - 1.0 / (2.0 * N * N * N) + 1.0 / (4.0 * N * N * N * N));
+    p += s / (kPi * kPi * kPi * a * a);
+  }
+  return b.qk * p;
+}
+
+double band_centre_pressure(const Band& b) { return fourier_point(b, 0.0, 0.0); }
+
+double point_source_pressure(double aspect, double qk, double x_star, double y_star) {
+  // Limit a* -> 0 of the image rows: [Im Li2(z e^{i pi a}) - Im Li2(z e^{-i pi a})]/(2 pi^2 a)
+  // -> (1/pi) d/dtheta Im Li2(rho e^{i theta}) = -(1/pi) ln|1 - rho e^{i theta}|.
+  const double theta = 2.0 * kPi * x_star;
+  auto row = [&](double dist) {
+    const double rho = std::exp(-2.0 * kPi * aspect * dist);
+    return -0.5 * std::log(1.0 - 2.0 * rho * std::cos(theta) + rho * rho) / kPi;
+  };
+  double s = row(y_star);
+  for (int j = 1; j < 100000; ++j) {
+    const double sign = (j % 2 == 0) ? 1.0 : -1.0;
+    const double t = sign * (row(2.0 * j - y_star) + row(2.0 * j + y_star));
+    s += t;
+    if (std::abs(t) < kTol * std::max(1.0, std::abs(s)) && j > 1) break;
+  }
+  return qk * (aspect * (1.0 - y_star) + s);
+}
+
+std::vector<double> band_pressure_grid(const Band& b, const std::vector<double>& xs,
+                                       const std::vector<double>& ys, Method m) {
+  const std::size_t nx = xs.size(), ny = ys.size();
+  std::vector<double> out(nx * ny, 0.0);
+  if (m == Method::images || b.aperture >= 1.0) {
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) out[j * nx + i] = band_pressure(b, xs[i], ys[j], m);
+    return out;
+  }
+  // Fourier, separable: table of sin(pi n a) cos(2 pi n x_i) / (pi^2 n^2 a), then per row a
+  // dot product with the mode profiles; rows near the bottom add the Euler tail per point.
+  const double a = b.aperture, asp = b.aspect;
+  const int n_direct = fourier_direct_modes(asp);
+  std::vector<double> table(static_cast<std::size_t>(n_direct) * nx);
+  for (std::size_t i = 0; i < nx; ++i) {
+    const double cx = std::cos(2.0 * kPi * xs[i]);
+    double cos_prev = 1.0, cos_n = cx;
+    for (int n = 1; n <= n_direct; ++n) {
+      const double nn = n;
+      table[static_cast<std::size_t>(n - 1) * nx + i] =
+          std::sin(kPi * nn * a) * cos_n / (kPi * kPi * nn * nn * a);
+      const double cn = 2.0 * cx * cos_n - cos_prev;
+      cos_prev = cos_n;
+      cos_n = cn;
+    }
+  }
+  std::vector<double> prof(static_cast<std::size_t>(n_direct));
+  for (std::size_t j = 0; j < ny; ++j) {
+    const double y = ys[j];
+    const double t = 2.0 * kPi * asp * y;
+    int n_need = n_direct;
+    bool need_tail = true;
+    if (t > 0.0 && 40.0 / t + 1.0 < n_direct) {
+      n_need = static_cast<int>(40.0 / t + 1.0);
+      need_tail = false;
+    }
+    for (int n = 1; n <= n_need; ++n) prof[n - 1] = mode_profile(2.0 * kPi * n * asp, y);
+    double* row = &out[j * nx];
+    for (std::size_t i = 0; i < nx; ++i) row[i] = asp * (1.0 - y);
+    for (int n = 1; n <= n_need; ++n) {
+      const double w = prof[n - 1];
+      const double* tr = &table[static_cast<std::size_t>(n - 1) * nx];
+      for (std::size_t i = 0; i < nx; ++i) row[i] += w * tr[i];
+    }
+    if (need_tail) {
+      for (std::size_t i = 0; i < nx; ++i) {
+        const double alpha = kPi * (a + 2.0 * xs[i]), beta = kPi * (a - 2.0 * xs[i]);
+        const cd ra = std::polar(std::exp(-t), alpha), rb = std::polar(std::exp(-t), beta);
+        row[i] += 0.5 * (euler_tail_inv_sq(ra, n_need) + euler_tail_inv_sq(rb, n_need)).imag() /
+                  (kPi * kPi * a);
+      }
+    }
+    for (std::size_t i = 0; i < nx; ++i) row[i] *= b.qk;
+  }
+  return out;
+}
+
+double band_top_flux_ratio(const Band& b, int nx, Method m) {
+  // Flux out of the top per unit depth over q: -(1/(aspect q*_k)) integral dp*/dy* dx* at y* = 1
+  // (the solution continues analytically above y* = 1). Fourth-order centred difference,
+  // midpoint rule in x*.
+  const double h = 1e-3;
+  double s = 0.0;
+  for (int i = 0; i < nx; ++i) {
+    const double x = -0.5 + (i + 0.5) / nx;
+    const double d = (-band_pressure(b, x, 1.0 + 2 * h, m) + 8.0 * band_pressure(b, x, 1.0 + h, m) -
+                      8.0 * band_pressure(b, x, 1.0 - h, m) + band_pressure(b, x, 1.0 - 2 * h, m)) /
+                     (12.0 * h);
+    s += d / nx;
+  }
+  return -s / (b.aspect * b.qk);
+}
+
+}  // namespace fluidize::analytic
