@@ -1,0 +1,764 @@
+// DEM engine implementation. Layout and hot loops:
+//   * one array per quantity (positions, velocities, spins, radii, ...), indexed by particle;
+//   * a half Verlet list (each pair once, j > i) in CSR form, built from a cell list with cells of
+//     size 2 r_max + skin, rebuilt only when the largest possible displacement since the last
+//     build exceeds skin/2 (bounded by the sum over steps of max|v| dt);
+//   * the contact history (tangential force, last normal, normal force, overlap) lives in the
+//     list entry and is carried to the new list on a rebuild;
+//   * OpenMP: each thread handles a contiguous range of list owners (balanced by entries) and
+//     accumulates into its own force/torque buffer, the integration sums the buffers: no atomics;
+//   * nothing is allocated in step() apart from a (rare) list rebuild growing its vectors.
+#include "dem/system.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "core/constants.hpp"
+
+namespace fluidize::dem {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+/// Contact history of one list entry (64 bytes: one cache line).
+struct Hist {
+  Vec3 fs;          ///< tangential force on the owner i [N]
+  Vec3 n;           ///< normal at the last step (i -> j)
+  double fn = 0.0;  ///< normal force magnitude at the last step [N]
+  double un = 0.0;  ///< overlap at the last step [m]; 0 = not in contact
+};
+
+struct WallHist {
+  Vec3 fs;
+  double fn = 0.0;
+  double un = 0.0;
+};
+
+struct Wall {
+  int axis = 1;        ///< 0 x, 1 y, 2 z
+  double pos = 0.0;    ///< plane coordinate
+  double sign = 1.0;   ///< +1: particles live at coordinate > pos
+  std::int32_t code = ContactForce::kBottom;
+  std::vector<std::uint32_t> candidates;
+  std::vector<WallHist> hist;  ///< one per particle
+};
+
+inline double wrap_delta(double d, double L, double half) {
+  if (d > half) return d - L;
+  if (d < -half) return d + L;
+  return d;
+}
+
+inline double sgn(double a) { return static_cast<double>((a > 0.0) - (a < 0.0)); }
+
+void check(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("dem::System: " + what);
+}
+
+}  // namespace
+
+struct System::Impl {
+  SystemConfig cfg;
+  std::size_t n = 0;
+  double lx = 0, lz = 0, hlx = 0, hlz = 0;
+  bool px = true, pz = true;
+
+  std::vector<Vec3> x, v, w, ext_f, ext_t, f_out, t_out;
+  std::vector<double> r, m, inv_m, inv_I, weight;
+  std::vector<std::uint8_t> fixed;  // bit 0 translation, bit 1 rotation
+
+  int T = 1;
+  std::vector<std::vector<Vec3>> fbuf, tbuf;
+
+  // Verlet list (CSR) and history.
+  std::vector<std::uint32_t> nstart, nj, old_start, old_j;
+  std::vector<Hist> hist, old_hist;
+  std::vector<std::uint32_t> owner_split;
+  std::vector<Wall> walls;
+  bool dirty = true;
+  double drift = 0.0;
+  double skin_abs = 0.0, rmax = 0.0, rmean = 0.0;
+
+  // Cell list scratch.
+  std::vector<std::uint32_t> cell_of, cell_start, cell_list;
+
+  double dt = 0.0, time = 0.0;
+  long nsteps = 0;
+  double tanphi = 0.0, ks_ratio = 0.5, e2 = 2e7, beta2 = 0.0;
+  StepTimings tim;
+
+  Impl(const Packing& p, const SystemConfig& c) : cfg(c) {
+    n = p.size();
+    check(n > 0, "empty packing");
+    check(p.radii.size() == n, "radii and centres differ in size");
+    check(c.density > 0 && std::isfinite(c.density), "density must be > 0");
+    check(c.fluid_density >= 0 && c.fluid_density < c.density,
+          "fluid_density must be in [0, density)");
+    check(c.gravity >= 0 && std::isfinite(c.gravity), "gravity must be >= 0");
+    check(c.contact.young > 0 && std::isfinite(c.contact.young), "young must be > 0");
+    check(c.contact.stiffness_ratio >= 0 && c.contact.stiffness_ratio <= 1e3,
+          "stiffness_ratio must be in [0, 1e3]");
+    check(c.contact.restitution > 0 && c.contact.restitution <= 1,
+          "restitution must be in (0, 1]");
+    check(c.dt_factor > 0 && c.dt_factor <= 1, "dt_factor must be in (0, 1]");
+    check(c.skin > 0 && c.skin <= 2, "skin must be in (0, 2]");
+    check(c.threads >= 1, "threads must be >= 1");
+    set_friction(c.contact.friction_deg);
+    set_damping(c.local_damping);
+    px = c.boundaries.periodic_x;
+    pz = c.boundaries.periodic_z;
+    lx = p.period_x;
+    lz = p.period_z;
+    check(lx > 0 && lz > 0, "periods must be > 0");
+    hlx = 0.5 * lx;
+    hlz = 0.5 * lz;
+    ks_ratio = c.contact.stiffness_ratio;
+    e2 = 2.0 * c.contact.young;
+    if (c.contact.restitution < 1.0) {
+      const double le = std::log(c.contact.restitution);
+      beta2 = 2.0 * (-le / std::sqrt(kPi * kPi + le * le));
+    }
+
+    x = p.centers;
+    r = p.radii;
+    v.assign(n, Vec3{});
+    w.assign(n, Vec3{});
+    ext_f.assign(n, Vec3{});
+    ext_t.assign(n, Vec3{});
+    f_out.assign(n, Vec3{});
+    t_out.assign(n, Vec3{});
+    m.resize(n);
+    inv_m.resize(n);
+    inv_I.resize(n);
+    weight.resize(n);
+    fixed.assign(n, 0);
+    double rsum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      check(r[i] > 0 && std::isfinite(r[i]), "radius must be > 0");
+      const Vec3& q = x[i];
+      check(std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z), "non-finite centre");
+      const double vol = 4.0 / 3.0 * kPi * r[i] * r[i] * r[i];
+      m[i] = c.density * vol;
+      inv_m[i] = 1.0 / m[i];
+      inv_I[i] = 1.0 / (0.4 * m[i] * r[i] * r[i]);
+      weight[i] = (c.density - c.fluid_density) * vol * c.gravity;
+      rmax = std::max(rmax, r[i]);
+      rsum += r[i];
+      if (px) x[i].x -= lx * std::floor(x[i].x / lx);
+      if (pz) x[i].z -= lz * std::floor(x[i].z / lz);
+    }
+    rmean = rsum / static_cast<double>(n);
+    skin_abs = c.skin * 2.0 * rmean;
+    const double cutoff = 2.0 * rmax + skin_abs;
+    if (px) check(lx > 2.0 * cutoff, "period_x must exceed twice the cut-off 2 r_max + skin");
+    if (pz) check(lz > 2.0 * cutoff, "period_z must exceed twice the cut-off 2 r_max + skin");
+
+    auto add_wall = [&](int axis, double pos, double sign, std::int32_t code) {
+      Wall wl;
+      wl.axis = axis;
+      wl.pos = pos;
+      wl.sign = sign;
+      wl.code = code;
+      wl.hist.assign(n, WallHist{});
+      walls.push_back(std::move(wl));
+    };
+    if (c.boundaries.bottom) add_wall(1, 0.0, 1.0, ContactForce::kBottom);
+    if (c.boundaries.lid) add_wall(1, c.boundaries.lid_height, -1.0, ContactForce::kLid);
+    if (!px) {
+      add_wall(0, 0.0, 1.0, ContactForce::kWallX0);
+      add_wall(0, lx, -1.0, ContactForce::kWallX1);
+    }
+    if (!pz) {
+      add_wall(2, 0.0, 1.0, ContactForce::kWallZ0);
+      add_wall(2, lz, -1.0, ContactForce::kWallZ1);
+    }
+
+    T = c.threads;
+    fbuf.assign(static_cast<std::size_t>(T), std::vector<Vec3>(n));
+    tbuf.assign(static_cast<std::size_t>(T), std::vector<Vec3>(n));
+    nstart.assign(n + 1, 0);
+    owner_split.assign(static_cast<std::size_t>(T) + 1, 0);
+    dt = c.dt_factor * critical_dt();
+  }
+
+  void set_friction(double deg) {
+    check(deg >= 0 && deg < 90, "friction_deg must be in [0, 90)");
+    tanphi = std::tan(deg * kPi / 180.0);
+    cfg.contact.friction_deg = deg;
+  }
+  void set_damping(double d) {
+    check(d >= 0 && d < 1, "local_damping must be in [0, 1)");
+    cfg.local_damping = d;
+  }
+
+  [[nodiscard]] double critical_dt() const {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i)
+      best = std::min(best, std::sqrt(m[i] / (cfg.contact.young * r[i])));
+    return best;
+  }
+
+  // ---------------------------------------------------------------------------------------
+  void rebuild() {
+    // Cells: size >= cut-off, periodic axes split the period evenly.
+    const double cs = 2.0 * rmax + skin_abs;
+    double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
+    for (const Vec3& q : x) {
+      ymin = std::min(ymin, q.y);
+      ymax = std::max(ymax, q.y);
+    }
+    const int ncx = std::max(1, static_cast<int>(std::floor(lx / cs)));
+    const int ncz = std::max(1, static_cast<int>(std::floor(lz / cs)));
+    const int ncy = std::max(1, static_cast<int>(std::floor((ymax - ymin) / cs)) + 1);
+    const double ix = ncx / lx, iz = ncz / lz, iy = 1.0 / cs;
+    const std::size_t ncell = static_cast<std::size_t>(ncx) * ncy * ncz;
+    auto cell_coord = [&](const Vec3& q, int& cx, int& cy, int& cz) {
+      cx = std::clamp(static_cast<int>(std::floor(q.x * ix)), 0, ncx - 1);
+      cy = std::clamp(static_cast<int>(std::floor((q.y - ymin) * iy)), 0, ncy - 1);
+      cz = std::clamp(static_cast<int>(std::floor(q.z * iz)), 0, ncz - 1);
+    };
+    cell_of.resize(n);
+    cell_start.assign(ncell + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      int cx, cy, cz;
+      cell_coord(x[i], cx, cy, cz);
+      const auto c = static_cast<std::uint32_t>((static_cast<std::size_t>(cy) * ncz + cz) * ncx + cx);
+      cell_of[i] = c;
+      ++cell_start[c + 1];
+    }
+    for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+    cell_list.resize(n);
+    {
+      std::vector<std::uint32_t>& fill = old_start;  // scratch reuse below is fine: reset after
+      fill.assign(cell_start.begin(), cell_start.end() - 1);
+      for (std::size_t i = 0; i < n; ++i) cell_list[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    }
+    // Offsets per axis: periodic with >= 3 cells {-1,0,1}; 2 cells {0,1}; 1 cell {0}.
+    auto offsets = [](bool periodic, int nc, int* o) -> int {
+      if (periodic && nc == 1) { o[0] = 0; return 1; }
+      if (periodic && nc == 2) { o[0] = 0; o[1] = 1; return 2; }
+      o[0] = -1; o[1] = 0; o[2] = 1;
+      return 3;
+    };
+    int ox[3], oy[3], oz[3];
+    const int nox = offsets(px, ncx, ox), noy = offsets(false, ncy, oy), noz = offsets(pz, ncz, oz);
+
+    // Keep the old list and history for the transfer.
+    std::swap(old_start, nstart);
+    std::swap(old_j, nj);
+    std::swap(old_hist, hist);
+    nstart.resize(n + 1);
+    nj.clear();
+    const bool first = old_j.empty() && old_hist.empty() && tim.rebuilds == 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      nstart[i] = static_cast<std::uint32_t>(nj.size());
+      const Vec3 xi = x[i];
+      const double ri = r[i];
+      int cx, cy, cz;
+      cell_coord(xi, cx, cy, cz);
+      for (int a = 0; a < noy; ++a) {
+        const int yy = cy + oy[a];
+        if (yy < 0 || yy >= ncy) continue;
+        for (int b = 0; b < noz; ++b) {
+          int zz = cz + oz[b];
+          if (pz) zz = (zz + ncz) % ncz;
+          else if (zz < 0 || zz >= ncz) continue;
+          for (int c = 0; c < nox; ++c) {
+            int xx = cx + ox[c];
+            if (px) xx = (xx + ncx) % ncx;
+            else if (xx < 0 || xx >= ncx) continue;
+            const std::size_t cell = (static_cast<std::size_t>(yy) * ncz + zz) * ncx + xx;
+            for (std::uint32_t s = cell_start[cell]; s < cell_start[cell + 1]; ++s) {
+              const std::uint32_t j = cell_list[s];
+              if (j <= i) continue;
+              Vec3 d = x[j] - xi;
+              if (px) d.x = wrap_delta(d.x, lx, hlx);
+              if (pz) d.z = wrap_delta(d.z, lz, hlz);
+              const double cut = ri + r[j] + skin_abs;
+              if (norm2(d) < cut * cut) nj.push_back(j);
+            }
+          }
+        }
+      }
+      std::sort(nj.begin() + nstart[i], nj.end());
+    }
+    nstart[n] = static_cast<std::uint32_t>(nj.size());
+    hist.assign(nj.size(), Hist{});
+    // Carry the history of the contacts that were active.
+    if (!first && old_start.size() == n + 1) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto b = nj.begin() + nstart[i], e = nj.begin() + nstart[i + 1];
+        for (std::uint32_t k = old_start[i]; k < old_start[i + 1]; ++k) {
+          if (old_hist[k].un == 0.0) continue;
+          const auto it = std::lower_bound(b, e, old_j[k]);
+          if (it != e && *it == old_j[k]) hist[static_cast<std::size_t>(it - nj.begin())] = old_hist[k];
+        }
+      }
+    }
+    // Thread ranges balanced by work (entries + a share for the particle itself).
+    const double total = static_cast<double>(nj.size() + 2 * n);
+    owner_split[0] = 0;
+    std::size_t i = 0;
+    for (int t = 1; t < T; ++t) {
+      const double target = total * t / T;
+      while (i < n && static_cast<double>(nstart[i] + 2 * i) < target) ++i;
+      owner_split[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(i);
+    }
+    owner_split[static_cast<std::size_t>(T)] = static_cast<std::uint32_t>(n);
+    // Wall candidates.
+    for (Wall& wl : walls) {
+      wl.candidates.clear();
+      for (std::size_t p = 0; p < n; ++p) {
+        const double gap = wl.sign * (x[p][wl.axis] - wl.pos);
+        if (gap < r[p] + skin_abs) wl.candidates.push_back(static_cast<std::uint32_t>(p));
+        else wl.hist[p] = WallHist{};
+      }
+    }
+    dirty = false;
+    drift = 0.0;
+    ++tim.rebuilds;
+  }
+
+  // ---------------------------------------------------------------------------------------
+  template <bool PX, bool PZ, bool VISC>
+  void pair_forces(int t) {
+    Vec3* __restrict F = fbuf[static_cast<std::size_t>(t)].data();
+    Vec3* __restrict Tq = tbuf[static_cast<std::size_t>(t)].data();
+    const Vec3* __restrict X = x.data();
+    const Vec3* __restrict V = v.data();
+    const Vec3* __restrict W = w.data();
+    const double* __restrict R = r.data();
+    const double* __restrict M = m.data();
+    const std::uint32_t* __restrict J = nj.data();
+    Hist* __restrict H = hist.data();
+    const double h_dt = 0.5 * dt, ksdt = ks_ratio * dt, tp = tanphi, E2 = e2, cb = beta2;
+    const double Lx = lx, Lz = lz, Hx = hlx, Hz = hlz;
+    const std::uint32_t i0 = owner_split[static_cast<std::size_t>(t)];
+    const std::uint32_t i1 = owner_split[static_cast<std::size_t>(t) + 1];
+    for (std::uint32_t i = i0; i < i1; ++i) {
+      const Vec3 xi = X[i], vi = V[i], wi = W[i];
+      const double ri = R[i];
+      Vec3 Fi{}, Ti{};
+      const std::uint32_t k1 = nstart[i + 1];
+      for (std::uint32_t k = nstart[i]; k < k1; ++k) {
+        const std::uint32_t j = J[k];
+        Vec3 d = X[j] - xi;
+        if constexpr (PX) d.x = wrap_delta(d.x, Lx, Hx);
+        if constexpr (PZ) d.z = wrap_delta(d.z, Lz, Hz);
+        const double rj = R[j];
+        const double rs = ri + rj;
+        const double d2 = norm2(d);
+        Hist& h = H[k];
+        if (d2 >= rs * rs) {
+          if (h.un != 0.0) h = Hist{};
+          continue;
+        }
+        const double dist = std::sqrt(d2);
+        const Vec3 nr = d * (1.0 / dist);
+        const double un = rs - dist;
+        const double kn = E2 * ri * rj / rs;
+        const double ai = ri - 0.5 * un, aj = rj - 0.5 * un;
+        const Vec3 vj = V[j], wj = W[j];
+        const Vec3 vrel = vj - vi - cross(ai * wi + aj * wj, nr);
+        const double vn = dot(vrel, nr);
+        const Vec3 vt = vrel - vn * nr;
+        Vec3 fs = h.fs;
+        if (h.un != 0.0) {
+          fs -= cross(fs, cross(h.n, nr));
+          const double tw = h_dt * dot(wi + wj, nr);
+          fs -= cross(fs, tw * nr);
+          fs -= dot(fs, nr) * nr;
+        }
+        fs += (ksdt * kn) * vt;
+        const double fne = kn * un;
+        const double cap = tp * fne;
+        const double fs2 = norm2(fs);
+        if (fs2 > cap * cap) fs *= cap / std::sqrt(fs2);
+        double fn = fne;
+        if constexpr (VISC) {
+          const double meff = M[i] * M[j] / (M[i] + M[j]);
+          fn -= cb * std::sqrt(meff * kn) * vn;
+        }
+        h.fs = fs;
+        h.n = nr;
+        h.fn = fn;
+        h.un = un;
+        const Vec3 fc = fs - fn * nr;
+        Fi += fc;
+        F[j] -= fc;
+        const Vec3 tc = cross(nr, fs);
+        Ti += ai * tc;
+        Tq[j] += aj * tc;
+      }
+      F[i] += Fi;
+      Tq[i] += Ti;
+    }
+  }
+
+  template <bool VISC>
+  void wall_forces(int t) {
+    Vec3* __restrict F = fbuf[static_cast<std::size_t>(t)].data();
+    Vec3* __restrict Tq = tbuf[static_cast<std::size_t>(t)].data();
+    const double h_dt = 0.5 * dt, ksdt = ks_ratio * dt, tp = tanphi, cb = beta2;
+    for (Wall& wl : walls) {
+      const std::size_t nc = wl.candidates.size();
+      const std::size_t c0 = nc * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
+      const std::size_t c1 = nc * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(T);
+      Vec3 nr{};
+      nr[wl.axis] = -wl.sign;  // from the particle towards the wall
+      for (std::size_t c = c0; c < c1; ++c) {
+        const std::uint32_t i = wl.candidates[c];
+        WallHist& h = wl.hist[i];
+        const double ri = r[i];
+        const double gap = wl.sign * (x[i][wl.axis] - wl.pos);
+        const double un = ri - gap;
+        if (un <= 0.0) {
+          if (h.un != 0.0) h = WallHist{};
+          continue;
+        }
+        const double kn = e2 * ri;
+        const double arm = ri - un;
+        const Vec3 vrel = -v[i] - cross(arm * w[i], nr);
+        const double vn = dot(vrel, nr);
+        const Vec3 vt = vrel - vn * nr;
+        Vec3 fs = h.fs;
+        if (h.un != 0.0) {
+          const double tw = h_dt * dot(w[i], nr);
+          fs -= cross(fs, tw * nr);
+          fs -= dot(fs, nr) * nr;
+        }
+        fs += (ksdt * kn) * vt;
+        const double fne = kn * un;
+        const double cap = tp * fne;
+        const double fs2 = norm2(fs);
+        if (fs2 > cap * cap) fs *= cap / std::sqrt(fs2);
+        double fn = fne;
+        if constexpr (VISC) fn -= cb * std::sqrt(m[i] * kn) * vn;
+        h.fs = fs;
+        h.fn = fn;
+        h.un = un;
+        F[i] += fs - fn * nr;
+        Tq[i] += arm * cross(nr, fs);
+      }
+    }
+  }
+
+  double integrate(int t) {
+    const std::size_t i0 = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
+    const std::size_t i1 = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(T);
+    const double d = cfg.local_damping, h = dt, hh = 0.5 * dt;
+    const bool damp = d > 0.0;
+    double vmax2 = 0.0;
+    for (std::size_t i = i0; i < i1; ++i) {
+      Vec3 F = ext_f[i];
+      F.y -= weight[i];
+      Vec3 Tt = ext_t[i];
+      for (int b = 0; b < T; ++b) {
+        F += fbuf[static_cast<std::size_t>(b)][i];
+        Tt += tbuf[static_cast<std::size_t>(b)][i];
+      }
+      f_out[i] = F;
+      t_out[i] = Tt;
+      if (damp) {
+        for (int k = 0; k < 3; ++k) {
+          F[k] *= 1.0 - d * sgn(F[k] * (v[i][k] + hh * F[k] * inv_m[i]));
+          Tt[k] *= 1.0 - d * sgn(Tt[k] * (w[i][k] + hh * Tt[k] * inv_I[i]));
+        }
+      }
+      const std::uint8_t fx = fixed[i];
+      Vec3 vi = v[i];
+      if (!(fx & 1u)) vi += (h * inv_m[i]) * F;
+      v[i] = vi;
+      Vec3 xi = x[i] + h * vi;
+      if (px) {
+        if (xi.x >= lx) xi.x -= lx;
+        else if (xi.x < 0.0) xi.x += lx;
+      }
+      if (pz) {
+        if (xi.z >= lz) xi.z -= lz;
+        else if (xi.z < 0.0) xi.z += lz;
+      }
+      x[i] = xi;
+      if (!(fx & 2u)) w[i] += (h * inv_I[i]) * Tt;
+      vmax2 = std::max(vmax2, norm2(vi));
+    }
+    return vmax2;
+  }
+
+  void forces(int t) {
+    std::fill(fbuf[static_cast<std::size_t>(t)].begin(), fbuf[static_cast<std::size_t>(t)].end(), Vec3{});
+    std::fill(tbuf[static_cast<std::size_t>(t)].begin(), tbuf[static_cast<std::size_t>(t)].end(), Vec3{});
+    const bool visc = beta2 > 0.0;
+    if (visc) {
+      if (px && pz) pair_forces<true, true, true>(t);
+      else if (px) pair_forces<true, false, true>(t);
+      else if (pz) pair_forces<false, true, true>(t);
+      else pair_forces<false, false, true>(t);
+      wall_forces<true>(t);
+    } else {
+      if (px && pz) pair_forces<true, true, false>(t);
+      else if (px) pair_forces<true, false, false>(t);
+      else if (pz) pair_forces<false, true, false>(t);
+      else pair_forces<false, false, false>(t);
+      wall_forces<false>(t);
+    }
+  }
+
+  void step() {
+    const auto t0 = Clock::now();
+    if (dirty) rebuild();
+    const auto t1 = Clock::now();
+    Clock::time_point tc = t1;
+    double vmax2 = 0.0;
+    if (T == 1) {
+      forces(0);
+      tc = Clock::now();
+      vmax2 = integrate(0);
+    } else {
+#pragma omp parallel num_threads(T) reduction(max : vmax2)
+      {
+        const int t = omp_get_thread_num();
+        forces(t);
+#pragma omp barrier
+#pragma omp master
+        tc = Clock::now();
+        vmax2 = std::max(vmax2, integrate(t));
+      }
+    }
+    const auto t2 = Clock::now();
+    tim.neighbour_s += seconds(t0, t1);
+    tim.contacts_s += seconds(t1, tc);
+    tim.integration_s += seconds(tc, t2);
+    ++tim.steps;
+    drift += std::sqrt(vmax2) * dt;
+    if (drift > 0.5 * skin_abs) dirty = true;
+    time += dt;
+    ++nsteps;
+  }
+};
+
+// -------------------------------------------------------------------------------------------
+System::System(const Packing& packing, const SystemConfig& config)
+    : impl_(std::make_unique<Impl>(packing, config)) {}
+System::~System() = default;
+System::System(System&&) noexcept = default;
+System& System::operator=(System&&) noexcept = default;
+
+void System::step() { impl_->step(); }
+double System::dt() const { return impl_->dt; }
+void System::set_dt(double dt) {
+  check(dt > 0 && std::isfinite(dt), "dt must be > 0");
+  impl_->dt = dt;
+}
+double System::critical_dt_estimate() const { return impl_->critical_dt(); }
+double System::time() const { return impl_->time; }
+long System::steps() const { return impl_->nsteps; }
+std::size_t System::size() const { return impl_->n; }
+double System::period_x() const { return impl_->lx; }
+double System::period_z() const { return impl_->lz; }
+std::span<const Vec3> System::positions() const { return impl_->x; }
+std::span<Vec3> System::velocities() { return impl_->v; }
+std::span<const Vec3> System::velocities() const { return impl_->v; }
+std::span<Vec3> System::angular_velocities() { return impl_->w; }
+std::span<const Vec3> System::angular_velocities() const { return impl_->w; }
+std::span<const double> System::radii() const { return impl_->r; }
+std::span<const double> System::masses() const { return impl_->m; }
+std::span<const Vec3> System::forces() const { return impl_->f_out; }
+std::span<const Vec3> System::torques() const { return impl_->t_out; }
+std::span<Vec3> System::external_forces() { return impl_->ext_f; }
+std::span<Vec3> System::external_torques() { return impl_->ext_t; }
+
+void System::set_position(std::size_t i, const Vec3& p) {
+  Impl& s = *impl_;
+  check(i < s.n, "particle index out of range");
+  Vec3 q = p;
+  if (s.px) q.x -= s.lx * std::floor(q.x / s.lx);
+  if (s.pz) q.z -= s.lz * std::floor(q.z / s.lz);
+  s.x[i] = q;
+  s.dirty = true;
+}
+
+Packing System::packing() const {
+  Packing p;
+  p.period_x = impl_->lx;
+  p.period_z = impl_->lz;
+  p.centers = impl_->x;
+  p.radii = impl_->r;
+  return p;
+}
+
+void System::set_fixed(std::size_t i, bool translation, bool rotation) {
+  check(i < impl_->n, "particle index out of range");
+  impl_->fixed[i] = static_cast<std::uint8_t>((translation ? 1u : 0u) | (rotation ? 2u : 0u));
+}
+void System::set_friction_deg(double phi_deg) { impl_->set_friction(phi_deg); }
+void System::set_local_damping(double d) { impl_->set_damping(d); }
+void System::set_gravity(double g) {
+  Impl& s = *impl_;
+  check(g >= 0 && std::isfinite(g), "gravity must be >= 0");
+  s.cfg.gravity = g;
+  for (std::size_t i = 0; i < s.n; ++i) {
+    const double vol = 4.0 / 3.0 * kPi * s.r[i] * s.r[i] * s.r[i];
+    s.weight[i] = (s.cfg.density - s.cfg.fluid_density) * vol * g;
+  }
+}
+const SystemConfig& System::config() const { return impl_->cfg; }
+
+double System::kinetic_energy() const {
+  const Impl& s = *impl_;
+  double e = 0.0;
+  for (std::size_t i = 0; i < s.n; ++i)
+    e += 0.5 * s.m[i] * norm2(s.v[i]) + 0.5 / s.inv_I[i] * norm2(s.w[i]);
+  return e;
+}
+
+double System::unbalanced_force() const {
+  const Impl& s = *impl_;
+  double sum_c = 0.0;
+  std::size_t nc = 0;
+  for (const Hist& h : s.hist)
+    if (h.un != 0.0) {
+      sum_c += std::sqrt(h.fn * h.fn + norm2(h.fs));
+      ++nc;
+    }
+  for (const Wall& wl : s.walls)
+    for (std::uint32_t i : wl.candidates) {
+      const WallHist& h = wl.hist[i];
+      if (h.un != 0.0) {
+        sum_c += std::sqrt(h.fn * h.fn + norm2(h.fs));
+        ++nc;
+      }
+    }
+  if (nc == 0 || sum_c == 0.0) return std::numeric_limits<double>::infinity();
+  double sum_f = 0.0;
+  std::size_t nf = 0;
+  for (std::size_t i = 0; i < s.n; ++i)
+    if (!(s.fixed[i] & 1u)) {
+      sum_f += norm(s.f_out[i]);
+      ++nf;
+    }
+  if (nf == 0) return 0.0;
+  return (sum_f / static_cast<double>(nf)) / (sum_c / static_cast<double>(nc));
+}
+
+void System::contacts(std::vector<ContactForce>& out) const {
+  const Impl& s = *impl_;
+  out.clear();
+  for (std::size_t i = 0; i < s.n; ++i) {
+    for (std::uint32_t k = s.nstart[i]; k < s.nstart[i + 1]; ++k) {
+      const Hist& h = s.hist[k];
+      if (h.un == 0.0) continue;
+      const std::uint32_t j = s.nj[k];
+      ContactForce c;
+      c.i = static_cast<std::int32_t>(i);
+      c.j = static_cast<std::int32_t>(j);
+      c.normal = h.n;
+      c.force = h.fs - h.fn * h.n;
+      c.overlap = h.un;
+      c.fn = h.fn;
+      c.branch = (s.r[i] + s.r[j] - h.un) * h.n;
+      c.point = s.x[i] + (s.r[i] - 0.5 * h.un) * h.n;
+      out.push_back(c);
+    }
+  }
+  for (const Wall& wl : s.walls)
+    for (std::uint32_t i : wl.candidates) {
+      const WallHist& h = wl.hist[i];
+      if (h.un == 0.0) continue;
+      ContactForce c;
+      c.i = static_cast<std::int32_t>(i);
+      c.j = wl.code;
+      Vec3 nr{};
+      nr[wl.axis] = -wl.sign;
+      c.normal = nr;
+      c.force = h.fs - h.fn * nr;
+      c.overlap = h.un;
+      c.fn = h.fn;
+      c.branch = (s.r[i] - h.un) * nr;
+      c.point = s.x[i] + c.branch;
+      out.push_back(c);
+    }
+}
+
+std::vector<ContactForce> System::contacts() const {
+  std::vector<ContactForce> out;
+  contacts(out);
+  return out;
+}
+
+std::vector<int> System::contact_counts() const {
+  const Impl& s = *impl_;
+  std::vector<int> c(s.n, 0);
+  for (std::size_t i = 0; i < s.n; ++i)
+    for (std::uint32_t k = s.nstart[i]; k < s.nstart[i + 1]; ++k)
+      if (s.hist[k].un != 0.0) {
+        ++c[i];
+        ++c[s.nj[k]];
+      }
+  for (const Wall& wl : s.walls)
+    for (std::uint32_t i : wl.candidates)
+      if (wl.hist[i].un != 0.0) ++c[i];
+  return c;
+}
+
+std::size_t System::pair_contact_count() const {
+  std::size_t c = 0;
+  for (const Hist& h : impl_->hist) c += h.un != 0.0 ? 1 : 0;
+  return c;
+}
+
+double System::max_relative_overlap() const {
+  const Impl& s = *impl_;
+  double best = 0.0;
+  for (std::size_t i = 0; i < s.n; ++i)
+    for (std::uint32_t k = s.nstart[i]; k < s.nstart[i + 1]; ++k)
+      if (s.hist[k].un != 0.0)
+        best = std::max(best, s.hist[k].un / std::min(s.r[i], s.r[s.nj[k]]));
+  for (const Wall& wl : s.walls)
+    for (std::uint32_t i : wl.candidates)
+      if (wl.hist[i].un != 0.0) best = std::max(best, wl.hist[i].un / s.r[i]);
+  return best;
+}
+
+const StepTimings& System::timings() const { return impl_->tim; }
+void System::reset_timings() { impl_->tim = StepTimings{}; }
+std::size_t System::neighbour_entries() const { return impl_->nj.size(); }
+
+void sort_spatially(Packing& packing, double cell) {
+  const std::size_t n = packing.size();
+  if (n == 0 || !(cell > 0)) return;
+  const int ncx = std::max(1, static_cast<int>(std::floor(packing.period_x / cell)));
+  const int ncz = std::max(1, static_cast<int>(std::floor(packing.period_z / cell)));
+  std::vector<std::pair<long long, std::size_t>> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& q = packing.centers[i];
+    const long long cx = std::clamp(static_cast<long long>(q.x / packing.period_x * ncx), 0LL, ncx - 1LL);
+    const long long cz = std::clamp(static_cast<long long>(q.z / packing.period_z * ncz), 0LL, ncz - 1LL);
+    const long long cy = static_cast<long long>(std::floor(q.y / cell));
+    key[i] = {(cy * ncz + cz) * ncx + cx, i};
+  }
+  std::stable_sort(key.begin(), key.end());
+  Packing out;
+  out.period_x = packing.period_x;
+  out.period_z = packing.period_z;
+  out.centers.reserve(n);
+  out.radii.reserve(n);
+  for (const auto& k : key) {
+    out.centers.push_back(packing.centers[k.second]);
+    out.radii.push_back(packing.radii[k.second]);
+  }
+  packing = std::move(out);
+}
+
+}  // namespace fluidize::dem
