@@ -1,4 +1,20 @@
+# pfv: pore-scale finite-volume flow on the regular triangulation. The only module that includes
+# CGAL (triangulation.cpp) and CHOLMOD (solver.cpp); its public header is flow.hpp.
+find_package(CGAL 5.5 REQUIRED)
+find_library(FLUIDIZE_CHOLMOD_LIB cholmod REQUIRED)
+find_path(FLUIDIZE_CHOLMOD_INCLUDE cholmod.h PATHS /usr/include/suitesparse REQUIRED)
+
 add_library(fluidize_pfv
-  placeholder.cpp
+  flow.cpp
+  geometry.cpp
+  solver.cpp
+  triangulation.cpp
 )
-target_link_libraries(fluidize_pfv PUBLIC fluidize_core PRIVATE fluidize_warnings)
+target_include_directories(fluidize_pfv PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(fluidize_pfv SYSTEM PRIVATE ${FLUIDIZE_CHOLMOD_INCLUDE})
+target_link_libraries(fluidize_pfv
+  PUBLIC fluidize_core
+  PRIVATE CGAL::CGAL ${FLUIDIZE_CHOLMOD_LIB} OpenMP::OpenMP_CXX fluidize_warnings)
+# CGAL headers trip the project's strict warnings; keep them quiet in that one file.
+set_source_files_properties(triangulation.cpp PROPERTIES COMPILE_OPTIONS
+  "-Wno-conversion;-Wno-old-style-cast;-Wno-shadow;-Wno-cast-align;-Wno-pedantic")

@@ -1,0 +1,305 @@
+// PFV geometry, conductances, injection, linear solve and fluid forces over the plain mesh
+// produced by triangulation.cpp. No CGAL here; CHOLMOD is wrapped in solver.cpp.
+#include "pfv/flow.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "core/constants.hpp"
+#include "core/error.hpp"
+#include "pfv/geometry.hpp"
+#include "pfv/mesh.hpp"
+#include "pfv/solver.hpp"
+
+namespace fluidize::pfv {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void check_params(const FlowParams& p) {
+  auto num = [](double v) { return std::to_string(v); };
+  if (!(p.viscosity > 0) || !std::isfinite(p.viscosity))
+    throw bad_input("pfv", "viscosity", num(p.viscosity), "must be > 0 [Pa s]");
+  if (!(p.permeability_factor > 0) || !std::isfinite(p.permeability_factor))
+    throw bad_input("pfv", "permeability_factor", num(p.permeability_factor), "must be > 0");
+  if (!(p.ghost_band >= 1 && p.ghost_band <= 10))
+    throw bad_input("pfv", "ghost_band", num(p.ghost_band), "must be in [1, 10] diameters");
+  if (!(p.top_gap >= 0) || !std::isfinite(p.top_gap))
+    throw bad_input("pfv", "top_gap", num(p.top_gap), "must be >= 0 [m]");
+  if (!(p.g_min_ratio > 0 && p.g_min_ratio <= 1))
+    throw bad_input("pfv", "g_min_ratio", num(p.g_min_ratio), "must be in (0, 1]");
+  if (!(p.g_max_ratio >= 1) || !std::isfinite(p.g_max_ratio))
+    throw bad_input("pfv", "g_max_ratio", num(p.g_max_ratio), "must be >= 1");
+  if (!(p.pcg_tolerance > 0 && p.pcg_tolerance < 1))
+    throw bad_input("pfv", "pcg_tolerance", num(p.pcg_tolerance), "must be in (0, 1)");
+  if (p.pcg_max_iterations < 1)
+    throw bad_input("pfv", "pcg_max_iterations", std::to_string(p.pcg_max_iterations), "must be >= 1");
+}
+
+}  // namespace
+
+struct FlowSolver::Impl {
+  FlowParams params;
+  Injection injection;
+  detail::Triangulator tri;
+  detail::Geometry geo;       // per pore / per throat arrays of the current mesh
+  detail::PressureSolver solver;
+  std::size_t nspheres = 0;
+  double lx = 0, lz = 0, top = 0;
+  bool meshed = false;
+
+  std::vector<double> rate;      // dV/dt per pore
+  std::vector<double> source;    // Q_i per pore
+  std::vector<double> pressure;  // per pore
+  std::vector<Vec3> force, torque;
+  Vec3 wall_force;
+  FlowTimings timings;
+
+  void distribute_injection() {
+    source.assign(geo.pores(), 0.0);
+    if (!meshed || injection.shape == Aperture::none) return;
+    double total = 0.0;
+    for (std::size_t c = 0; c < geo.pores(); ++c) {
+      if (geo.kind[c] != detail::PoreKind::bottom) continue;
+      const double a = detail::aperture_area(geo.bottom_triangle[c], injection, lx, lz);
+      source[c] = a;
+      total += a;
+    }
+    if (!(total > 0))
+      throw std::runtime_error("pfv: the injection aperture covers no bottom pore");
+    for (auto& s : source) s *= injection.flux / total;
+  }
+};
+
+FlowSolver::FlowSolver(const FlowParams& params) : impl_(std::make_unique<Impl>()) {
+  check_params(params);
+  impl_->params = params;
+}
+FlowSolver::~FlowSolver() = default;
+FlowSolver::FlowSolver(FlowSolver&&) noexcept = default;
+FlowSolver& FlowSolver::operator=(FlowSolver&&) noexcept = default;
+
+void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> radii,
+                        const FlowBox& box) {
+  Impl& m = *impl_;
+  if (centers.size() != radii.size())
+    throw std::invalid_argument("pfv::remesh: centers and radii differ in size");
+  if (centers.size() < 4) throw std::invalid_argument("pfv::remesh: fewer than 4 spheres");
+  if (!(box.period_x > 0) || !(box.period_z > 0))
+    throw std::invalid_argument("pfv::remesh: periods must be > 0");
+  const auto t0 = Clock::now();
+  m.lx = box.period_x;
+  m.lz = box.period_z;
+  std::vector<Vec3> wrapped(centers.begin(), centers.end());
+  double top = 0.0, dmax = 0.0;
+  for (std::size_t i = 0; i < wrapped.size(); ++i) {
+    Vec3& c = wrapped[i];
+    c.x -= m.lx * std::floor(c.x / m.lx);
+    c.z -= m.lz * std::floor(c.z / m.lz);
+    if (c.x >= m.lx) c.x -= m.lx;
+    if (c.z >= m.lz) c.z -= m.lz;
+    if (!(radii[i] > 0)) throw std::invalid_argument("pfv::remesh: radius <= 0");
+    top = std::max(top, c.y + radii[i]);
+    dmax = std::max(dmax, 2 * radii[i]);
+  }
+  m.top = box.top > 0 ? box.top : top + m.params.top_gap;
+  const double band = m.params.ghost_band * dmax;
+  detail::Mesh mesh = m.tri.build(wrapped, radii, m.lx, m.lz, m.top, band);
+  m.timings.triangulate_s = seconds_since(t0);
+
+  const auto t1 = Clock::now();
+  m.geo = detail::build_geometry(mesh, wrapped, radii, m.lx, m.lz, m.top, m.params);
+  m.timings.geometry_s = seconds_since(t1);
+
+  const auto t2 = Clock::now();
+  m.solver.setup(m.geo, m.params);
+  m.timings.factorize_s = seconds_since(t2);
+
+  m.nspheres = centers.size();
+  m.meshed = true;
+  m.rate.assign(m.geo.pores(), 0.0);
+  m.pressure.assign(m.geo.pores(), 0.0);
+  m.force.assign(m.nspheres, Vec3{});
+  m.torque.assign(m.nspheres, Vec3{});
+  m.wall_force = Vec3{};
+  m.distribute_injection();
+}
+
+void FlowSolver::set_injection(const Injection& injection) {
+  if (!(injection.flux >= 0) || !std::isfinite(injection.flux))
+    throw bad_input("pfv", "injection.flux", std::to_string(injection.flux), "must be >= 0 [m^3/s]");
+  if (injection.shape == Aperture::band || injection.shape == Aperture::disc) {
+    if (!(injection.width > 0) || !std::isfinite(injection.width))
+      throw bad_input("pfv", "injection.width", std::to_string(injection.width), "must be > 0 [m]");
+  }
+  impl_->injection = injection;
+  impl_->distribute_injection();
+}
+
+void FlowSolver::set_velocities(std::span<const Vec3> velocities) {
+  Impl& m = *impl_;
+  if (velocities.size() != m.nspheres)
+    throw std::invalid_argument("pfv::set_velocities: size differs from the meshed spheres");
+  const auto t0 = Clock::now();
+  const auto& g = m.geo;
+  const std::size_t n = g.pores();
+  for (std::size_t c = 0; c < n; ++c) {
+    double r = 0.0;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const int id = g.vertex[c][k];
+      if (id >= 0) r += dot(velocities[static_cast<std::size_t>(id)], g.volume_gradient[c][k]);
+    }
+    m.rate[c] = r;
+  }
+  m.timings.rates_s = seconds_since(t0);
+}
+
+void FlowSolver::clear_volume_rates() { std::fill(impl_->rate.begin(), impl_->rate.end(), 0.0); }
+
+const std::vector<double>& FlowSolver::solve() {
+  Impl& m = *impl_;
+  if (!m.meshed) throw std::logic_error("pfv::solve before remesh");
+  const auto t0 = Clock::now();
+  m.solver.solve(m.source, m.rate, m.pressure);
+  m.timings.solve_s = seconds_since(t0);
+  return m.pressure;
+}
+
+double FlowSolver::inlet_pressure() const {
+  const Impl& m = *impl_;
+  double qp = 0.0, q = 0.0;
+  for (std::size_t c = 0; c < m.source.size(); ++c) {
+    qp += m.source[c] * m.pressure[c];
+    q += m.source[c];
+  }
+  return q > 0 ? qp / q : 0.0;
+}
+
+void FlowSolver::compute_forces() {
+  Impl& m = *impl_;
+  const auto t0 = Clock::now();
+  std::fill(m.force.begin(), m.force.end(), Vec3{});
+  std::fill(m.torque.begin(), m.torque.end(), Vec3{});
+  const auto& g = m.geo;
+  const std::size_t nt = g.throats();
+  for (std::size_t t = 0; t < nt; ++t) {
+    const double dp = m.pressure[static_cast<std::size_t>(g.throat_pore[t][0])] -
+                      m.pressure[static_cast<std::size_t>(g.throat_pore[t][1])];
+    for (std::size_t k = 0; k < 3; ++k) {
+      const int id = g.throat_sphere[t][k];
+      if (id < 0) continue;
+      const auto uid = static_cast<std::size_t>(id);
+      m.force[uid] += dp * g.throat_force[t][k];
+      m.torque[uid] += dp * g.throat_torque[t][k];
+    }
+  }
+  double wall = 0.0;
+  for (std::size_t c = 0; c < g.pores(); ++c)
+    if (g.kind[c] == detail::PoreKind::bottom) wall += m.pressure[c] * g.bottom_area[c];
+  m.wall_force = Vec3{0.0, -wall, 0.0};
+  m.timings.forces_s = seconds_since(t0);
+}
+
+const std::vector<Vec3>& FlowSolver::forces() const { return impl_->force; }
+const std::vector<Vec3>& FlowSolver::torques() const { return impl_->torque; }
+Vec3 FlowSolver::bottom_wall_force() const { return impl_->wall_force; }
+
+MassBalance FlowSolver::mass_balance() const {
+  const Impl& m = *impl_;
+  const auto& g = m.geo;
+  MassBalance b;
+  std::vector<double> out(g.pores(), 0.0);
+  for (std::size_t t = 0; t < g.throats(); ++t) {
+    const auto i = static_cast<std::size_t>(g.throat_pore[t][0]);
+    const auto j = static_cast<std::size_t>(g.throat_pore[t][1]);
+    const double q = g.conductance[t] * (m.pressure[i] - m.pressure[j]);
+    out[i] += q;
+    out[j] -= q;
+    const bool fi = g.kind[i] != detail::PoreKind::top, fj = g.kind[j] != detail::PoreKind::top;
+    if (fi && !fj) b.outflow_top += q;
+    if (fj && !fi) b.outflow_top -= q;
+  }
+  for (std::size_t c = 0; c < g.pores(); ++c) {
+    if (g.kind[c] == detail::PoreKind::top) continue;
+    b.injected += m.source[c];
+    b.volume_rate += m.rate[c];
+    b.max_residual = std::max(b.max_residual, std::abs(out[c] + m.rate[c] - m.source[c]));
+  }
+  return b;
+}
+
+PoreNetwork FlowSolver::network() const {
+  const Impl& m = *impl_;
+  const auto& g = m.geo;
+  PoreNetwork net;
+  net.pore_center = g.center;
+  net.pore_volume = g.volume;
+  net.pore_fluid_volume = g.fluid_volume;
+  net.pore_pressure = m.pressure;
+  net.pore_kind.resize(g.pores());
+  for (std::size_t c = 0; c < g.pores(); ++c) net.pore_kind[c] = static_cast<int>(g.kind[c]);
+  net.throat_pores = g.throat_pore;
+  net.throat_conductance = g.conductance;
+  net.throat_flux.resize(g.throats());
+  net.throat_periodic.resize(g.throats());
+  for (std::size_t t = 0; t < g.throats(); ++t) {
+    const auto i = static_cast<std::size_t>(g.throat_pore[t][0]);
+    const auto j = static_cast<std::size_t>(g.throat_pore[t][1]);
+    net.throat_flux[t] = g.conductance[t] * (m.pressure[i] - m.pressure[j]);
+    net.throat_periodic[t] = g.throat_periodic[t] != 0;
+  }
+  return net;
+}
+
+const FlowTimings& FlowSolver::timings() const { return impl_->timings; }
+std::size_t FlowSolver::pores() const { return impl_->geo.pores(); }
+std::size_t FlowSolver::free_pores() const { return impl_->solver.unknowns(); }
+std::size_t FlowSolver::throats() const { return impl_->geo.throats(); }
+double FlowSolver::top() const { return impl_->top; }
+double FlowSolver::porosity() const {
+  double v = 0, vf = 0;
+  for (std::size_t c = 0; c < impl_->geo.pores(); ++c) {
+    v += impl_->geo.volume[c];
+    vf += impl_->geo.fluid_volume[c];
+  }
+  return v > 0 ? vf / v : 0.0;
+}
+double FlowSolver::total_volume() const {
+  double v = 0;
+  for (double x : impl_->geo.volume) v += x;
+  return v;
+}
+bool FlowSolver::triangulation_valid() const { return impl_->tri.is_valid(); }
+
+PermeabilityResult measure_permeability(std::span<const Vec3> centers,
+                                        std::span<const double> radii, double period_x,
+                                        double period_z, const FlowParams& params) {
+  FlowSolver flow(params);
+  flow.remesh(centers, radii, FlowBox{period_x, period_z, 0.0});
+  const double area = period_x * period_z;
+  const double q = 1e-3;  // superficial velocity [m/s]; the problem is linear
+  flow.set_injection({Aperture::uniform, 0.0, 0.0, 0.0, q * area});
+  flow.solve();
+  PermeabilityResult r;
+  r.inlet_pressure = flow.inlet_pressure();
+  r.height = flow.top();
+  r.K = q * r.height / r.inlet_pressure;
+  double rsum = 0;
+  for (double x : radii) rsum += x;
+  const double d = 2 * rsum / static_cast<double>(radii.size());
+  r.kappa0 = r.K * params.viscosity / (d * d);
+  r.porosity = flow.porosity();
+  r.cells = flow.pores();
+  r.throats = flow.throats();
+  r.timings = flow.timings();
+  return r;
+}
+
+}  // namespace fluidize::pfv

@@ -1,2 +1,0 @@
-// Placeholder until the module lands; its owner replaces this file.
-namespace fluidize::pfv {}

@@ -1,0 +1,228 @@
+// Pressure solve: CHOLMOD supernodal Cholesky (analyse + factorize once per mesh, one
+// back-substitution per solve) or Jacobi-PCG warm-started from the previous pressure.
+#include "pfv/solver.hpp"
+
+#include <cholmod.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <stdexcept>
+
+namespace fluidize::pfv::detail {
+
+struct PressureSolver::Impl {
+  cholmod_common cc{};
+  cholmod_factor* L = nullptr;
+  cholmod_dense* B = nullptr;
+  cholmod_dense* X = nullptr;
+  cholmod_dense* Y = nullptr;
+  cholmod_dense* E = nullptr;
+  bool started = false;
+  LinearSolver kind = LinearSolver::cholmod;
+  double tol = 1e-10;
+  int max_iter = 1000;
+  int iterations = 0;
+  std::vector<int> unknown;       // pore -> unknown index or -1
+  std::vector<int> pore_of;       // unknown -> pore
+  // full symmetric CSR of the matrix (PCG and checks)
+  std::vector<int> row_ptr, col;
+  std::vector<double> val, diag;
+  std::vector<double> x_last;
+
+  Impl() {
+    cholmod_start(&cc);
+    started = true;
+    cc.supernodal = CHOLMOD_SUPERNODAL;
+  }
+  ~Impl() {
+    release();
+    if (started) cholmod_finish(&cc);
+  }
+  void release() {
+    if (L) cholmod_free_factor(&L, &cc);
+    if (B) cholmod_free_dense(&B, &cc);
+    if (X) cholmod_free_dense(&X, &cc);
+    if (Y) cholmod_free_dense(&Y, &cc);
+    if (E) cholmod_free_dense(&E, &cc);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+};
+
+PressureSolver::PressureSolver() : impl_(std::make_unique<Impl>()) {}
+PressureSolver::~PressureSolver() = default;
+PressureSolver::PressureSolver(PressureSolver&&) noexcept = default;
+PressureSolver& PressureSolver::operator=(PressureSolver&&) noexcept = default;
+std::size_t PressureSolver::unknowns() const { return impl_->pore_of.size(); }
+int PressureSolver::last_iterations() const { return impl_->iterations; }
+double PressureSolver::factor_nnz() const {
+  if (!impl_->L) return 0.0;
+  // supernodal: xsize is the number of entries stored
+  return static_cast<double>(impl_->L->is_super ? impl_->L->xsize : impl_->L->nzmax);
+}
+
+void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
+  Impl& m = *impl_;
+  m.release();
+  m.kind = params.solver;
+  m.tol = params.pcg_tolerance;
+  m.max_iter = params.pcg_max_iterations;
+  const std::size_t np = geo.pores();
+  m.unknown.assign(np, -1);
+  m.pore_of.clear();
+  for (std::size_t c = 0; c < np; ++c) {
+    if (geo.kind[c] == PoreKind::top) continue;
+    m.unknown[c] = static_cast<int>(m.pore_of.size());
+    m.pore_of.push_back(static_cast<int>(c));
+  }
+  const std::size_t nu = m.pore_of.size();
+  if (nu == 0) throw std::runtime_error("pfv: no free pore");
+  // CSR by counting
+  m.diag.assign(nu, 0.0);
+  std::vector<int> count(nu, 0);
+  for (std::size_t t = 0; t < geo.throats(); ++t) {
+    const int i = m.unknown[static_cast<std::size_t>(geo.throat_pore[t][0])];
+    const int j = m.unknown[static_cast<std::size_t>(geo.throat_pore[t][1])];
+    const double g = geo.conductance[t];
+    if (i >= 0) m.diag[static_cast<std::size_t>(i)] += g;
+    if (j >= 0) m.diag[static_cast<std::size_t>(j)] += g;
+    if (i >= 0 && j >= 0) {
+      ++count[static_cast<std::size_t>(i)];
+      ++count[static_cast<std::size_t>(j)];
+    }
+  }
+  m.row_ptr.assign(nu + 1, 0);
+  for (std::size_t i = 0; i < nu; ++i) m.row_ptr[i + 1] = m.row_ptr[i] + count[i] + 1;
+  m.col.assign(static_cast<std::size_t>(m.row_ptr[nu]), 0);
+  m.val.assign(m.col.size(), 0.0);
+  std::vector<int> fill(m.row_ptr.begin(), m.row_ptr.end() - 1);
+  for (std::size_t i = 0; i < nu; ++i) {
+    const auto f = static_cast<std::size_t>(fill[i]++);
+    m.col[f] = static_cast<int>(i);
+    m.val[f] = m.diag[i];
+  }
+  for (std::size_t t = 0; t < geo.throats(); ++t) {
+    const int i = m.unknown[static_cast<std::size_t>(geo.throat_pore[t][0])];
+    const int j = m.unknown[static_cast<std::size_t>(geo.throat_pore[t][1])];
+    if (i < 0 || j < 0) continue;
+    const double g = geo.conductance[t];
+    auto fi = static_cast<std::size_t>(fill[static_cast<std::size_t>(i)]++);
+    m.col[fi] = j;
+    m.val[fi] = -g;
+    auto fj = static_cast<std::size_t>(fill[static_cast<std::size_t>(j)]++);
+    m.col[fj] = i;
+    m.val[fj] = -g;
+  }
+  m.x_last.assign(nu, 0.0);
+  for (std::size_t i = 0; i < nu; ++i)
+    if (!(m.diag[i] > 0)) throw std::runtime_error("pfv: isolated pore (no throat)");
+  if (m.kind != LinearSolver::cholmod) return;
+
+  // upper triangle, column-major (CSC) = lower triangle of the CSR rows read as columns
+  const std::size_t nnz_upper = nu + (m.col.size() - nu) / 2;
+  cholmod_sparse* A = cholmod_allocate_sparse(nu, nu, nnz_upper, 1, 1, 1, CHOLMOD_REAL, &m.cc);
+  auto* Ap = static_cast<int*>(A->p);
+  auto* Ai = static_cast<int*>(A->i);
+  auto* Ax = static_cast<double*>(A->x);
+  // column j of the upper triangle holds rows i <= j: take row j's entries with col <= j
+  std::size_t pos = 0;
+  for (std::size_t j = 0; j < nu; ++j) {
+    Ap[j] = static_cast<int>(pos);
+    // entries of row j with column <= j, sorted
+    std::vector<std::pair<int, double>> e;
+    for (int q = m.row_ptr[j]; q < m.row_ptr[j + 1]; ++q) {
+      const auto uq = static_cast<std::size_t>(q);
+      if (m.col[uq] <= static_cast<int>(j)) e.emplace_back(m.col[uq], m.val[uq]);
+    }
+    std::sort(e.begin(), e.end());
+    for (auto& [i, v] : e) {
+      if (pos > 0 && static_cast<std::size_t>(Ap[j]) < pos && Ai[pos - 1] == i) {
+        Ax[pos - 1] += v;  // duplicate throat between the same pair of pores
+        continue;
+      }
+      Ai[pos] = i;
+      Ax[pos] = v;
+      ++pos;
+    }
+  }
+  Ap[nu] = static_cast<int>(pos);
+  m.L = cholmod_analyze(A, &m.cc);
+  if (!m.L) { cholmod_free_sparse(&A, &m.cc); throw std::runtime_error("pfv: CHOLMOD analyse failed"); }
+  cholmod_factorize(A, m.L, &m.cc);
+  cholmod_free_sparse(&A, &m.cc);
+  if (m.cc.status != CHOLMOD_OK)
+    throw std::runtime_error("pfv: CHOLMOD factorization failed (matrix not positive definite)");
+  m.B = cholmod_zeros(nu, 1, CHOLMOD_REAL, &m.cc);
+}
+
+void PressureSolver::solve(const std::vector<double>& source, const std::vector<double>& rate,
+                           std::vector<double>& p) {
+  Impl& m = *impl_;
+  const std::size_t nu = m.pore_of.size();
+  std::fill(p.begin(), p.end(), 0.0);
+  if (m.kind == LinearSolver::cholmod) {
+    auto* b = static_cast<double*>(m.B->x);
+    for (std::size_t i = 0; i < nu; ++i) {
+      const auto c = static_cast<std::size_t>(m.pore_of[i]);
+      b[i] = source[c] - rate[c];
+    }
+    cholmod_solve2(CHOLMOD_A, m.L, m.B, nullptr, &m.X, nullptr, &m.Y, &m.E, &m.cc);
+    const auto* x = static_cast<const double*>(m.X->x);
+    for (std::size_t i = 0; i < nu; ++i) p[static_cast<std::size_t>(m.pore_of[i])] = x[i];
+    m.iterations = 0;
+    return;
+  }
+  // Jacobi-preconditioned CG from the last solution
+  std::vector<double> b(nu), r(nu), z(nu), d(nu), q(nu);
+  std::vector<double>& x = m.x_last;
+  double bnorm = 0;
+  for (std::size_t i = 0; i < nu; ++i) {
+    const auto c = static_cast<std::size_t>(m.pore_of[i]);
+    b[i] = source[c] - rate[c];
+    bnorm += b[i] * b[i];
+  }
+  bnorm = std::sqrt(bnorm);
+  auto matvec = [&](const std::vector<double>& in, std::vector<double>& out) {
+    for (std::size_t i = 0; i < nu; ++i) {
+      double s = 0;
+      for (int k = m.row_ptr[i]; k < m.row_ptr[i + 1]; ++k)
+        s += m.val[static_cast<std::size_t>(k)] * in[static_cast<std::size_t>(m.col[static_cast<std::size_t>(k)])];
+      out[i] = s;
+    }
+  };
+  matvec(x, q);
+  double rz = 0, rr = 0;
+  for (std::size_t i = 0; i < nu; ++i) {
+    r[i] = b[i] - q[i];
+    z[i] = r[i] / m.diag[i];
+    d[i] = z[i];
+    rz += r[i] * z[i];
+    rr += r[i] * r[i];
+  }
+  int it = 0;
+  const double target = m.tol * (bnorm > 0 ? bnorm : 1.0);
+  while (std::sqrt(rr) > target && it < m.max_iter) {
+    matvec(d, q);
+    double dq = 0;
+    for (std::size_t i = 0; i < nu; ++i) dq += d[i] * q[i];
+    const double alpha = rz / dq;
+    rr = 0;
+    double rz_new = 0;
+    for (std::size_t i = 0; i < nu; ++i) {
+      x[i] += alpha * d[i];
+      r[i] -= alpha * q[i];
+      z[i] = r[i] / m.diag[i];
+      rz_new += r[i] * z[i];
+      rr += r[i] * r[i];
+    }
+    const double beta = rz_new / rz;
+    rz = rz_new;
+    for (std::size_t i = 0; i < nu; ++i) d[i] = z[i] + beta * d[i];
+    ++it;
+  }
+  m.iterations = it;
+  for (std::size_t i = 0; i < nu; ++i) p[static_cast<std::size_t>(m.pore_of[i])] = x[i];
+}
+
+}  // namespace fluidize::pfv::detail

@@ -1,0 +1,35 @@
+// Internal to the pfv module: the pressure system sum_j g_ij (p_i - p_j) = Q_i - dV_i/dt over the
+// free pores (p = 0 in the top pores), solved by CHOLMOD (factorized once per mesh) or by a
+// warm-started Jacobi-preconditioned CG.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "pfv/flow.hpp"
+#include "pfv/geometry.hpp"
+
+namespace fluidize::pfv::detail {
+
+class PressureSolver {
+ public:
+  PressureSolver();
+  ~PressureSolver();
+  PressureSolver(PressureSolver&&) noexcept;
+  PressureSolver& operator=(PressureSolver&&) noexcept;
+
+  /// Assembles the matrix of `geo` and, for CHOLMOD, analyses and factorizes it.
+  void setup(const Geometry& geo, const FlowParams& params);
+  /// p (size = pores) from the sources and volume rates per pore; p = 0 in top pores.
+  void solve(const std::vector<double>& source, const std::vector<double>& rate,
+             std::vector<double>& p);
+  [[nodiscard]] std::size_t unknowns() const;
+  [[nodiscard]] int last_iterations() const;  ///< PCG iterations of the last solve (0 for CHOLMOD)
+  [[nodiscard]] double factor_nnz() const;    ///< nonzeros of the Cholesky factor
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fluidize::pfv::detail
