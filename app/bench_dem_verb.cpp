@@ -1,6 +1,124 @@
-// Placeholder until the verb lands; its owner replaces this file.
+// `fluidize bench dem PACKING [--steps N] [--threads T] [--json]`: times DEM steps on a packing
+// under (buoyant) gravity with the deposit's contact law, and reports microseconds per
+// particle-step with the split neighbour search / contacts / integration.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <string>
+
 #include "app/cli.hpp"
+#include "core/error.hpp"
+#include "dem/system.hpp"
+#include "io/packing_file.hpp"
 
 namespace fluidize::app {
-void register_bench_dem(CLI::App& /*bench*/, Action& /*action*/) {}
+
+void register_bench_dem(CLI::App& bench, Action& action) {
+  struct Opts {
+    std::string packing;
+    long steps = 2000;
+    long warmup = 200;
+    int threads = 1;
+    double friction = 30.0;
+    double damping = 0.0;
+    double young = 1e7;
+    double density = 2230.0;
+    double fluid_density = 850.0;
+    double dt_factor = 0.3;
+    double skin = 0.1;
+    bool sort = true;
+    bool json = false;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = bench.add_subcommand(
+      "dem", "Time DEM steps on a packing under gravity (periodic x/z, bottom plane, contact law "
+             "of `fluidize deposit`); prints us per particle-step and its split");
+  cmd->add_option("packing", o->packing, "packing file (fluidize packing v1)")->required();
+  cmd->add_option("--steps", o->steps, "timed steps")->check(CLI::Range(1L, 100000000L))
+      ->capture_default_str();
+  cmd->add_option("--warmup", o->warmup, "untimed steps before timing")
+      ->check(CLI::Range(0L, 100000000L))->capture_default_str();
+  cmd->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--friction", o->friction, "contact friction angle [deg]")
+      ->check(in_range(0, 90, false, true, "deg"))->capture_default_str();
+  cmd->add_option("--damping", o->damping, "local damping [-]")
+      ->check(in_range(0, 1, false, true))->capture_default_str();
+  cmd->add_option("--young", o->young, "Young modulus E [Pa]")->check(positive("Pa"))
+      ->capture_default_str();
+  cmd->add_option("--density", o->density, "solid density [kg/m^3]")->check(positive("kg/m^3"))
+      ->capture_default_str();
+  cmd->add_option("--fluid-density", o->fluid_density, "fluid density for the buoyant weight [kg/m^3]")
+      ->check(non_negative("kg/m^3"))->capture_default_str();
+  cmd->add_option("--dt-factor", o->dt_factor, "c in dt = c min sqrt(m/(E r))")
+      ->check(in_range(0, 1, true, false))->capture_default_str();
+  cmd->add_option("--skin", o->skin, "Verlet skin / mean diameter")
+      ->check(in_range(0, 2, true, false))->capture_default_str();
+  cmd->add_flag("!--no-sort", o->sort, "keep the file's particle order (default: sort by cells)");
+  cmd->add_flag("--json", o->json, "print a JSON summary on stdout");
+  cmd->callback([o, &action] {
+    action = [o] {
+      if (!(o->fluid_density < o->density))
+        throw bad_input("option", "--fluid-density", fmt::format("{:g}", o->fluid_density),
+                        fmt::format("must be below --density = {:g}", o->density));
+      Packing p = io::read_packing(o->packing);
+      double rmax = 0.0;
+      for (double r : p.radii) rmax = std::max(rmax, r);
+      if (o->sort) dem::sort_spatially(p, 2.0 * rmax);
+      dem::SystemConfig cfg;
+      cfg.density = o->density;
+      cfg.fluid_density = o->fluid_density;
+      cfg.contact.young = o->young;
+      cfg.contact.friction_deg = o->friction;
+      cfg.local_damping = o->damping;
+      cfg.dt_factor = o->dt_factor;
+      cfg.skin = o->skin;
+      cfg.threads = o->threads;
+      dem::System sys(p, cfg);
+      sys.run(o->warmup);
+      sys.reset_timings();
+      const auto t0 = std::chrono::steady_clock::now();
+      sys.run(o->steps);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const auto& tm = sys.timings();
+      const double ps = static_cast<double>(sys.size()) * static_cast<double>(o->steps);
+      const double us = wall / ps * 1e6;
+      nlohmann::json j;
+      j["packing"] = o->packing;
+      j["N"] = sys.size();
+      j["steps"] = o->steps;
+      j["threads"] = o->threads;
+      j["dt"] = sys.dt();
+      j["wall_s"] = wall;
+      j["us_per_particle_step"] = us;
+      j["split_us_per_particle_step"] = {{"neighbour", tm.neighbour_s / ps * 1e6},
+                                         {"contacts", tm.contacts_s / ps * 1e6},
+                                         {"integration", tm.integration_s / ps * 1e6}};
+      j["neighbour_s"] = tm.neighbour_s;
+      j["contacts_s"] = tm.contacts_s;
+      j["integration_s"] = tm.integration_s;
+      j["rebuilds"] = tm.rebuilds;
+      j["pair_contacts"] = sys.pair_contact_count();
+      j["list_entries"] = sys.neighbour_entries();
+      j["unbalanced"] = sys.unbalanced_force();
+      j["kinetic_energy"] = sys.kinetic_energy();
+      if (o->json) {
+        fmt::print("{}\n", j.dump(2));
+      } else {
+        fmt::print("bench dem: N={} steps={} threads={} dt={:.3e} s\n", sys.size(), o->steps,
+                   o->threads, sys.dt());
+        fmt::print("  {:.4f} us per particle-step (neighbour {:.4f}, contacts {:.4f}, integration {:.4f})\n",
+                   us, tm.neighbour_s / ps * 1e6, tm.contacts_s / ps * 1e6,
+                   tm.integration_s / ps * 1e6);
+        fmt::print("  rebuilds {}  pair contacts {}  list entries {}  unbalanced {:.3g}\n",
+                   tm.rebuilds, sys.pair_contact_count(), sys.neighbour_entries(),
+                   sys.unbalanced_force());
+      }
+      return 0;
+    };
+  });
+}
+
 }  // namespace fluidize::app
