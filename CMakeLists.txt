@@ -35,6 +35,8 @@ add_subdirectory(src/io)
 add_subdirectory(src/analytic)
 add_subdirectory(src/dem)
 add_subdirectory(src/pfv)
+add_subdirectory(src/measure)
+add_subdirectory(src/coupling)
 add_subdirectory(app)
 
 if(FLUIDIZE_BUILD_TESTS)

@@ -1,0 +1,231 @@
+#include "coupling/loop.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "measure/bed.hpp"
+
+namespace fluidize::coupling {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double wrap_delta(double d, double period) { return d - period * std::floor(d / period + 0.5); }
+
+}  // namespace
+
+void LoopSettings::check() const {
+  scales.check();
+  hold.check();
+  if (levels_Q.empty()) throw std::invalid_argument("LoopSettings: no levels");
+  for (double q : levels_Q)
+    if (!(std::isfinite(q) && q >= 0.0)) throw std::invalid_argument("LoopSettings: level flux must be >= 0");
+  if (remesh_interval < 0 || remesh_displacement < 0.0 || (remesh_interval == 0 && remesh_displacement == 0.0))
+    throw std::invalid_argument("LoopSettings: need a remesh trigger");
+  if (fluid_interval < 1 || series_interval < 1) throw std::invalid_argument("LoopSettings: intervals must be >= 1");
+  if (!(region_width > 0.0) || !(height_column > 0.0))
+    throw std::invalid_argument("LoopSettings: region_width and height_column must be > 0");
+}
+
+double max_displacement(std::span<const Vec3> a, std::span<const Vec3> b, double period_x,
+                        double period_z) {
+  double m2 = 0.0;
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 d{wrap_delta(a[i].x - b[i].x, period_x), a[i].y - b[i].y,
+                 wrap_delta(a[i].z - b[i].z, period_z)};
+    m2 = std::max(m2, norm2(d));
+  }
+  return std::sqrt(m2);
+}
+
+BedState measure_bed(const LoopSettings& s, const GranularModel& g) {
+  BedState b;
+  const auto pos = g.positions();
+  const auto rad = g.radii();
+  b.height = measure::bed_height(pos, rad, g.period_x(), g.period_z(), s.height_column);
+  measure::BandRegion r;
+  r.x0 = s.inlet_x0;
+  r.width = std::min(s.region_width, g.period_x());
+  r.y_lo = s.exclude_bottom;
+  r.y_hi = b.height - s.exclude_top;
+  if (!(r.y_hi > r.y_lo + 1e-12)) r.y_hi = r.y_lo + std::max(1e-9, b.height - r.y_lo);
+  b.porosity = measure::band_porosity(pos, rad, g.period_x(), g.period_z(), r);
+  return b;
+}
+
+InjectionLoop::InjectionLoop(LoopSettings settings, GranularModel& granular, FlowModel& flow)
+    : s_(std::move(settings)), g_(granular), f_(flow) {
+  s_.check();
+  const std::size_t n = g_.size();
+  force_.assign(n, Vec3{});
+  torque_.assign(n, Vec3{});
+  mean_vel_.assign(n, Vec3{});
+}
+
+void InjectionLoop::remesh() {
+  const auto t0 = Clock::now();
+  f_.remesh(g_.positions(), g_.radii());
+  t_.remesh_s += seconds_since(t0);
+  ++t_.remeshes;
+  const auto pos = g_.positions();
+  at_remesh_.assign(pos.begin(), pos.end());
+  since_remesh_ = 0;
+}
+
+void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_inlet, double t_rel) {
+  (void)t_rel;
+  const double dt = g_.time_step();
+  // 1–2: fluid, every fluid_interval steps (and always first after a remesh).
+  if (since_solve_ == 0 || since_solve_ >= s_.fluid_interval) {
+    auto t0 = Clock::now();
+    std::span<const Vec3> vel = g_.velocities();
+    const auto pos = g_.positions();
+    if (s_.fluid_interval > 1 && at_solve_.size() == pos.size() && since_solve_ > 0) {
+      const double elapsed = static_cast<double>(since_solve_) * dt;
+      for (std::size_t i = 0; i < pos.size(); ++i)
+        mean_vel_[i] = Vec3{wrap_delta(pos[i].x - at_solve_[i].x, g_.period_x()),
+                            pos[i].y - at_solve_[i].y,
+                            wrap_delta(pos[i].z - at_solve_[i].z, g_.period_z())} / elapsed;
+      vel = mean_vel_;
+    }
+    p_inlet = f_.solve(pos, vel);
+    t_.solve_s += seconds_since(t0);
+    if (!std::isfinite(p_inlet))
+      throw std::runtime_error(fmt::format("inject: non-finite inlet pressure at t = {:g} s (level {})", sim_time_, level));
+    max_residual_ = std::max(max_residual_, f_.mass_residual());
+    t0 = Clock::now();
+    f_.forces(force_, torque_);
+    double check = 0.0;
+    for (const auto& v : force_) check += v.x + v.y + v.z;
+    for (const auto& v : torque_) check += v.x + v.y + v.z;
+    if (!std::isfinite(check))
+      throw std::runtime_error(fmt::format("inject: non-finite fluid force at t = {:g} s (level {})", sim_time_, level));
+    g_.set_external(force_, torque_);
+    t_.forces_s += seconds_since(t0);
+    ++t_.solves;
+    if (s_.fluid_interval > 1) at_solve_.assign(pos.begin(), pos.end());
+    since_solve_ = 0;
+  }
+  // 3: DEM step.
+  auto t0 = Clock::now();
+  g_.step();
+  t_.dem_s += seconds_since(t0);
+  ++since_solve_;
+  ++since_remesh_;
+  ++t_.steps;
+  sim_time_ += dt;
+  // Remesh policy: count or displacement, whichever first.
+  t0 = Clock::now();
+  bool due = s_.remesh_interval > 0 && since_remesh_ >= s_.remesh_interval;
+  if (!due && s_.remesh_displacement > 0.0)
+    due = max_displacement(g_.positions(), at_remesh_, g_.period_x(), g_.period_z()) > s_.remesh_displacement;
+  t_.other_s += seconds_since(t0);
+  if (due) {
+    remesh();
+    since_solve_ = 0;  // solve on the new mesh at the next step
+  }
+  if (t_.steps % s_.series_interval == 0) {
+    t0 = Clock::now();
+    SeriesRecord r;
+    r.time_s = sim_time_;
+    r.level = level;
+    r.Q = Q;
+    r.q_star = s_.scales.q_star(Q);
+    r.p_inlet_pa = p_inlet;
+    r.p_star = s_.scales.p_star(p_inlet);
+    r.height = measure::bed_height(g_.positions(), g_.radii(), g_.period_x(), g_.period_z(), s_.height_column);
+    r.kinetic_energy_j = g_.kinetic_energy();
+    obs.on_series(r);
+    t_.other_s += seconds_since(t0);
+  }
+}
+
+RunSummary InjectionLoop::run(LoopObserver& obs) {
+  const auto start = Clock::now();
+  RunSummary sum;
+  remesh();
+  since_solve_ = 0;
+  double p_inlet = 0.0;
+  const double dt = g_.time_step();
+
+  // Zero-flux settling before the first level (series level = -1).
+  f_.set_injection(0.0);
+  for (double t = 0.0; t < s_.settle - 0.5 * dt; t += dt) do_step(0.0, -1, obs, p_inlet, t);
+
+  const BedState initial = measure_bed(s_, g_);
+  sum.initial_porosity = initial.porosity;
+  sum.initial_height = initial.height;
+
+  const int nlev = static_cast<int>(s_.levels_Q.size());
+  double previous = 0.0;
+  for (int lev = 0; lev < nlev; ++lev) {
+    const double Q = s_.levels_Q[static_cast<std::size_t>(lev)];
+    f_.set_injection(Q);
+    since_solve_ = 0;  // the new flux takes effect at once
+    LevelClock clock(s_.hold, s_.scales.sigma0);
+    const long steps0 = t_.steps;
+    const auto wall0 = Clock::now();
+    long k = 0;  // steps in this level; time = k dt without accumulated round-off
+    while (!clock.done()) {
+      const bool solving = since_solve_ == 0 || since_solve_ >= s_.fluid_interval;
+      do_step(Q, lev, obs, p_inlet, static_cast<double>(k) * dt);
+      const double t = static_cast<double>(++k) * dt;
+      if (solving) clock.add(t, p_inlet);
+      if (t_.steps % 100 == 0) {
+        ProgressInfo pi;
+        pi.level = lev;
+        pi.levels = nlev;
+        const double tl = clock.time(), rem = clock.remaining_max();
+        pi.fraction = lev + (tl + rem > 0 ? tl / (tl + rem) : 0.0);
+        pi.q_star = s_.scales.q_star(Q);
+        pi.p_star = s_.scales.p_star(p_inlet);
+        const double w = seconds_since(wall0);
+        pi.steps_per_s = w > 0 ? static_cast<double>(t_.steps - steps0) / w : 0.0;
+        pi.sim_time_s = sim_time_;
+        obs.on_progress(pi);
+      }
+    }
+    const auto t0 = Clock::now();
+    const BedState bed = measure_bed(s_, g_);
+    t_.other_s += seconds_since(t0);
+    const WindowStats w = clock.last_window();
+    LevelRecord r;
+    r.q_star = s_.scales.q_star(Q);
+    r.Q = Q;
+    r.p_inlet_pa = w.mean;
+    r.p_star = s_.scales.p_star(w.mean);
+    r.p_star_std = w.std / s_.scales.sigma0;
+    r.porosity = bed.porosity;
+    r.height = bed.height;
+    r.qk_star = s_.scales.qk_star(Q, bed.porosity);
+    r.steady = clock.steady();
+    r.sim_time_s = sim_time_;
+    r.wall_time_s = seconds_since(start);
+    r.level = lev;
+    r.direction = level_direction(previous, Q);
+    r.steps = t_.steps;
+    previous = Q;
+    sum.levels.push_back(r);
+    obs.on_level(r, g_, f_, force_);
+  }
+  const BedState fin = measure_bed(s_, g_);
+  sum.final_porosity = fin.porosity;
+  sum.final_height = fin.height;
+  sum.max_mass_residual = max_residual_;
+  sum.sim_time_s = sim_time_;
+  t_.total_s = seconds_since(start);
+  sum.timings = t_;
+  return sum;
+}
+
+}  // namespace fluidize::coupling

@@ -1,0 +1,110 @@
+// The coupled DEM–PFV time loop of a localized-injection run.
+//
+// Per DEM step (every `fluid_interval` steps for the fluid part):
+//   1. pore volume rates from the particle velocities and the pressure solve (FlowModel::solve);
+//      with fluid_interval k > 1 the velocities passed are the mean velocities since the last
+//      solve (displacement / elapsed time), so the volume change of every pore is accounted for;
+//   2. fluid forces and torques into the DEM external-force arrays (held until the next solve);
+//   3. one DEM step (gravity on the buoyant weight, so the pressure is the excess pressure).
+// Remesh when `remesh_interval` steps have passed or when some grain moved more than
+// `remesh_displacement` since the last remesh, whichever comes first; the flow model finds its
+// inlet cells again at each remesh.
+// Levels: the injected flux is set to each value of `levels_Q` in turn; a LevelClock on the inlet
+// pressure ends the level; then the porosity above the inlet and the bed height are measured and a
+// LevelRecord is produced.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "coupling/dimensionless.hpp"
+#include "coupling/models.hpp"
+#include "coupling/records.hpp"
+#include "coupling/schedule.hpp"
+
+namespace fluidize::coupling {
+
+struct LoopSettings {
+  std::vector<double> levels_Q;    ///< total flux of each level [m³/s]
+  HoldSpec hold;                   ///< when a level ends
+  double settle = 0.0;             ///< zero-flux time before the first level [s]
+  Scales scales;                   ///< σ'0, D, μ, s for p*, q*, q*_k
+  long remesh_interval = 500;      ///< steps; 0 = no count trigger
+  double remesh_displacement = 0;  ///< [m]; 0 = no displacement trigger
+  long fluid_interval = 1;         ///< DEM steps per pressure solve
+  double inlet_x0 = 0.0;           ///< centre of the porosity band [m]
+  double region_width = 0.0;       ///< width of the porosity band above the inlet [m]
+  double exclude_bottom = 0.0;     ///< layer left out at the bottom [m]
+  double exclude_top = 0.0;        ///< layer left out below the bed top [m]
+  double height_column = 0.0;      ///< column size of the height measure [m]
+  long series_interval = 50;       ///< steps between series records
+
+  /// Throws std::invalid_argument on inconsistent settings.
+  void check() const;
+};
+
+/// Wall-clock split of a run [s] and counters.
+struct Timings {
+  double dem_s = 0.0, remesh_s = 0.0, solve_s = 0.0, forces_s = 0.0, other_s = 0.0, total_s = 0.0;
+  long steps = 0, solves = 0, remeshes = 0;
+};
+
+struct ProgressInfo {
+  int level = 0, levels = 0;  ///< current level (0-based) and count
+  double fraction = 0.0;      ///< levels done, fractional
+  double q_star = 0.0, p_star = 0.0, steps_per_s = 0.0;
+  double sim_time_s = 0.0;
+};
+
+/// Receives the results as they come. Default: ignore.
+class LoopObserver {
+ public:
+  virtual ~LoopObserver() = default;
+  virtual void on_series(const SeriesRecord& /*r*/) {}
+  /// End of a level; `fluid_force` is the force array applied to the particles.
+  virtual void on_level(const LevelRecord& /*r*/, const GranularModel& /*g*/, const FlowModel& /*f*/,
+                        std::span<const Vec3> /*fluid_force*/) {}
+  virtual void on_progress(const ProgressInfo& /*p*/) {}
+};
+
+struct RunSummary {
+  std::vector<LevelRecord> levels;
+  Timings timings;
+  double initial_porosity = 0.0, final_porosity = 0.0;  ///< band above the inlet
+  double initial_height = 0.0, final_height = 0.0;      ///< [m]
+  double max_mass_residual = 0.0;                       ///< over every solve
+  double sim_time_s = 0.0;
+};
+
+/// Porosity of the band above the inlet and bed height of the current positions.
+struct BedState {
+  double porosity = 0.0, height = 0.0;
+};
+BedState measure_bed(const LoopSettings& s, const GranularModel& g);
+
+/// Largest displacement between two position sets, by the minimum image in x and z.
+double max_displacement(std::span<const Vec3> a, std::span<const Vec3> b, double period_x,
+                        double period_z);
+
+class InjectionLoop {
+ public:
+  /// The models must outlive the loop; `settings.check()` is called.
+  InjectionLoop(LoopSettings settings, GranularModel& granular, FlowModel& flow);
+  /// Runs the whole schedule. Throws std::runtime_error if a pressure or force is not finite.
+  RunSummary run(LoopObserver& observer);
+
+ private:
+  void do_step(double Q, int level, LoopObserver& obs, double& p_inlet, double t_rel);
+  void remesh();
+  LoopSettings s_;
+  GranularModel& g_;
+  FlowModel& f_;
+  std::vector<Vec3> force_, torque_, at_remesh_, at_solve_, mean_vel_;
+  long since_remesh_ = 0, since_solve_ = 0;
+  double sim_time_ = 0.0;
+  Timings t_;
+  double max_residual_ = 0.0;
+};
+
+}  // namespace fluidize::coupling

@@ -1,0 +1,40 @@
+#include "coupling/records.hpp"
+
+namespace fluidize::coupling {
+
+const std::vector<std::string>& level_columns() {
+  static const std::vector<std::string> c = {
+      "q_star", "Q",        "p_star",  "p_star_std", "p_inlet_pa", "qk_star", "height",
+      "porosity", "steady", "sim_time_s", "wall_time_s", "level", "direction", "steps"};
+  return c;
+}
+
+const std::vector<std::string>& series_columns() {
+  static const std::vector<std::string> c = {"time_s", "level", "Q", "q_star", "p_inlet_pa",
+                                             "p_star", "height", "kinetic_energy_j"};
+  return c;
+}
+
+LevelsWriter::LevelsWriter(const std::filesystem::path& path) : csv_(path, level_columns()) {}
+
+void LevelsWriter::add(const LevelRecord& r) {
+  csv_.row({r.q_star, r.Q, r.p_star, r.p_star_std, r.p_inlet_pa, r.qk_star, r.height, r.porosity,
+            r.steady ? 1.0 : 0.0, r.sim_time_s, r.wall_time_s, static_cast<double>(r.level),
+            static_cast<double>(r.direction), static_cast<double>(r.steps)});
+  csv_.checkpoint();
+}
+
+SeriesWriter::SeriesWriter(const std::filesystem::path& path) : csv_(path, series_columns()) {}
+
+void SeriesWriter::add(const SeriesRecord& r) {
+  csv_.row({r.time_s, static_cast<double>(r.level), r.Q, r.q_star, r.p_inlet_pa, r.p_star, r.height,
+            r.kinetic_energy_j});
+}
+
+int level_direction(double previous, double value) {
+  if (value > previous) return 1;
+  if (value < previous) return -1;
+  return 0;
+}
+
+}  // namespace fluidize::coupling

@@ -1,0 +1,66 @@
+// Output tables of an injection run.
+//
+// levels.csv — one row per flux level, written (and made visible) as soon as the level ends:
+//   q_star, Q [m³/s], p_star (mean over the level's last window), p_star_std, p_inlet_pa [Pa],
+//   qk_star (q*_k with K from the current mean porosity above the inlet, Kozeny–Carman),
+//   height [m], porosity (mean over the band above the inlet), steady (1 steady, 0 capped),
+//   sim_time_s (simulated time at the end of the level), wall_time_s (since the run started),
+//   then level (index), direction (+1 up, −1 down, 0 flat), steps (DEM steps so far).
+// series.csv — one row every output.series_interval steps:
+//   time_s, level, Q, q_star, p_inlet_pa, p_star, height, kinetic_energy_j.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/csv.hpp"
+
+namespace fluidize::coupling {
+
+struct LevelRecord {
+  double q_star = 0.0, Q = 0.0, p_star = 0.0, p_star_std = 0.0, p_inlet_pa = 0.0, qk_star = 0.0;
+  double height = 0.0, porosity = 0.0;
+  bool steady = false;
+  double sim_time_s = 0.0, wall_time_s = 0.0;
+  int level = 0, direction = 0;
+  long steps = 0;
+};
+
+struct SeriesRecord {
+  double time_s = 0.0;
+  int level = 0;
+  double Q = 0.0, q_star = 0.0, p_inlet_pa = 0.0, p_star = 0.0, height = 0.0, kinetic_energy_j = 0.0;
+};
+
+/// Column names, in order.
+const std::vector<std::string>& level_columns();
+const std::vector<std::string>& series_columns();
+
+/// levels.csv; each row is visible on disk once written (checkpoint).
+class LevelsWriter {
+ public:
+  explicit LevelsWriter(const std::filesystem::path& path);
+  void add(const LevelRecord& r);
+  void close() { csv_.close(); }
+
+ private:
+  io::CsvWriter csv_;
+};
+
+/// series.csv; rows become visible at every checkpoint() (called at the end of each level).
+class SeriesWriter {
+ public:
+  explicit SeriesWriter(const std::filesystem::path& path);
+  void add(const SeriesRecord& r);
+  void checkpoint() { csv_.checkpoint(); }
+  void close() { csv_.close(); }
+
+ private:
+  io::CsvWriter csv_;
+};
+
+/// +1 when `value` is above `previous`, −1 below, 0 equal (direction of the level in the cycle).
+int level_direction(double previous, double value);
+
+}  // namespace fluidize::coupling

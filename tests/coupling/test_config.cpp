@@ -1,0 +1,66 @@
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "coupling/config.hpp"
+
+using namespace fluidize;
+using namespace fluidize::coupling;
+
+namespace {
+InjectConfig parse(const std::string& text) {
+  return read_inject_config(io::Scenario::from_string(text, "run.toml", inject_schema()));
+}
+std::string message_of(const std::string& text) {
+  try {
+    (void)parse(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(InjectConfig, DefaultsArePaperValues) {
+  const auto c = parse("[packing]\nfile = \"p.csv\"\n");
+  EXPECT_EQ(c.packing_file.filename(), "p.csv");
+  EXPECT_DOUBLE_EQ(c.density, 2230.0);
+  EXPECT_DOUBLE_EQ(c.fluid_density, 850.0);
+  EXPECT_DOUBLE_EQ(c.viscosity, 0.0183);
+  EXPECT_DOUBLE_EQ(c.a_star, 0.1);
+  EXPECT_EQ(c.level_values().size(), 80u) << "paper cycle up to 2.3e-3 by 5.7e-5 and back";
+  EXPECT_EQ(c.hold.mode, HoldSpec::Mode::Steady);
+}
+
+TEST(InjectConfig, ExplicitLevelsAndDurationMode) {
+  const auto c = parse(
+      "[packing]\nfile = \"p.csv\"\n[schedule]\nlevels = [1e-4, 2e-4, 0]\nhold = \"duration\"\n"
+      "duration = 0.1\nwindow = 0.05\n");
+  ASSERT_EQ(c.level_values().size(), 3u);
+  EXPECT_DOUBLE_EQ(c.level_values()[1], 2e-4);
+  EXPECT_EQ(c.hold.mode, HoldSpec::Mode::Duration);
+}
+
+TEST(InjectConfig, BadInputNamesFileKeyValueAndRule) {
+  EXPECT_EQ(message_of(""), "run.toml: packing.file = (missing): is required; must be a string");
+  EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[injection]\na_star = 1.5\n"),
+            "run.toml: injection.a_star = 1.5: must be a finite number in (0, 1]");
+  EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[schedule]\nhold = \"duration\"\nduration = 0.01\n"),
+            "run.toml: schedule.window = 0.05: must be <= schedule.duration = 0.01 s");
+  EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[injection]\nshape = \"disc\"\n"),
+            "run.toml: injection.diameter = 0: must be > 0 m when injection.shape = \"disc\"");
+  EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[fluid]\ndensity = 3000\n"),
+            "run.toml: fluid.density = 3000: must be below material.density = 2230 kg/m3 (grains must sink)");
+  EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[schedule]\nstep = 0.01\n"),
+            "run.toml: schedule.step = 0.01: must be <= schedule.max = 0.0023");
+  EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[remesh]\ninterval = 0\nmax_displacement = 0\n"),
+            "run.toml: remesh.interval = 0: must be > 0 when remesh.max_displacement = 0 (some remesh "
+            "trigger is needed)");
+}
+
+TEST(InjectConfig, SchemaDocumentsEveryKey) {
+  const std::string md = schema_markdown(inject_schema());
+  for (const char* k : {"packing.file", "schedule.tolerance", "remesh.fluid_interval", "injection.a_star",
+                        "measure.region_width", "output.vtk_levels"})
+    EXPECT_NE(md.find(k), std::string::npos) << "schema markdown lists " << k;
+}

@@ -1,0 +1,189 @@
+// The coupled loop against closed-form stand-ins for the DEM and the flow solver: a layer of
+// spheres that translates at a constant velocity (or stays still) and a "Darcy resistor" flow
+// whose inlet pressure is R Q, relaxing with a time constant. This checks the loop's own logic —
+// schedule, level statistics, remesh triggers, fluid sub-stepping — independently of dem and pfv.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "coupling/loop.hpp"
+
+using namespace fluidize;
+using namespace fluidize::coupling;
+
+namespace {
+
+class Ballistic final : public GranularModel {
+ public:
+  Ballistic(Vec3 v, double dt) : dt_(dt) {
+    for (int i = 0; i < 40; ++i) {
+      pos_.push_back({0.05 + 0.1 * (i % 10), 0.05 + 0.1 * (i / 10), 0.05});
+      vel_.push_back(v);
+      rad_.push_back(0.05);
+    }
+  }
+  std::size_t size() const override { return pos_.size(); }
+  double time_step() const override { return dt_; }
+  double period_x() const override { return 1.0; }
+  double period_z() const override { return 0.1; }
+  std::span<const Vec3> positions() const override { return pos_; }
+  std::span<const Vec3> velocities() const override { return vel_; }
+  std::span<const double> radii() const override { return rad_; }
+  void set_external(std::span<const Vec3> f, std::span<const Vec3>) override { last_force_ = f[0]; ++sets_; }
+  void step() override {
+    for (std::size_t i = 0; i < pos_.size(); ++i) {
+      pos_[i] += vel_[i] * dt_;
+      pos_[i].x -= std::floor(pos_[i].x);  // wrap into [0, 1)
+      pos_[i].z -= 0.1 * std::floor(pos_[i].z / 0.1);
+    }
+  }
+  double kinetic_energy() const override { return 0.0; }
+  Vec3 last_force_;
+  int sets_ = 0;
+
+ private:
+  double dt_;
+  std::vector<Vec3> pos_, vel_;
+  std::vector<double> rad_;
+};
+
+class Resistor final : public FlowModel {
+ public:
+  Resistor(double R, double tau) : R_(R), tau_(tau) {}
+  void remesh(std::span<const Vec3>, std::span<const double>) override { ++remeshes; }
+  void set_injection(double Q) override { Q_ = Q; }
+  double solve(std::span<const Vec3>, std::span<const Vec3> vel) override {
+    ++solves;
+    seen_velocity = vel[0];
+    // Relaxation towards R Q with time constant tau per solve-call time (dt_solve given).
+    p_ = tau_ > 0 ? p_ + (R_ * Q_ - p_) * (1 - std::exp(-dt_solve / tau_)) : R_ * Q_;
+    return p_;
+  }
+  void forces(std::vector<Vec3>& f, std::vector<Vec3>& t) override {
+    for (auto& v : f) v = Vec3{0, p_ * 1e-3, 0};
+    for (auto& v : t) v = Vec3{};
+  }
+  double mass_residual() const override { return 1e-14; }
+  std::size_t cells() const override { return 1; }
+  void write_network_vtk(const std::filesystem::path&) const override {}
+  int remeshes = 0, solves = 0;
+  Vec3 seen_velocity;
+  double dt_solve = 0.0;
+
+ private:
+  double R_, tau_, Q_ = 0.0, p_ = 0.0;
+};
+
+struct Collect final : LoopObserver {
+  std::vector<LevelRecord> levels;
+  std::vector<SeriesRecord> series;
+  void on_series(const SeriesRecord& r) override { series.push_back(r); }
+  void on_level(const LevelRecord& r, const GranularModel&, const FlowModel&, std::span<const Vec3>) override {
+    levels.push_back(r);
+  }
+};
+
+LoopSettings settings(std::vector<double> q) {
+  LoopSettings s;
+  s.scales = Scales{1000.0, 0.1, 1e-3, 0.1};
+  for (double qs : q) s.levels_Q.push_back(s.scales.flux(qs));
+  s.hold.mode = HoldSpec::Mode::Duration;
+  s.hold.duration = 0.01;
+  s.hold.window = 0.005;
+  s.remesh_interval = 30;
+  s.remesh_displacement = 0.0;
+  s.inlet_x0 = 0.5;
+  s.region_width = 0.2;
+  s.height_column = 0.2;
+  s.series_interval = 10;
+  return s;
+}
+
+}  // namespace
+
+TEST(InjectionLoop, LinearResistorGivesExactPStarAndLevelRecords) {
+  const double dt = 1e-4, R = 2e5;  // p = R Q
+  Ballistic g({0, 0, 0}, dt);
+  Resistor f(R, 0.0);
+  auto s = settings({1e-3, 2e-3, 1e-3, 0.0});
+  InjectionLoop loop(s, g, f);
+  Collect obs;
+  const auto sum = loop.run(obs);
+  ASSERT_EQ(obs.levels.size(), 4u);
+  for (const auto& r : obs.levels) {
+    EXPECT_NEAR(r.p_star, R * r.Q / 1000.0, 1e-12) << "p* = R Q / sigma'0 for a linear resistor";
+    EXPECT_NEAR(r.p_star_std, 0.0, 1e-12) << "constant signal";
+    EXPECT_NEAR(r.q_star, s.scales.q_star(r.Q), 1e-15);
+    EXPECT_EQ(r.steady, true) << "constant pressure is steady";
+  }
+  EXPECT_EQ(obs.levels[0].direction, 1);
+  EXPECT_EQ(obs.levels[1].direction, 1);
+  EXPECT_EQ(obs.levels[2].direction, -1);
+  EXPECT_EQ(obs.levels[3].direction, -1);
+  EXPECT_NEAR(obs.levels[3].sim_time_s, 4 * 0.01, 2 * dt) << "4 levels of 0.01 s";
+  // Porosity of a still layer: 40 spheres of r = 0.05 in 1 x 0.1 x (height) — the band 0.2 wide
+  // holds 8 spheres (x = 0.45, 0.55 in each of 4 rows), so n = 1 - 8 V / (0.2 0.1 (H - 0)).
+  const double V = 4.0 / 3.0 * 3.14159265358979323846 * 0.05 * 0.05 * 0.05;
+  EXPECT_NEAR(obs.levels[0].height, 0.4, 1e-12) << "mean column top";
+  EXPECT_NEAR(obs.levels[0].porosity, 1 - 8 * V / (0.2 * 0.1 * 0.4), 1e-9) << "n = 1 - V_s / V_band";
+  const long steps = sum.timings.steps;
+  EXPECT_EQ(sum.timings.remeshes, 1 + steps / 30) << "initial remesh + one per interval";
+  EXPECT_EQ(sum.timings.solves, steps) << "fluid every step";
+  EXPECT_EQ(obs.series.size(), static_cast<std::size_t>(steps / 10)) << "series every 10 steps";
+  EXPECT_NEAR(g.last_force_.y, R * s.levels_Q.back() * 1e-3, 1e-12) << "fluid force handed to the DEM";
+}
+
+TEST(InjectionLoop, FluidSubsteppingPassesMeanVelocitiesAndHoldsForces) {
+  const double dt = 1e-4;
+  const Vec3 v{3.0, -0.5, 0.7};  // crosses the x and z periods during the run
+  Ballistic g(v, dt);
+  Resistor f(1e5, 0.0);
+  auto s = settings({1e-3});
+  s.fluid_interval = 4;
+  s.remesh_interval = 1000;
+  InjectionLoop loop(s, g, f);
+  Collect obs;
+  const auto sum = loop.run(obs);
+  EXPECT_NEAR(f.seen_velocity.x, v.x, 1e-9) << "mean velocity = displacement / (k dt), wrapped in x";
+  EXPECT_NEAR(f.seen_velocity.y, v.y, 1e-9);
+  EXPECT_NEAR(f.seen_velocity.z, v.z, 1e-9) << "wrapped in z";
+  EXPECT_NEAR(static_cast<double>(sum.timings.solves), std::ceil(static_cast<double>(sum.timings.steps) / 4.0), 2.0)
+      << "one solve per 4 steps";
+  EXPECT_EQ(g.sets_, sum.timings.solves) << "forces handed over once per solve";
+}
+
+TEST(InjectionLoop, DisplacementTriggerRemeshes) {
+  const double dt = 1e-4;
+  Ballistic g({1.0, 0, 0}, dt);  // 1e-4 m per step
+  Resistor f(1e5, 0.0);
+  auto s = settings({1e-3});
+  s.remesh_interval = 0;
+  s.remesh_displacement = 0.0025;  // every 25 steps (strictly more than 0.0025 m: 26th step)
+  InjectionLoop loop(s, g, f);
+  Collect obs;
+  const auto sum = loop.run(obs);
+  EXPECT_NEAR(static_cast<double>(sum.timings.remeshes - 1), static_cast<double>(sum.timings.steps) / 26.0, 1.0)
+      << "remesh when the displacement since the last remesh exceeds the threshold";
+}
+
+TEST(InjectionLoop, SteadyModeWaitsForRelaxation) {
+  const double dt = 1e-4, tau = 0.005;
+  Ballistic g({0, 0, 0}, dt);
+  Resistor f(1e5, tau);
+  f.dt_solve = dt;
+  auto s = settings({1e-3});
+  s.hold.mode = HoldSpec::Mode::Steady;
+  s.hold.window = 0.005;
+  s.hold.tolerance = 1e-4;
+  s.hold.min_duration = 0.0;
+  s.hold.max_duration = 1.0;
+  InjectionLoop loop(s, g, f);
+  Collect obs;
+  (void)loop.run(obs);
+  ASSERT_EQ(obs.levels.size(), 1u);
+  const double p_inf = 1e5 * s.levels_Q[0] / 1000.0;
+  EXPECT_TRUE(obs.levels[0].steady);
+  EXPECT_NEAR(obs.levels[0].p_star, p_inf, 2e-3 * p_inf) << "relaxed to R Q within the tolerance";
+  EXPECT_GT(obs.levels[0].sim_time_s, 5 * tau) << "not ended before the relaxation";
+}
