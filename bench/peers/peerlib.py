@@ -52,3 +52,55 @@ def machine():
     except OSError:
         load = -1.0
     return {"cpu": model[0] if model else "?", "cores": os.cpu_count(), "load1": round(load, 2)}
+
+
+def here():
+    return os.path.dirname(os.path.abspath(__file__))
+
+
+def fluidize_bin():
+    return os.environ.get("FLUIDIZE_BIN", "/work/main/build/fluidize")
+
+
+def run_json(cmd, env=None, timeout=None):
+    """Runs cmd; returns (dict or None, message). The JSON is the whole stdout or its last line
+    that parses as a JSON object (YADE prints its banner on stdout first)."""
+    import json, subprocess
+    e = dict(os.environ, PYTHONUNBUFFERED="1", OMP_NUM_THREADS=os.environ.get("OMP_NUM_THREADS", "1"))
+    if env:
+        e.update(env)
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, env=e, timeout=timeout)
+    except FileNotFoundError as ex:
+        return None, "not found: %s" % ex
+    except subprocess.TimeoutExpired:
+        return None, "timed out after %s s: %s" % (timeout, " ".join(cmd))
+    try:
+        return json.loads(p.stdout), "ok"
+    except ValueError:
+        pass
+    for line in reversed(p.stdout.splitlines()):
+        line = line.strip()
+        if line.startswith("{"):
+            try:
+                return json.loads(line), "ok"
+            except ValueError:
+                continue
+    tail = (p.stderr.strip().splitlines() or p.stdout.strip().splitlines() or ["(no output)"])[-3:]
+    return None, "exit %d: %s" % (p.returncode, " | ".join(tail))
+
+
+def fluidize_has(verb_words):
+    """True when `fluidize <verb_words> --help` succeeds (the verb exists in this binary)."""
+    import subprocess
+    b = fluidize_bin()
+    if not os.path.exists(b):
+        return False, "fluidize binary %s does not exist (set FLUIDIZE_BIN)" % b
+    p = subprocess.run([b] + verb_words + ["--help"], capture_output=True, text=True)
+    if p.returncode != 0:
+        return False, "%s %s: not available yet (exit %d)" % (b, " ".join(verb_words), p.returncode)
+    return True, "ok"
+
+
+def yade_cmd(script, *args):
+    return ["yade", "-n", "-j1", "-x", os.path.join(here(), script)] + [str(a) for a in args]
