@@ -1,6 +1,101 @@
-// Placeholder until the verb lands; its owner replaces this file.
+// `fluidize bench pfv PACKING [--repeat N] [--steps M] [--solver cholmod|pcg] [--json]`: times
+// the PFV phases on a packing: one remesh (triangulation, geometry + conductances,
+// factorization) and one coupled step (volume rates from velocities, one solve, forces), with a
+// band injection a* = 0.1 at the box centre. Minimum over the repeats.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
 #include "app/cli.hpp"
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "io/packing_file.hpp"
+#include "pfv/flow.hpp"
 
 namespace fluidize::app {
-void register_bench_pfv(CLI::App& /*bench*/, Action& /*action*/) {}
+
+void register_bench_pfv(CLI::App& bench, Action& action) {
+  struct Opts {
+    std::string packing;
+    int repeat = 3;
+    int steps = 50;
+    std::string solver = "cholmod";
+    bool json = false;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = bench.add_subcommand(
+      "pfv", "Time the PFV phases on a packing: triangulate, geometry, factorize (one remesh) and "
+             "volume rates + solve + forces (one step); minimum over repeats");
+  cmd->add_option("packing", o->packing, "packing file (fluidize packing v1)")->required();
+  cmd->add_option("--repeat", o->repeat, "remeshes timed")->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--steps", o->steps, "steps timed per remesh")->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--solver", o->solver, "linear solver")
+      ->check(CLI::IsMember({"cholmod", "pcg"}))->capture_default_str();
+  cmd->add_flag("--json", o->json, "print a JSON summary on stdout");
+  cmd->callback([o, &action] {
+    action = [o] {
+      const Packing p = io::read_packing(o->packing);
+      pfv::FlowParams params;
+      params.solver = o->solver == "pcg" ? pfv::LinearSolver::pcg : pfv::LinearSolver::cholmod;
+      pfv::FlowSolver flow(params);
+      const double inf = std::numeric_limits<double>::infinity();
+      double tri = inf, geo = inf, fac = inf, remesh = inf, rates = inf, solve = inf, forces = inf,
+             step = inf;
+      Rng rng(1);
+      std::vector<Vec3> v(p.size());
+      for (int r = 0; r < o->repeat; ++r) {
+        flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
+        const auto& t = flow.timings();
+        tri = std::min(tri, t.triangulate_s);
+        geo = std::min(geo, t.geometry_s);
+        fac = std::min(fac, t.factorize_s);
+        remesh = std::min(remesh, t.triangulate_s + t.geometry_s + t.factorize_s);
+        flow.set_injection({pfv::Aperture::band, 0.5 * p.period_x, 0, 0.1 * p.period_x, 1e-4});
+        for (int s = 0; s < o->steps; ++s) {
+          for (auto& x : v) x = Vec3{rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)};
+          flow.set_velocities(v);
+          flow.solve();
+          flow.compute_forces();
+          rates = std::min(rates, t.rates_s);
+          solve = std::min(solve, t.solve_s);
+          forces = std::min(forces, t.forces_s);
+          step = std::min(step, t.rates_s + t.solve_s + t.forces_s);
+        }
+      }
+      if (o->json) {
+        nlohmann::json j;
+        j["spheres"] = p.size();
+        j["cells"] = flow.pores();
+        j["throats"] = flow.throats();
+        j["solver"] = o->solver;
+        j["repeat"] = o->repeat;
+        j["steps"] = o->steps;
+        j["triangulate_s"] = tri;
+        j["geometry_s"] = geo;
+        j["factorize_s"] = fac;
+        j["remesh_s"] = remesh;
+        j["rates_ms"] = 1e3 * rates;
+        j["solve_ms"] = 1e3 * solve;
+        j["forces_ms"] = 1e3 * forces;
+        j["step_ms"] = 1e3 * step;
+        fmt::print("{}\n", j.dump(2));
+      } else {
+        fmt::print("spheres {}  pores {}  throats {}  solver {}  (min of {} remeshes x {} steps)\n",
+                   p.size(), flow.pores(), flow.throats(), o->solver, o->repeat, o->steps);
+        fmt::print("remesh {:.4f} s = triangulate {:.4f} + geometry {:.4f} + factorize {:.4f}\n",
+                   remesh, tri, geo, fac);
+        fmt::print("step {:.3f} ms = rates {:.3f} + solve {:.3f} + forces {:.3f}\n", 1e3 * step,
+                   1e3 * rates, 1e3 * solve, 1e3 * forces);
+      }
+      return 0;
+    };
+  });
+}
+
 }  // namespace fluidize::app

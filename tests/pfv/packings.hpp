@@ -1,0 +1,40 @@
+// Small test packings for the pfv tests: a dilated, jittered FCC lattice in a periodic box (no
+// overlaps, porosity set by the dilation), with a ±2 % radius spread like the paper's beads.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "core/packing.hpp"
+#include "core/rng.hpp"
+
+namespace fluidize::pfv::testing {
+
+/// nx * ny * nz FCC unit cells (4 spheres each) of mean diameter d; lattice dilated by
+/// `dilation` (1 = touching), positions jittered by up to `jitter` * d. Bottom layer clear of y = 0.
+inline Packing fcc_packing(int nx, int ny, int nz, double d, double dilation, double jitter,
+                           std::uint64_t seed) {
+  Packing p;
+  const double a = std::sqrt(2.0) * d * dilation;  // cubic FCC cell edge
+  p.period_x = nx * a;
+  p.period_z = nz * a;
+  Rng rng(seed);
+  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k)
+        for (const auto& b : basis) {
+          const double r = 0.5 * d * (1.0 + 0.02 * rng.uniform(-1.0, 1.0));
+          Vec3 c{(i + b[0] + 0.25) * a, (j + b[1]) * a + 0.6 * d, (k + b[2] + 0.25) * a};
+          c.x += jitter * d * rng.uniform(-1.0, 1.0);
+          c.y += jitter * d * rng.uniform(-1.0, 1.0);
+          c.z += jitter * d * rng.uniform(-1.0, 1.0);
+          c.x -= p.period_x * std::floor(c.x / p.period_x);
+          c.z -= p.period_z * std::floor(c.z / p.period_z);
+          p.centers.push_back(c);
+          p.radii.push_back(r);
+        }
+  return p;
+}
+
+}  // namespace fluidize::pfv::testing

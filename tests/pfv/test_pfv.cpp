@@ -1,0 +1,221 @@
+// Tests of the pfv module: geometric kernels against closed forms, and invariants of the pore
+// network and of the solve (volume partition, mass balance, momentum balance, periodicity).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/constants.hpp"
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "pfv/flow.hpp"
+#include "pfv/geometry.hpp"
+#include "tests/pfv/packings.hpp"
+
+namespace fluidize::pfv {
+namespace {
+
+constexpr double kD = 0.0166;
+
+Packing small_packing(std::uint64_t seed = 7) {
+  return testing::fcc_packing(5, 4, 3, kD, 1.06, 0.01, seed);  // 240 spheres
+}
+
+double sphere_volume(const Packing& p) {
+  double v = 0;
+  for (double r : p.radii) v += 4.0 / 3.0 * kPi * r * r * r;
+  return v;
+}
+
+TEST(PfvKernels, SolidAngleOfOctant) {
+  EXPECT_NEAR(detail::solid_angle({1, 0, 0}, {0, 1, 0}, {0, 0, 1}), 4 * kPi / 8, 1e-14)
+      << "an octant subtends 4 pi / 8";
+  // regular tetrahedron vertex: 3 acos(23/27) - pi
+  const Vec3 a{1, 1, 1}, b{1, -1, -1}, c{-1, 1, -1}, d{-1, -1, 1};
+  EXPECT_NEAR(detail::solid_angle(b - a, c - a, d - a), std::acos(23.0 / 27.0), 1e-12)
+      << "solid angle at a vertex of a regular tetrahedron = acos(23/27)";
+}
+
+TEST(PfvKernels, PowerCenterEqualWeightsIsCircumcenter) {
+  const std::array<Vec3, 4> p = {Vec3{0, 0, 0}, Vec3{2, 0, 0}, Vec3{0, 2, 0}, Vec3{0, 0, 2}};
+  Vec3 c;
+  ASSERT_TRUE(detail::power_center(p, {0.3, 0.3, 0.3, 0.3}, c)) << "non-degenerate tetrahedron";
+  EXPECT_NEAR(c.x, 1.0, 1e-14) << "circumcentre of the corner tetrahedron is (1,1,1)";
+  EXPECT_NEAR(c.y, 1.0, 1e-14) << "circumcentre y";
+  EXPECT_NEAR(c.z, 1.0, 1e-14) << "circumcentre z";
+  // larger weight on p0 pushes the centre away from it: power equal => |c-p0|^2 - w0 = |c-p1|^2 - w1
+  ASSERT_TRUE(detail::power_center(p, {1.0, 0.1, 0.2, 0.3}, c)) << "non-degenerate";
+  const double pw0 = norm2(c - p[0]) - 1.0, pw1 = norm2(c - p[1]) - 0.1;
+  const double pw2 = norm2(c - p[2]) - 0.2, pw3 = norm2(c - p[3]) - 0.3;
+  EXPECT_NEAR(pw0, pw1, 1e-12) << "equal power to p0 and p1";
+  EXPECT_NEAR(pw0, pw2, 1e-12) << "equal power to p0 and p2";
+  EXPECT_NEAR(pw0, pw3, 1e-12) << "equal power to p0 and p3";
+  Vec3 q;
+  ASSERT_TRUE(detail::power_center_on_plane({p[1], p[2] + Vec3{0, 0, 1}, p[3]}, {0.1, 0.2, 0.3}, 0.0, q))
+      << "non-degenerate projection";
+  EXPECT_NEAR(q.y, 0.0, 1e-15) << "centre lies on the plane";
+  EXPECT_NEAR(norm2(q - p[1]) - 0.1, norm2(q - p[3]) - 0.3, 1e-12) << "equal power on the plane";
+}
+
+TEST(PfvKernels, ApertureAreaOfTriangle) {
+  const std::array<Vec3, 3> tri = {Vec3{0, 0, 0}, Vec3{2, 0, 0}, Vec3{0, 0, 2}};
+  Injection band{Aperture::band, 0.5, 0.0, 1.0, 1.0};  // 0 <= x < 1
+  // area of the triangle x + z < 2 with x in [0, 1]: integral (2 - x) dx = 1.5
+  EXPECT_NEAR(detail::aperture_area(tri, band, 10.0, 10.0), 1.5, 1e-12)
+      << "triangle clipped by the band 0 < x < 1";
+  band.x0 = 9.5;  // periodic image of the band at x in [-1, 0] and [9, 10]: no overlap
+  EXPECT_NEAR(detail::aperture_area(tri, band, 10.0, 10.0), 0.0, 1e-12) << "band away";
+  band.x0 = 10.5;  // image at [0, 1]
+  EXPECT_NEAR(detail::aperture_area(tri, band, 10.0, 10.0), 1.5, 1e-12) << "periodic band image";
+  Injection disc{Aperture::disc, 0.0, 0.0, 0.2, 1.0};  // quarter disc of radius 0.1 inside
+  EXPECT_NEAR(detail::aperture_area(tri, disc, 10.0, 10.0), kPi * 0.01 / 4, 2e-4 * kPi * 0.01)
+      << "quarter disc pi r^2 / 4";
+}
+
+TEST(PfvKernels, ThroatOfEqualSpheresTouching) {
+  // three touching spheres of radius 1: facet area sqrt(3), cross sections pi/2 in total
+  const double r = 1.0;
+  std::array<Vec3, 3> pts = {Vec3{0, 0, 0}, Vec3{2, 0, 0}, Vec3{1, std::sqrt(3.0), 0}};
+  std::array<double, 3> rad = {r, r, r};
+  const Vec3 c1{1, 1 / std::sqrt(3.0), 1}, c2{1, 1 / std::sqrt(3.0), -1};
+  const auto tg = detail::throat_geometry(pts, rad, c1, c2, {0, 0, 1});
+  EXPECT_NEAR(tg.area, std::sqrt(3.0), 1e-12) << "equilateral triangle of side 2";
+  EXPECT_NEAR(tg.fluid_area, std::sqrt(3.0) - kPi / 2, 1e-12) << "area - 3 * (pi/3)/2 r^2";
+  EXPECT_GT(tg.area_vector.z, 0.0) << "oriented like the hint";
+  EXPECT_GT(tg.hydraulic_radius, 0.0) << "positive hydraulic radius";
+  EXPECT_LT(tg.hydraulic_radius, r) << "hydraulic radius smaller than the spheres";
+}
+
+TEST(PfvNetwork, TriangulationValidAndVolumesPartitionTheBox) {
+  const Packing p = small_packing();
+  FlowSolver flow(FlowParams{});
+  flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
+  EXPECT_TRUE(flow.triangulation_valid()) << "CGAL Regular_triangulation_3::is_valid()";
+  const double box = p.period_x * p.period_z * flow.top();
+  EXPECT_NEAR(flow.total_volume(), box, 1e-9 * box) << "pores tile l * s * H";
+  const double n_spheres = 1.0 - sphere_volume(p) / box;
+  EXPECT_NEAR(flow.porosity(), n_spheres, 1e-9)
+      << "fluid volume (pores minus sphere sectors) = box - sphere volume";
+  EXPECT_GT(flow.throats(), 2 * flow.pores() - 2 * p.size()) << "each tetrahedron has 4 facets";
+}
+
+TEST(PfvSolve, MassBalanceWithMovingSpheres) {
+  const Packing p = small_packing();
+  FlowSolver flow(FlowParams{});
+  flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
+  flow.set_injection({Aperture::band, 0.3 * p.period_x, 0.0, 0.2 * p.period_x, 2e-5});
+  Rng rng(3);
+  std::vector<Vec3> v(p.size());
+  for (auto& x : v) x = Vec3{rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)};
+  flow.set_velocities(v);
+  flow.solve();
+  const MassBalance b = flow.mass_balance();
+  EXPECT_NEAR(b.injected, 2e-5, 1e-18) << "injected flux = Q";
+  EXPECT_NEAR(b.injected, b.outflow_top + b.volume_rate, 1e-10 * 2e-5)
+      << "mass balance: sum Q = top outflow + sum dV/dt";
+  EXPECT_LT(b.max_residual, 1e-10 * 2e-5) << "continuity residual of every pore";
+  // total pore volume is fixed by the box: sum of all rates (free and p = 0 pores) is zero
+  flow.set_injection({Aperture::none, 0, 0, 0, 0});
+  flow.solve();
+  const MassBalance b0 = flow.mass_balance();
+  EXPECT_NEAR(b0.outflow_top + b0.volume_rate, 0.0, 1e-9 * 2e-5)
+      << "no injection: top outflow balances the volume change";
+}
+
+TEST(PfvSolve, PcgAgreesWithCholmod) {
+  const Packing p = small_packing();
+  FlowParams pc;
+  pc.solver = LinearSolver::pcg;
+  pc.pcg_tolerance = 1e-12;
+  FlowSolver a(FlowParams{}), b(pc);
+  for (FlowSolver* f : {&a, &b}) {
+    f->remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
+    f->set_injection({Aperture::band, 0.5 * p.period_x, 0.0, 0.2 * p.period_x, 1e-5});
+    f->solve();
+  }
+  EXPECT_NEAR(b.inlet_pressure(), a.inlet_pressure(), 1e-8 * a.inlet_pressure())
+      << "PCG and CHOLMOD solve the same system";
+}
+
+TEST(PfvForces, MomentumBalanceUnderUniformFlow) {
+  const Packing p = small_packing();
+  FlowSolver flow(FlowParams{});
+  flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
+  const double area = p.period_x * p.period_z;
+  flow.set_injection({Aperture::uniform, 0, 0, 0, 1e-3 * area});
+  flow.solve();
+  flow.compute_forces();
+  Vec3 total{};
+  for (const Vec3& f : flow.forces()) total += f;
+  const Vec3 wall = flow.bottom_wall_force();
+  // the pressure under the bed pushes the particles up and the wall down by the same amount
+  EXPECT_NEAR(total.y, -wall.y, 1e-9 * std::abs(wall.y))
+      << "sum of vertical fluid forces on spheres = integral of the bottom pressure";
+  EXPECT_NEAR(total.x, 0.0, 1e-9 * std::abs(wall.y)) << "no net horizontal force (x)";
+  EXPECT_NEAR(total.z, 0.0, 1e-9 * std::abs(wall.y)) << "no net horizontal force (z)";
+  const double dp_area = flow.inlet_pressure() * area;
+  EXPECT_NEAR(total.y, dp_area, 1e-9 * dp_area)
+      << "vertical force = inlet pressure drop x section area";
+}
+
+TEST(PfvNetwork, InvariantUnderPeriodicTranslationAndRelabelling) {
+  const Packing p = small_packing();
+  const auto base = measure_permeability(p.centers, p.radii, p.period_x, p.period_z, FlowParams{});
+  Packing q = p;
+  const double tx = 0.37 * p.period_x, tz = 0.61 * p.period_z;
+  for (auto& c : q.centers) {
+    c.x = std::fmod(c.x + tx, p.period_x);
+    c.z = std::fmod(c.z + tz, p.period_z);
+  }
+  // reverse the labels as well
+  std::reverse(q.centers.begin(), q.centers.end());
+  std::reverse(q.radii.begin(), q.radii.end());
+  const auto moved = measure_permeability(q.centers, q.radii, q.period_x, q.period_z, FlowParams{});
+  EXPECT_EQ(moved.cells, base.cells) << "same number of pores";
+  EXPECT_EQ(moved.throats, base.throats) << "same number of throats";
+  EXPECT_NEAR(moved.K, base.K, 1e-9 * base.K) << "K invariant under translation and relabelling";
+
+  // forces per sphere under the same band injection (band moved with the packing)
+  auto forces_of = [](const Packing& pk, double x0) {
+    FlowSolver f(FlowParams{});
+    f.remesh(pk.centers, pk.radii, {pk.period_x, pk.period_z, 0.0});
+    f.set_injection({Aperture::band, x0, 0, 0.25 * pk.period_x, 1e-5});
+    f.solve();
+    f.compute_forces();
+    return f.forces();
+  };
+  const auto f0 = forces_of(p, 0.2 * p.period_x);
+  const auto f1 = forces_of(q, std::fmod(0.2 * p.period_x + tx, p.period_x));
+  double fmax = 0, err = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t j = p.size() - 1 - i;
+    fmax = std::max(fmax, norm(f0[i]));
+    err = std::max(err, norm(f0[i] - f1[j]));
+  }
+  EXPECT_LT(err, 1e-8 * fmax) << "per-sphere force invariant under translation and relabelling";
+}
+
+TEST(PfvPermeability, DensePackingWithinFactor15OfKozenyCarman) {
+  for (std::uint64_t seed : {11u, 12u}) {
+    const Packing p = testing::fcc_packing(6, 5, 3, kD, 1.06, 0.01, seed);
+    const FlowParams params;
+    const auto r = measure_permeability(p.centers, p.radii, p.period_x, p.period_z, params);
+    const double n = r.porosity;
+    const double kkc = kD * kD * n * n * n / (180.0 * params.viscosity * (1 - n) * (1 - n));
+    EXPECT_GT(r.K, kkc / 1.5) << "K within 1.5x of Kozeny-Carman D^2 n^3/(180 mu (1-n)^2), n = " << n;
+    EXPECT_LT(r.K, kkc * 1.5) << "K within 1.5x of Kozeny-Carman D^2 n^3/(180 mu (1-n)^2), n = " << n;
+  }
+}
+
+TEST(PfvParams, BadParametersAreInputErrors) {
+  FlowParams p;
+  p.viscosity = -1;
+  EXPECT_THROW(FlowSolver{p}, InputError) << "viscosity must be > 0";
+  p = FlowParams{};
+  p.ghost_band = 0.2;
+  EXPECT_THROW(FlowSolver{p}, InputError) << "ghost_band must be in [1, 10]";
+}
+
+}  // namespace
+}  // namespace fluidize::pfv
