@@ -1,6 +1,6 @@
 # YADE 2023.02a FlowEngine (PFV) on a fluidize v1 packing: permeability and phase timings.
 #
-#   yade -n -j1 -x bench/peers/yade_pfv.py PACKING.csv MODE [STEPS] [DP] [OUT.json]
+#   yade -n -j1 -x bench/peers/yade_pfv.py PACKING.csv MODE [STEPS] [DP] [OUT.json|-] [DUP]
 #     MODE  periodic : PeriodicFlowEngine, cell periodic in x and z, bottom and lid boxes
 #           walled   : FlowEngine on the same spheres in a box of six aabbWalls x in [0, l],
 #                      z in [0, s] (spheres crossing the planes x = 0, l, z = 0, s are cut by them)
@@ -17,8 +17,8 @@
 #                  forces, the mesh kept (meshUpdateInterval huge, defTolerance -1)
 #   dem_step_ms    the same step with the flow engine switched off (dead)
 #   flow_step_ms   step_ms - dem_step_ms: YADE's per-step fluid work
-#   remesh_s       one step with updateTriangulation forced, minus step_ms: retriangulation +
-#                  geometry + factorization
+#   remesh_s       the step with updateTriangulation forced plus the step after it, minus two
+#                  step_ms: retriangulation + geometry + factorization
 # Gravity on the buoyant weight (1 - rho_f/rho_s) g along -y, so the pressure is the excess
 # pressure. Spheres are not lifted (PEERS.md pitfall about the first contact with a box only
 # matters over many steps; the timed steps move the spheres by far less than 1e-3 D).
@@ -33,7 +33,10 @@ if len(args) < 2 or args[1] not in ("periodic", "walled"):
 path, mode = args[0], args[1]
 steps = int(args[2]) if len(args) > 2 else 20
 dp = float(args[3]) if len(args) > 3 else 100.0
-out = args[4] if len(args) > 4 else None
+out = args[4] if len(args) > 4 and args[4] != "-" else None
+# duplicateThreshold as a multiple of the smaller period (PEERS.md: 0.3 failed with a lid far
+# above the layer, 0.5 works; the lid here sits on the layer)
+dup = float(args[5]) if len(args) > 5 else 0.5
 lx, lz, rows = pl.read_packing(path)
 N = len(rows)
 rmean = sum(r[3] for r in rows) / N
@@ -58,7 +61,7 @@ if mode == "periodic":
     lid = O.bodies.append(box(center=(lx / 2, yoff + top + t / 2, lz / 2), extents=(lx, t / 2, lz),
                               fixed=True, material=mat))
     sph = [O.bodies.append(sphere((x, y + yoff, z), r, material=mat)) for (x, y, z, r) in rows]
-    flow = PeriodicFlowEngine(duplicateThreshold=0.5 * min(lx, lz), wallIds=[-1, -1, bot, lid, -1, -1],
+    flow = PeriodicFlowEngine(duplicateThreshold=dup * min(lx, lz), wallIds=[-1, -1, bot, lid, -1, -1],
                               wallThickness=t)
     collider = InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()], allowBiggerThanPeriod=True,
                                      verletDist=0.05 * rmean)
@@ -115,7 +118,9 @@ timed(1)
 flow.updateTriangulation = True
 rem = timed(1)
 rem_next = timed(1)
-remesh_s = rem - step_s
+# YADE uses a new triangulation from the step after the one that builds it (its doc says so), and
+# that next step is also expensive: count both excesses over a normal step.
+remesh_s = rem + rem_next - 2.0 * step_s
 res = {"peer": "yade", "version": "2023.02a", "engine": "PeriodicFlowEngine" if mode == "periodic" else "FlowEngine",
        "mode": mode, "packing": os.path.abspath(path), "N": N, "dp": dp, "H": H, "A": A,
        "flux_top": q_top, "flux_bottom": q_bot,
@@ -124,7 +129,7 @@ res = {"peer": "yade", "version": "2023.02a", "engine": "PeriodicFlowEngine" if 
        "p_mid_over_dp": p_mid / dp, "cells": cells, "dt": dt,
        "first_step_s": first, "step_ms": step_s * 1e3, "dem_step_ms": dem_s * 1e3,
        "flow_step_ms": (step_s - dem_s) * 1e3, "remesh_s": remesh_s, "remesh_step_s": rem,
-       "step_after_remesh_s": rem_next, "timed_steps": steps, "threads": 1,
+       "step_after_remesh_s": rem_next, "timed_steps": steps, "duplicate_threshold_over_period": dup if mode == "periodic" else None, "threads": 1,
        "machine": pl.machine(), "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
 if out:
     with open(out + ".tmp", "w") as f:
