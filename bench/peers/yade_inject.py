@@ -1,0 +1,145 @@
+# YADE 2023.02a PeriodicFlowEngine localized injection (issue 5's peer, a short part of a schedule).
+#
+#   yade -n -j1 -x bench/peers/yade_inject.py PACKING.csv [ASTAR [QSTAR_LIST [STEPS_PER_LEVEL [OUT.json|- [YINJ_D]]]]]
+#     ASTAR          aperture a* = a / l of the band |x - l/2| < a/2 over the whole depth (default 0.1)
+#     QSTAR_LIST     comma list of q* levels (default 2e-4,4e-4,6e-4), q* = q mu / (D^2 sigma'0),
+#                    q = Q / s, sigma'0 = (1 - n) (rho_s - rho_f) g H
+#     STEPS_PER_LEVEL coupled steps per level (default 50)
+#     YINJ_D         height of the injection points above the bottom, in D (default 1.0)
+#
+# Set-up as yade_pfv.py (periodic): bottom box (no flux), lid box whose lower face is 1 D above the
+# layer (pressure 0 there), gravity on the buoyant weight (the pressure is the excess pressure),
+# spheres free, no damping, mesh kept within a level (defTolerance -1).
+# Injection: clearImposedFlux(), then imposeFlux(point, -Q/n) on a grid of n points spaced about
+# D/2 over the aperture at y = YINJ_D D (PEERS.md: points closer than about 1 D to the bottom fall in
+# wall-adjacent cells and lose part of the flux), then updateTriangulation = True (the imposed
+# fluxes are attached to cells when the mesh is built) -> one remesh per level.
+# YADE 2023.02a segfaults on imposeFlux before the solver exists: one step is run first.
+# Verification printed per level: the frozen check (first level, spheres blocked, one step):
+# flux out of the lid / Q must be 1; then for every level the mean over the level of flux(lid) / Q
+# (not exactly 1 once grains move: the pore volume changes) and the inlet pressure
+# p_inlet = mean of getPorePressure over the injection points, p* = p_inlet / sigma'0.
+# Timings: remesh step (+ the step after), per coupled step (mean over the level).
+import sys, os, json, time, math
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
+import peerlib as pl
+
+args = sys.argv[1:]
+if len(args) < 1:
+    print("usage: yade -n -j1 -x yade_inject.py PACKING.csv [ASTAR [QSTAR_LIST [STEPS [OUT.json|- [YINJ_D]]]]]")
+    sys.exit(2)
+path = args[0]
+astar = float(args[1]) if len(args) > 1 else 0.1
+qstars = [float(v) for v in args[2].split(",")] if len(args) > 2 else [2e-4, 4e-4, 6e-4]
+nsteps = int(args[3]) if len(args) > 3 else 50
+out = args[4] if len(args) > 4 and args[4] != "-" else None
+yinj_d = float(args[5]) if len(args) > 5 else 1.0
+if not (0 < astar <= 1) or nsteps < 2 or any(q <= 0 for q in qstars):
+    print("yade_inject.py: ASTAR in (0, 1], STEPS >= 2, q* > 0 required"); sys.exit(2)
+lx, lz, rows = pl.read_packing(path)
+N = len(rows)
+rmean = sum(r[3] for r in rows) / N
+D = 2 * rmean
+top = max(y + r for (x, y, z, r) in rows)
+A = lx * lz
+vs = sum(4.0 / 3.0 * math.pi * r ** 3 for (_, _, _, r) in rows)
+n_layer = 1.0 - vs / (A * top)
+H = top
+sigma0 = (1.0 - n_layer) * (pl.RHO_S - pl.RHO_F) * pl.G * H
+dt = pl.dt_fluidize(rows)
+
+from yade import utils
+mat = O.materials.append(FrictMat(young=pl.YOUNG, poisson=pl.KS_OVER_KN,
+                                  frictionAngle=math.radians(pl.FRICTION_DEG), density=pl.RHO_S))
+t = D
+lid_y = top + D
+yoff = lid_y + 2 * t
+O.periodic = True
+O.cell.hSize = Matrix3(lx, 0, 0, 0, 3.0 * (lid_y + 2 * t), 0, 0, 0, lz)
+bot = O.bodies.append(box(center=(lx / 2, yoff - t / 2, lz / 2), extents=(lx, t / 2, lz), fixed=True, material=mat))
+lid = O.bodies.append(box(center=(lx / 2, yoff + lid_y + t / 2, lz / 2), extents=(lx, t / 2, lz), fixed=True, material=mat))
+sph = [O.bodies.append(sphere((x, y + yoff, z), r, material=mat)) for (x, y, z, r) in rows]
+flow = PeriodicFlowEngine(duplicateThreshold=0.5 * min(lx, lz), wallIds=[-1, -1, bot, lid, -1, -1], wallThickness=t)
+flow.useSolver = 3
+flow.viscosity = pl.MU
+flow.permeabilityFactor = 1.0
+flow.meshUpdateInterval = 10 ** 9
+flow.defTolerance = -1
+flow.boundaryUseMaxMin = [0] * 6
+flow.bndCondIsPressure = [0, 0, 0, 1, 0, 0]
+flow.bndCondValue = [0, 0, 0, 0, 0, 0]
+newton = NewtonIntegrator(damping=0.0, gravity=(0, -pl.G_BUOY, 0))
+O.engines = [
+    ForceResetter(),
+    InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()], allowBiggerThanPeriod=True, verletDist=0.05 * rmean),
+    InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Box_Sphere_ScGeom()],
+                    [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()]),
+    flow, newton,
+]
+O.dt = dt
+
+a = astar * lx
+x0 = lx / 2
+nx = max(1, int(round(a / (0.5 * D))))
+nz = max(1, int(round(lz / (0.5 * D))))
+pts = [(x0 - a / 2 + (i + 0.5) * a / nx, yoff + yinj_d * D, (k + 0.5) * lz / nz) for i in range(nx) for k in range(nz)]
+
+def set_flux(Q):
+    flow.clearImposedFlux()
+    for p in pts:
+        flow.imposeFlux(p, -Q / len(pts))
+    flow.updateTriangulation = True
+
+def inlet_pressure():
+    return sum(flow.getPorePressure(p) for p in pts) / len(pts)
+
+levels = []
+frozen = None
+t_all = time.time()
+# the solver exists only after a first step: imposeFlux before it crashes YADE 2023.02a (segfault)
+for i in sph:
+    O.bodies[i].state.blockedDOFs = 'xyzXYZ'
+t0 = time.time(); O.run(1, True); first_mesh = time.time() - t0
+for li, qs in enumerate(qstars):
+    Q = qs * D * D * sigma0 / pl.MU * lz
+    set_flux(Q)
+    if li == 0:
+        t0 = time.time(); O.run(1, True); first = time.time() - t0
+        t0 = time.time(); O.run(1, True); second = time.time() - t0
+        frozen = {"q_star": qs, "Q": Q, "flux_lid_over_Q": flow.getBoundaryFlux(lid) / Q,
+                  "flux_bottom_over_Q": flow.getBoundaryFlux(bot) / Q,
+                  "p_inlet_pa": inlet_pressure(), "p_star": inlet_pressure() / sigma0,
+                  "first_step_s": first_mesh, "remesh_step_s": first, "step_after_remesh_s": second}
+        for i in sph:
+            O.bodies[i].state.blockedDOFs = ''
+        set_flux(Q)
+    t0 = time.time(); O.run(1, True); rem = time.time() - t0
+    t0 = time.time(); O.run(1, True); rem2 = time.time() - t0
+    ps, fl = [], []
+    t0 = time.time()
+    for s in range(nsteps):
+        O.run(1, True)
+        ps.append(inlet_pressure())
+        fl.append(flow.getBoundaryFlux(lid) / Q)
+    wall = time.time() - t0
+    # the measurement calls cost time too: time a second run without them
+    t0 = time.time(); O.run(nsteps, True); wall2 = time.time() - t0
+    pm = sum(ps[nsteps // 2:]) / (nsteps - nsteps // 2)
+    levels.append({"q_star": qs, "Q": Q, "p_inlet_pa": pm, "p_star": pm / sigma0,
+                   "p_star_last": ps[-1] / sigma0, "flux_lid_over_Q_mean": sum(fl) / len(fl),
+                   "remesh_step_s": rem, "step_after_remesh_s": rem2,
+                   "step_ms_with_probes": wall / nsteps * 1e3, "step_ms": wall2 / nsteps * 1e3,
+                   "steps": 2 * nsteps + 2})
+    print("level q*=%.3g p*=%.4f flux(lid)/Q=%.4f step %.1f ms remesh %.2f s" %
+          (qs, pm / sigma0, sum(fl) / len(fl), wall2 / nsteps * 1e3, rem), flush=True)
+res = {"peer": "yade", "version": "2023.02a", "engine": "PeriodicFlowEngine", "packing": os.path.abspath(path),
+       "N": N, "a_star": astar, "aperture_m": a, "injection_points": len(pts), "injection_height_D": yinj_d,
+       "H": H, "porosity_layer": n_layer, "sigma0_pa": sigma0, "cells": flow.nCells(), "dt": dt,
+       "frozen_check": frozen, "levels": levels,
+       "step_ms_min": min(l["step_ms"] for l in levels), "wall_s": time.time() - t_all,
+       "machine": pl.machine(), "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+if out:
+    with open(out + ".tmp", "w") as f:
+        json.dump(res, f, indent=1)
+    os.replace(out + ".tmp", out)
+print(json.dumps(res))
