@@ -7,9 +7,11 @@ add_executable(fluidize
   bench_dem_verb.cpp
   permeability_verb.cpp
   bench_pfv_verb.cpp
+  inject_verb.cpp
 )
 target_link_libraries(fluidize PRIVATE
-  fluidize_core fluidize_io fluidize_analytic fluidize_dem fluidize_pfv
+  fluidize_core fluidize_io fluidize_analytic fluidize_dem fluidize_pfv fluidize_coupling
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt fluidize_warnings)
 target_include_directories(fluidize PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(fluidize PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+set_source_files_properties(inject_verb.cpp PROPERTIES COMPILE_DEFINITIONS FLUIDIZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

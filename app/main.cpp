@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   app::register_analytic(app, action);
   app::register_deposit(app, action);
   app::register_permeability(app, action);
+  app::register_inject(app, action);
   auto* bench = app.add_subcommand("bench", "Benchmarks (timings; not tests)");
   bench->require_subcommand(1);
   app::register_bench_dem(*bench, action);

@@ -30,14 +30,16 @@ Schema build_schema() {
        {required_string("packing.file",
                         "packing file in the fluidize v1 format (what `fluidize deposit` writes), "
                         "relative to the scenario file")}},
-      {"material", "Grains and contacts (same meaning as in the deposit scenario)",
-       {real_param("material.density", "kg/m3", 2230.0, 0.0, 1e5, "grain density rho_s", true),
-        real_param("material.young", "Pa", 1e7, 0.0, 1e12, "contact Young modulus E, kn = 2 E r1 r2/(r1+r2)", true),
-        real_param("material.stiffness_ratio", "-", 0.5, 0.0, 1.0, "ks/kn", true),
-        real_param("material.friction_deg", "deg", 30.0, 0.0, 89.0, "contact friction angle"),
-        real_param("material.restitution", "-", 1.0, 0.0, 1.0, "normal restitution; 1 = no viscous damping", true),
-        real_param("material.timestep_factor", "-", 0.3, 0.0, 1.0, "dt = c min sqrt(m/kn)", true),
-        real_param("material.local_damping", "-", 0.0, 0.0, 1.0, "YADE-style local damping (paper: 0 during injection)", false, true)}},
+      {"particles", "Grains (same keys and meaning as in the deposit scenario)",
+       {real_param("particles.density", "kg/m3", 2230.0, 0.0, 1e5, "grain density rho_s", true)}},
+      {"contact", "Contact law (same keys as in the deposit scenario)",
+       {real_param("contact.young", "Pa", 1e7, 0.0, 1e12, "contact Young modulus E, kn = 2 E r1 r2/(r1+r2)", true),
+        real_param("contact.stiffness_ratio", "-", 0.5, 0.0, 1e3, "ks/kn"),
+        real_param("contact.friction_deg", "deg", 30.0, 0.0, 90.0, "contact friction angle", false, true),
+        real_param("contact.restitution", "-", 1.0, 0.0, 1.0, "normal restitution; 1 = no viscous damping", true),
+        real_param("contact.local_damping", "-", 0.0, 0.0, 1.0, "YADE-style local damping (paper: 0 during injection)", false, true)}},
+      {"time", "Time step",
+       {real_param("time.dt_factor", "-", 0.3, 0.0, 1.0, "dt = c min sqrt(m/kn)", true)}},
       {"fluid", "Pore fluid",
        {real_param("fluid.density", "kg/m3", 850.0, 0.0, 1e5, "fluid density rho_f (gravity acts on the buoyant weight)"),
         real_param("fluid.viscosity", "Pa.s", 0.0183, 0.0, 1e3, "dynamic viscosity mu", true),
@@ -75,8 +77,8 @@ Schema build_schema() {
         int_param("output.vtk_levels", 1, 0, 1e9, "VTK files at the end of every k-th level (0 = none)"),
         bool_param("output.vtk_network", true, "VTK of the pore network too (pressure per pore)"),
         bool_param("output.plots", true, "PNG figures at the end (tools/plot/inject_*.py; skipped without python)")}},
-      {"dem", "DEM engine",
-       {int_param("dem.threads", 1, 1, 64, "OpenMP threads of the DEM")}},
+      {"run", "Execution",
+       {int_param("run.threads", 1, 1, 64, "OpenMP threads of the DEM")}},
   };
 }
 
@@ -98,19 +100,19 @@ InjectConfig read_inject_config(const io::Scenario& s) {
   if (c.packing_file.empty()) throw s.error("packing.file", "must name a packing file");
   if (c.packing_file.is_relative()) c.packing_file = s.dir() / c.packing_file;
 
-  c.density = s.real("material.density");
-  c.young = s.real("material.young");
-  c.stiffness_ratio = s.real("material.stiffness_ratio");
-  c.friction_deg = s.real("material.friction_deg");
-  c.restitution = s.real("material.restitution");
-  c.timestep_factor = s.real("material.timestep_factor");
-  c.local_damping = s.real("material.local_damping");
+  c.density = s.real("particles.density");
+  c.young = s.real("contact.young");
+  c.stiffness_ratio = s.real("contact.stiffness_ratio");
+  c.friction_deg = s.real("contact.friction_deg");
+  c.restitution = s.real("contact.restitution");
+  c.timestep_factor = s.real("time.dt_factor");
+  c.local_damping = s.real("contact.local_damping");
 
   c.fluid_density = s.real("fluid.density");
   c.viscosity = s.real("fluid.viscosity");
   c.permeability_factor = s.real("fluid.permeability_factor");
   if (!(c.fluid_density < c.density))
-    throw s.error("fluid.density", fmt::format("must be below material.density = {:g} kg/m3 (grains must sink)", c.density));
+    throw s.error("fluid.density", fmt::format("must be below particles.density = {:g} kg/m3 (grains must sink)", c.density));
 
   c.shape = s.str("injection.shape");
   c.a_star = s.real("injection.a_star");
@@ -159,7 +161,7 @@ InjectConfig read_inject_config(const io::Scenario& s) {
   c.vtk_network = s.flag("output.vtk_network");
   c.plots = s.flag("output.plots");
 
-  c.threads = s.integer("dem.threads");
+  c.threads = s.integer("run.threads");
   return c;
 }
 

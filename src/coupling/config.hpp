@@ -18,14 +18,14 @@ struct InjectConfig {
   // [packing]
   std::filesystem::path packing_file;  ///< packing.file: fluidize v1 packing, relative to the scenario
 
-  // [material] — grains (the same meaning as in the deposit scenario)
-  double density = 2230.0;        ///< material.density [kg/m³]
-  double young = 1e7;             ///< material.young E [Pa]; kn = 2 E r1 r2 / (r1 + r2)
-  double stiffness_ratio = 0.5;   ///< material.stiffness_ratio ks/kn [-]
-  double friction_deg = 30.0;     ///< material.friction_deg contact friction angle [deg]
-  double restitution = 1.0;       ///< material.restitution normal restitution [-]; 1 = no viscous damping
-  double timestep_factor = 0.3;   ///< material.timestep_factor c in dt = c min sqrt(m/kn) [-]
-  double local_damping = 0.0;     ///< material.local_damping YADE-style local damping [-] (paper: 0)
+  // [particles], [contact], [time] — same keys and meaning as in the deposit scenario
+  double density = 2230.0;        ///< particles.density ρs [kg/m³]
+  double young = 1e7;             ///< contact.young E [Pa]; kn = 2 E r1 r2 / (r1 + r2)
+  double stiffness_ratio = 0.5;   ///< contact.stiffness_ratio ks/kn [-]
+  double friction_deg = 30.0;     ///< contact.friction_deg contact friction angle [deg]
+  double restitution = 1.0;       ///< contact.restitution normal restitution [-]; 1 = no viscous damping
+  double local_damping = 0.0;     ///< contact.local_damping YADE-style local damping [-] (paper: 0)
+  double timestep_factor = 0.3;   ///< time.dt_factor c in dt = c min sqrt(m/kn) [-]
 
   // [fluid]
   double fluid_density = 850.0;     ///< fluid.density ρf [kg/m³]
@@ -65,8 +65,8 @@ struct InjectConfig {
   bool vtk_network = true;    ///< output.vtk_network also the pore network
   bool plots = true;          ///< output.plots PNG figures at the end (tools/plot, needs python)
 
-  // [dem]
-  long threads = 1;  ///< dem.threads OpenMP threads
+  // [run]
+  long threads = 1;  ///< run.threads OpenMP threads of the DEM
 
   /// Levels in the schedule's unit (the explicit list, or the ramp).
   [[nodiscard]] std::vector<double> level_values() const;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "analytic/regime.hpp"
 #include "core/constants.hpp"
 
 namespace fluidize::coupling {
@@ -21,12 +22,11 @@ double sigma0_from_weight(std::span<const double> radii, double rho_s, double rh
 double kozeny_carman_kappa0(double porosity) {
   if (!(porosity > 0.0 && porosity < 1.0))
     throw std::invalid_argument("kozeny_carman_kappa0: porosity must be in (0, 1)");
-  const double s = 1.0 - porosity;
-  return porosity * porosity * porosity / (180.0 * s * s);
+  return analytic::kozeny_carman_kappa0(porosity);  // the analytic module's form, one definition
 }
 
 void Scales::check() const {
-  for (double v : {sigma0, diameter, viscosity, depth})
+  for (double v : {sigma0, diameter, viscosity, depth, kc_factor})
     if (!(std::isfinite(v) && v > 0.0))
       throw std::invalid_argument("coupling::Scales: sigma0, diameter, viscosity, depth must be > 0");
 }

@@ -32,6 +32,9 @@ struct Scales {
   double diameter = 0.0;   ///< mean grain diameter D [m]
   double viscosity = 0.0;  ///< μ [Pa·s]
   double depth = 0.0;      ///< s, depth of the band inlet (box period in z) [m]
+  /// Calibration of Kozeny–Carman on the pore model: κ0 of the PFV (uniform-flux permeability of
+  /// the initial packing) divided by κ0_KC of the initial porosity above the inlet. 1 = plain KC.
+  double kc_factor = 1.0;
 
   /// Throws std::invalid_argument unless every field is finite and > 0.
   void check() const;
@@ -43,6 +46,9 @@ struct Scales {
   [[nodiscard]] double p_star(double P) const { return P / sigma0; }
   /// q*_k of a total flux Q with κ0 from `porosity` through Kozeny–Carman.
   [[nodiscard]] double qk_star(double Q, double porosity) const;
+  /// q*_k with κ0 = kc_factor · κ0_KC(porosity): the PFV's own permeability, followed in time
+  /// through the Kozeny–Carman porosity dependence.
+  [[nodiscard]] double qk_pfv_star(double Q, double porosity) const { return qk_star(Q, porosity) / kc_factor; }
 };
 
 }  // namespace fluidize::coupling

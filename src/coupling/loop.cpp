@@ -208,6 +208,7 @@ RunSummary InjectionLoop::run(LoopObserver& obs) {
     r.porosity = bed.porosity;
     r.height = bed.height;
     r.qk_star = s_.scales.qk_star(Q, bed.porosity);
+    r.qk_pfv_star = s_.scales.qk_pfv_star(Q, bed.porosity);
     r.steady = clock.steady();
     r.sim_time_s = sim_time_;
     r.wall_time_s = seconds_since(start);

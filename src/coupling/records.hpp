@@ -5,7 +5,8 @@
 //   qk_star (q*_k with K from the current mean porosity above the inlet, Kozeny–Carman),
 //   height [m], porosity (mean over the band above the inlet), steady (1 steady, 0 capped),
 //   sim_time_s (simulated time at the end of the level), wall_time_s (since the run started),
-//   then level (index), direction (+1 up, −1 down, 0 flat), steps (DEM steps so far).
+//   then level (index), direction (+1 up, −1 down, 0 flat), steps (DEM steps so far),
+//   qk_pfv_star (q*_k with the PFV permeability of the initial packing, Scales::kc_factor).
 // series.csv — one row every output.series_interval steps:
 //   time_s, level, Q, q_star, p_inlet_pa, p_star, height, kinetic_energy_j.
 #pragma once
@@ -25,6 +26,7 @@ struct LevelRecord {
   double sim_time_s = 0.0, wall_time_s = 0.0;
   int level = 0, direction = 0;
   long steps = 0;
+  double qk_pfv_star = 0.0;
 };
 
 struct SeriesRecord {

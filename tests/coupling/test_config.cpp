@@ -50,7 +50,7 @@ TEST(InjectConfig, BadInputNamesFileKeyValueAndRule) {
   EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[injection]\nshape = \"disc\"\n"),
             "run.toml: injection.diameter = 0: must be > 0 m when injection.shape = \"disc\"");
   EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[fluid]\ndensity = 3000\n"),
-            "run.toml: fluid.density = 3000: must be below material.density = 2230 kg/m3 (grains must sink)");
+            "run.toml: fluid.density = 3000: must be below particles.density = 2230 kg/m3 (grains must sink)");
   EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[schedule]\nstep = 0.01\n"),
             "run.toml: schedule.step = 0.01: must be <= schedule.max = 0.0023");
   EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[remesh]\ninterval = 0\nmax_displacement = 0\n"),

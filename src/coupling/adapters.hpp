@@ -1,0 +1,54 @@
+// The coupling interfaces (models.hpp) over the public APIs of the dem module (dem::System) and
+// of the pfv module (pfv::FlowSolver). Nothing here reaches into either module's internals.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "coupling/models.hpp"
+#include "dem/system.hpp"
+#include "pfv/flow.hpp"
+
+namespace fluidize::coupling {
+
+class DemGranular final : public GranularModel {
+ public:
+  DemGranular(const Packing& packing, const dem::SystemConfig& config);
+  [[nodiscard]] std::size_t size() const override { return sys_.size(); }
+  [[nodiscard]] double time_step() const override { return sys_.dt(); }
+  [[nodiscard]] double period_x() const override { return sys_.period_x(); }
+  [[nodiscard]] double period_z() const override { return sys_.period_z(); }
+  [[nodiscard]] std::span<const Vec3> positions() const override { return sys_.positions(); }
+  [[nodiscard]] std::span<const Vec3> velocities() const override { return sys_.velocities(); }
+  [[nodiscard]] std::span<const double> radii() const override { return sys_.radii(); }
+  void set_external(std::span<const Vec3> force, std::span<const Vec3> torque) override;
+  void step() override { sys_.step(); }
+  [[nodiscard]] double kinetic_energy() const override { return sys_.kinetic_energy(); }
+  [[nodiscard]] dem::System& system() { return sys_; }
+  [[nodiscard]] const dem::System& system() const { return sys_; }
+
+ private:
+  dem::System sys_;
+};
+
+class PfvFlow final : public FlowModel {
+ public:
+  /// `inlet` gives the shape, centre and width; its flux is replaced by set_injection().
+  PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, double period_x, double period_z);
+  void remesh(std::span<const Vec3> positions, std::span<const double> radii) override;
+  void set_injection(double Q) override;
+  double solve(std::span<const Vec3> positions, std::span<const Vec3> velocities) override;
+  void forces(std::vector<Vec3>& force, std::vector<Vec3>& torque) override;
+  [[nodiscard]] double mass_residual() const override;
+  [[nodiscard]] std::size_t cells() const override { return flow_.pores(); }
+  void write_network_vtk(const std::filesystem::path& file) const override;
+  [[nodiscard]] pfv::FlowSolver& solver() { return flow_; }
+  [[nodiscard]] const pfv::FlowSolver& solver() const { return flow_; }
+
+ private:
+  pfv::FlowSolver flow_;
+  pfv::Injection inlet_;
+  pfv::FlowBox box_;
+};
+
+}  // namespace fluidize::coupling

@@ -1,0 +1,41 @@
+// A whole localized-injection run from its configuration: read the packing, build the DEM and the
+// PFV (through the adapters), run the schedule, write the outputs in `out`:
+//   levels.csv, series.csv (coupling/records.hpp), summary.json (see inject_summary_json),
+//   particles_NNNN.vtp + particles.pvd (position, radius, velocity, fluid force) and
+//   network_NNNN.vtp + network.pvd (pore centres, pressure; throats) at the end of every k-th level.
+// Used by `fluidize inject` and by the smoke tests.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "coupling/config.hpp"
+#include "coupling/dimensionless.hpp"
+#include "coupling/loop.hpp"
+
+namespace fluidize::coupling {
+
+struct InjectOptions {
+  std::filesystem::path out;  ///< output folder (created)
+  bool quiet = false;         ///< no progress on stderr
+};
+
+struct InjectResult {
+  RunSummary summary;
+  Scales scales;
+  double aperture_star = 0.0;    ///< a* of the inlet (disc: diameter / l)
+  double aspect = 0.0;           ///< H / l with the initial bed height
+  double analytic_slope = 0.0;   ///< analytic inlet p* per unit q*_k (band, same a*, H/l)
+  double kappa0_pfv = 0.0;       ///< K μ / D² of the initial packing by the PFV (uniform flux)
+  double kappa0_kc = 0.0;        ///< Kozeny–Carman κ0 of the initial porosity above the inlet
+  std::size_t particles = 0;
+  double dt = 0.0;
+  nlohmann::json json;           ///< what summary.json holds
+};
+
+/// Reads the packing (InputError naming the file if unusable) and checks it against the
+/// configuration before any output is written.
+InjectResult run_inject(const InjectConfig& config, const InjectOptions& options);
+
+}  // namespace fluidize::coupling
