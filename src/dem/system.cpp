@@ -623,6 +623,13 @@ double System::kinetic_energy() const {
   return e;
 }
 
+double System::translational_kinetic_energy() const {
+  const Impl& s = *impl_;
+  double e = 0.0;
+  for (std::size_t i = 0; i < s.n; ++i) e += 0.5 * s.m[i] * norm2(s.v[i]);
+  return e;
+}
+
 double System::unbalanced_force() const {
   const Impl& s = *impl_;
   double sum_c = 0.0;

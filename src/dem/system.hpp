@@ -155,6 +155,9 @@ class System {
   // --- measurements ---------------------------------------------------------------------------
   /// sum 1/2 m v^2 + 1/2 I w^2 [J] (mid-step velocities).
   [[nodiscard]] double kinetic_energy() const;
+  /// sum 1/2 m v^2 [J] only (a sphere may spin for ever about a contact normal: the contact law
+  /// has no twisting resistance, so equilibrium tests use this one).
+  [[nodiscard]] double translational_kinetic_energy() const;
   /// YADE's unbalanced force: mean |total force| over free particles / mean |contact force|
   /// over contacts (infinity when there is no contact).
   [[nodiscard]] double unbalanced_force() const;
