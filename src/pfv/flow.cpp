@@ -54,6 +54,7 @@ struct FlowSolver::Impl {
   std::size_t nspheres = 0;
   double lx = 0, lz = 0, top = 0;
   bool meshed = false;
+  std::size_t band_retries = 0;
 
   std::vector<double> rate;      // dV/dt per pore
   std::vector<double> source;    // Q_i per pore
@@ -110,8 +111,18 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
     dmax = std::max(dmax, 2 * radii[i]);
   }
   m.top = box.top > 0 ? box.top : top + m.params.top_gap;
-  const double band = m.params.ghost_band * dmax;
-  detail::Mesh mesh = m.tri.build(wrapped, radii, m.lx, m.lz, m.top, band);
+  double band = m.params.ghost_band * dmax;
+  detail::Mesh mesh;
+  for (int attempt = 0;; ++attempt) {
+    try {
+      mesh = m.tri.build(wrapped, radii, m.lx, m.lz, m.top, band);
+      break;
+    } catch (const detail::GhostBandTooNarrow&) {
+      if (attempt >= 3) throw;
+      band *= 1.6;  // rare: very uneven free surface
+      ++m.band_retries;
+    }
+  }
   m.timings.triangulate_s = seconds_since(t0);
 
   const auto t1 = Clock::now();
@@ -200,10 +211,17 @@ void FlowSolver::compute_forces() {
       m.torque[uid] += dp * g.throat_torque[t][k];
     }
   }
+  // bottom wall: pressure on its faces in the bottom pores, plus the viscous share of the
+  // throats along it
   double wall = 0.0;
   for (std::size_t c = 0; c < g.pores(); ++c)
     if (g.kind[c] == detail::PoreKind::bottom) wall += m.pressure[c] * g.bottom_area[c];
   m.wall_force = Vec3{0.0, -wall, 0.0};
+  for (std::size_t t = 0; t < nt; ++t) {
+    const double dp = m.pressure[static_cast<std::size_t>(g.throat_pore[t][0])] -
+                      m.pressure[static_cast<std::size_t>(g.throat_pore[t][1])];
+    m.wall_force += dp * g.throat_wall_force[t];
+  }
   m.timings.forces_s = seconds_since(t0);
 }
 

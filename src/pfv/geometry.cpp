@@ -151,7 +151,19 @@ ThroatGeometry throat_geometry(std::span<const Vec3> pts, std::span<const double
       }
     }
   }
+  // wall surface: faces (q_a, q_b, apex) of the pyramids lying in the wall plane, i.e. a polygon
+  // edge between two projection points and an apex on the same plane (a wall pore's centre)
+  for (const Vec3& apex : {c1, c2}) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t j = (i + 1) % n;
+      if (rad[i] > 0 || rad[j] > 0) continue;
+      const double tol = 1e-9 * (std::abs(pts[i].y) + norm(pts[j] - pts[i]));
+      if (std::abs(apex.y - pts[i].y) > tol || std::abs(apex.y - pts[j].y) > tol) continue;
+      g.wall_surface += 0.5 * norm(cross(pts[j] - pts[i], apex - pts[i]));
+    }
+  }
   for (double x : g.solid_surface) ssolid += x;
+  ssolid += g.wall_surface;
   g.fluid_volume = vol - vsolid;
   g.hydraulic_radius = ssolid > 0 ? g.fluid_volume / ssolid : 0.0;
   return g;
@@ -276,6 +288,7 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
   g.throat_sphere.resize(nt);
   g.throat_force.assign(nt, {});
   g.throat_torque.assign(nt, {});
+  g.throat_wall_force.assign(nt, Vec3{});
   g.conductance.resize(nt);
   g.area.resize(nt);
   g.fluid_area.resize(nt);
@@ -355,6 +368,8 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
     const Vec3 nrm = tg.area > 0 ? tg.area_vector / tg.area : Vec3{};
     double ssum = 0;
     for (std::size_t i = 0; i < np; ++i) ssum += tg.solid_surface[i];
+    ssum += tg.wall_surface;
+    if (ssum > 0) g.throat_wall_force[t] = (tg.fluid_area * tg.wall_surface / ssum) * nrm;
     std::size_t slot = 0;
     for (std::size_t i = 0; i < np; ++i) {
       if (ids[i] < 0) continue;

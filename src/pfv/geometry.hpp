@@ -29,6 +29,7 @@ struct Geometry {
   std::vector<std::array<int, 3>> throat_sphere;        ///< facet spheres, -1 for a wall slot
   std::vector<std::array<Vec3, 3>> throat_force;        ///< force on sphere k per Pa of p_i - p_j
   std::vector<std::array<Vec3, 3>> throat_torque;       ///< torque per Pa of p_i - p_j
+  std::vector<Vec3> throat_wall_force;                  ///< viscous share of the wall per Pa
   std::vector<double> conductance;                      ///< g (clamped) [m^3/(Pa s)]
   std::vector<double> area, fluid_area, hydraulic_radius, length;  ///< before clamping
   std::vector<std::uint8_t> throat_periodic;
@@ -66,6 +67,7 @@ struct ThroatGeometry {
   std::array<double, 4> cross_section{};  ///< sphere cross-sections per polygon vertex
   double fluid_area = 0;   ///< area - sum cross sections (may be < 0 with overlaps)
   std::array<double, 4> solid_surface{};  ///< sphere surface inside the throat region
+  double wall_surface = 0; ///< wall (plane) surface inside the throat region
   double fluid_volume = 0; ///< fluid volume of the throat region
   double hydraulic_radius = 0;
 };

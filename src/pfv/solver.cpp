@@ -34,6 +34,10 @@ struct PressureSolver::Impl {
     cholmod_start(&cc);
     started = true;
     cc.supernodal = CHOLMOD_SUPERNODAL;
+    // nested dissection (METIS) only: on these 3D pore graphs it fills about half as much as
+    // AMD, and skipping CHOLMOD's default AMD trial saves analysis time
+    cc.nmethods = 1;
+    cc.method[0].ordering = CHOLMOD_METIS;
   }
   ~Impl() {
     release();

@@ -102,17 +102,20 @@ Mesh Triangulator::build(std::span<const Vec3> centers, std::span<const double> 
   const std::size_t n = centers.size();
   std::vector<std::pair<WPoint, VertexInfo>> pts;
   pts.reserve(n * 2 + 2);
-  const int mx = static_cast<int>(std::ceil(band / lx));
-  const int mz = static_cast<int>(std::ceil(band / lz));
+  // Pores under the free top are wider (the top plane spans the dips of the surface), so the
+  // spheres near the top get a band twice as wide.
+  const int mx = static_cast<int>(std::ceil(2 * band / lx));
+  const int mz = static_cast<int>(std::ceil(2 * band / lz));
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& c = centers[i];
     const double w = radii[i] * radii[i];
+    const double b = c.y > top - 2 * band ? 2 * band : band;
     for (int sx = -mx; sx <= mx; ++sx) {
       const double x = c.x + sx * lx;
-      if (x < -band || x >= lx + band) continue;
+      if (x < -b || x >= lx + b) continue;
       for (int sz = -mz; sz <= mz; ++sz) {
         const double z = c.z + sz * lz;
-        if (z < -band || z >= lz + band) continue;
+        if (z < -b || z >= lz + b) continue;
         pts.push_back({WPoint(Point(x, c.y, z), w),
                        VertexInfo{static_cast<int>(i), static_cast<std::int8_t>(sx), static_cast<std::int8_t>(sz)}});
       }
@@ -120,7 +123,7 @@ Mesh Triangulator::build(std::span<const Vec3> centers, std::span<const double> 
   }
   // The planes: spheres so large that their surface is flat to ~1e-6 of the box over the
   // triangulated region; their geometry is never used, only their combinatorics.
-  const double extent = std::max({lx + 2 * band, lz + 2 * band, top});
+  const double extent = std::max({lx + 4 * band, lz + 4 * band, top});
   const double big = 1e5 * extent;
   pts.push_back({WPoint(Point(0.5 * lx, -big, 0.5 * lz), big * big), VertexInfo{kBottom, 0, 0}});
   pts.push_back({WPoint(Point(0.5 * lx, top + big, 0.5 * lz), big * big), VertexInfo{kTop, 0, 0}});
@@ -167,7 +170,7 @@ Mesh Triangulator::build(std::span<const Vec3> centers, std::span<const double> 
       mesh.sz[i][uk] = vi.sz;
       CellHandle nb = c->neighbor(k);
       if (rt.is_infinite(nb))
-        throw std::runtime_error("pfv: a base pore touches the convex hull (ghost band too narrow "
+        throw GhostBandTooNarrow("pfv: a base pore touches the convex hull (ghost band too narrow "
                                  "or packing too thin)");
       if (nb->info().rep == -2) {
         Key key;
@@ -182,7 +185,7 @@ Mesh Triangulator::build(std::span<const Vec3> centers, std::span<const double> 
         }
       }
       if (nb->info().rep < 0)
-        throw std::runtime_error("pfv: a pore next to the period boundary has no periodic copy "
+        throw GhostBandTooNarrow("pfv: a pore next to the period boundary has no periodic copy "
                                  "(ghost band too narrow); increase ghost_band");
       mesh.neighbor[i][uk] = nb->info().rep;
       mesh.nsx[i][uk] = nb->info().sx;

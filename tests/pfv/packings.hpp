@@ -11,7 +11,7 @@
 namespace fluidize::pfv::testing {
 
 /// nx * ny * nz FCC unit cells (4 spheres each) of mean diameter d; lattice dilated by
-/// `dilation` (1 = touching), positions jittered by up to `jitter` * d. Bottom layer clear of y = 0.
+/// `dilation` (1 = touching), positions jittered by up to `jitter` * d. Bottom layer almost touching y = 0.
 inline Packing fcc_packing(int nx, int ny, int nz, double d, double dilation, double jitter,
                            std::uint64_t seed) {
   Packing p;
@@ -25,7 +25,7 @@ inline Packing fcc_packing(int nx, int ny, int nz, double d, double dilation, do
       for (int k = 0; k < nz; ++k)
         for (const auto& b : basis) {
           const double r = 0.5 * d * (1.0 + 0.02 * rng.uniform(-1.0, 1.0));
-          Vec3 c{(i + b[0] + 0.25) * a, (j + b[1]) * a + 0.6 * d, (k + b[2] + 0.25) * a};
+          Vec3 c{(i + b[0] + 0.25) * a, (j + b[1]) * a + 0.53 * d, (k + b[2] + 0.25) * a};
           c.x += jitter * d * rng.uniform(-1.0, 1.0);
           c.y += jitter * d * rng.uniform(-1.0, 1.0);
           c.z += jitter * d * rng.uniform(-1.0, 1.0);

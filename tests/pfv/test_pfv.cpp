@@ -152,8 +152,9 @@ TEST(PfvForces, MomentumBalanceUnderUniformFlow) {
   // the pressure under the bed pushes the particles up and the wall down by the same amount
   EXPECT_NEAR(total.y, -wall.y, 1e-9 * std::abs(wall.y))
       << "sum of vertical fluid forces on spheres = integral of the bottom pressure";
-  EXPECT_NEAR(total.x, 0.0, 1e-9 * std::abs(wall.y)) << "no net horizontal force (x)";
-  EXPECT_NEAR(total.z, 0.0, 1e-9 * std::abs(wall.y)) << "no net horizontal force (z)";
+  // horizontally the spheres and the wall's viscous share balance
+  EXPECT_NEAR(total.x + wall.x, 0.0, 1e-9 * std::abs(wall.y)) << "no net horizontal force (x)";
+  EXPECT_NEAR(total.z + wall.z, 0.0, 1e-9 * std::abs(wall.y)) << "no net horizontal force (z)";
   const double dp_area = flow.inlet_pressure() * area;
   EXPECT_NEAR(total.y, dp_area, 1e-9 * dp_area)
       << "vertical force = inlet pressure drop x section area";
