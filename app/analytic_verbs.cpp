@@ -1,6 +1,354 @@
-// Placeholder until the verb lands; its owner replaces this file.
+// `fluidize analytic field|thresholds|diagram|cavity`: the closed-form Darcy/effective-stress
+// model (src/analytic). Every option is validated by CLI11 before the verb runs, so a bad value
+// stops with exit status 2 before anything is written.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "analytic/band.hpp"
+#include "analytic/disc.hpp"
+#include "analytic/regime.hpp"
 #include "app/cli.hpp"
+#include "core/error.hpp"
+#include "core/progress.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv.hpp"
 
 namespace fluidize::app {
-void register_analytic(CLI::App& /*parent*/, Action& /*action*/) {}
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+namespace an = fluidize::analytic;
+
+// Plot script: searched upwards from the executable (build trees live inside the checkout) and
+// in $FLUIDIZE_ROOT. Empty when not found.
+fs::path find_plot_script() {
+  const std::string name = "tools/plot/analytic_plot.py";
+  if (const char* root = std::getenv("FLUIDIZE_ROOT")) {
+    const fs::path p = fs::path(root) / name;
+    if (fs::exists(p)) return p;
+  }
+  std::error_code ec;
+  fs::path dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  for (int up = 0; !ec && up < 4 && !dir.empty(); ++up) {
+    if (fs::exists(dir / name)) return dir / name;
+    dir = dir.parent_path();
+  }
+  return {};
+}
+
+// Runs the plot script; returns the PNG path or "" (with a warning) when plotting is unavailable.
+std::string plot(const std::string& kind, const fs::path& dir, const std::string& png, bool quiet) {
+  const fs::path script = find_plot_script();
+  const char* py_env = std::getenv("FLUIDIZE_PYTHON");
+  const std::string python = py_env ? py_env : "/usr/bin/python3";
+  if (script.empty()) {
+    fmt::print(stderr, "fluidize: warning: tools/plot/analytic_plot.py not found, no PNG written\n");
+    return {};
+  }
+  const fs::path out = dir / png;
+  const std::string cmd = fmt::format("'{}' '{}' {} --dir '{}' --out '{}'{}", python, script.string(), kind,
+                                      dir.string(), out.string(), quiet ? " >/dev/null 2>&1" : " >&2");
+  if (std::system(cmd.c_str()) != 0) {
+    fmt::print(stderr, "fluidize: warning: plotting failed ({}), no PNG written\n", cmd);
+    return {};
+  }
+  return out.string();
+}
+
+// Options shared by the verbs that convert q*_k <-> q* = kappa0 q*_k.
+struct Kappa {
+  double porosity = 0.365;
+  double kappa0 = -1.0;  // < 0: Kozeny-Carman of porosity
+  void add(CLI::App* c) {
+    c->add_option("--porosity", porosity,
+                  "porosity n [-] for Kozeny-Carman kappa0 = n^3/(180 (1-n)^2); default 0.365")
+        ->check(in_range(0.0, 1.0, true, true));
+    c->add_option("--kappa0", kappa0, "dimensionless permeability kappa0 = K mu / D^2 [-] (overrides --porosity)")
+        ->check(positive());
+  }
+  [[nodiscard]] double value() const { return kappa0 > 0.0 ? kappa0 : an::kozeny_carman_kappa0(porosity); }
+};
+
+struct BandOpts {
+  double aperture = 0.1, aspect = 0.6;
+  void add(CLI::App* c, bool need_aperture = true) {
+    auto* o = c->add_option("--aperture", aperture, "normalised aperture a* = a/l [-], in (0, 1]")
+                  ->check(in_range(0.0, 1.0, true, false));
+    if (need_aperture) o->required();
+    c->add_option("--aspect", aspect, "aspect ratio H/l [-], in [0.02, 50]; default 0.6")
+        ->check(in_range(0.02, 50.0));
+  }
+};
+
+void register_field(CLI::App& parent, Action& action) {
+  auto* c = parent.add_subcommand(
+      "field",
+      "Excess pressure p* and effective stress sigma'* on an (x*, y*) grid above a band aperture.\n"
+      "Writes DIR/field.csv (x_star,y_star,p_star,sigma_star) and DIR/field.json. x* in [-1/2, 1/2]\n"
+      "with the band centred at x* = 0; y* in [0, 1], 0 = bottom. All quantities dimensionless.");
+  auto band = std::make_shared<BandOpts>();
+  auto kap = std::make_shared<Kappa>();
+  auto qk = std::make_shared<double>(-1.0);
+  auto qstar = std::make_shared<double>(-1.0);
+  auto method = std::make_shared<std::string>("fourier");
+  auto nx = std::make_shared<int>(201), ny = std::make_shared<int>(121);
+  auto out = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  band->add(c);
+  auto* oqk = c->add_option("--qk", *qk, "normalised flux q*_k = q/(K sigma'_0) [-], >= 0")->check(non_negative());
+  auto* oqs = c->add_option("--qstar", *qstar, "normalised flux q* = q mu/(D^2 sigma'_0) [-], >= 0 (q*_k = q*/kappa0)")
+                  ->check(non_negative());
+  oqk->excludes(oqs);
+  kap->add(c);
+  c->add_option("--method", *method, "fourier (cosine eigen-series) or images (image sources); default fourier")
+      ->check(CLI::IsMember({"fourier", "images"}));
+  c->add_option("--nx", *nx, "grid nodes along x* [-], in [2, 4001]; default 201")->check(CLI::Range(2, 4001));
+  c->add_option("--ny", *ny, "grid nodes along y* [-], in [2, 4001]; default 121")->check(CLI::Range(2, 4001));
+  c->add_option("--out", *out, "output folder (created)")->required();
+  c->add_flag("--json", *as_json, "print the JSON summary on stdout");
+  c->callback([=, &action] {
+    action = [=] {
+      if (*qk < 0.0 && *qstar < 0.0)
+        throw bad_input("option", "--qk", "(missing)", "give --qk or --qstar, a finite number >= 0");
+      const double kappa0 = kap->value();
+      const double q_k = *qk >= 0.0 ? *qk : *qstar / kappa0;
+      const an::Band b = an::make_band(band->aperture, band->aspect, q_k, "option");
+      const an::Method m = *method == "images" ? an::Method::images : an::Method::fourier;
+      io::ensure_output_dir(*out);
+      std::vector<double> xs(*nx), ys(*ny);
+      for (int i = 0; i < *nx; ++i) xs[i] = -0.5 + static_cast<double>(i) / (*nx - 1);
+      for (int j = 0; j < *ny; ++j) ys[j] = static_cast<double>(j) / (*ny - 1);
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::vector<double> p = an::band_pressure_grid(b, xs, ys, m);
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      io::CsvWriter csv(fs::path(*out) / "field.csv", {"x_star", "y_star", "p_star", "sigma_star"});
+      double smax = -1e300;
+      for (int j = 0; j < *ny; ++j)
+        for (int i = 0; i < *nx; ++i) {
+          const double pv = p[static_cast<std::size_t>(j) * xs.size() + i];
+          const double sv = (ys[j] - 1.0) + pv;
+          smax = std::max(smax, sv);
+          csv.row({xs[i], ys[j], pv, sv});
+        }
+      csv.close();
+      const an::BandThresholds t = an::band_thresholds(b.aperture, b.aspect);
+      const json j = {{"verb", "analytic field"},
+                      {"aperture", b.aperture},
+                      {"aspect", b.aspect},
+                      {"qk", b.qk},
+                      {"qstar", b.qk * kappa0},
+                      {"kappa0", kappa0},
+                      {"method", *method},
+                      {"nx", *nx},
+                      {"ny", *ny},
+                      {"inlet_p_star", an::band_inlet_pressure(b)},
+                      {"centre_p_star", an::band_centre_pressure(b)},
+                      {"max_sigma_star", smax},
+                      {"cavity_height", an::band_cavity_height(b)},
+                      {"cavity_qk", t.cavity_qk},
+                      {"chimney_qk", t.chimney_qk},
+                      {"field_ms", ms},
+                      {"csv", (fs::path(*out) / "field.csv").string()}};
+      io::write_json_atomic(fs::path(*out) / "field.json", j);
+      if (*as_json) std::cout << j.dump(2) << "\n";
+      return 0;
+    };
+  });
+}
+
+void register_thresholds(CLI::App& parent, Action& action) {
+  auto* c = parent.add_subcommand(
+      "thresholds",
+      "Flux at cavity onset (sigma'* first reaches 0) and at the chimney (fluidized zone joins the\n"
+      "inlet to the surface) for a band aperture; exact ratios of the linear-in-q field.\n"
+      "Prints cavity_qk and chimney_qk (q*_k = q/(K sigma'_0)) and q* = kappa0 q*_k.");
+  auto band = std::make_shared<BandOpts>();
+  auto kap = std::make_shared<Kappa>();
+  auto as_json = std::make_shared<bool>(false);
+  band->add(c);
+  kap->add(c);
+  c->add_flag("--json", *as_json, "print a JSON object instead of text");
+  c->callback([=, &action] {
+    action = [=] {
+      const an::Band b = an::make_band(band->aperture, band->aspect, 0.0, "option");
+      const double kappa0 = kap->value();
+      const an::BandThresholds t = an::band_thresholds(b.aperture, b.aspect);
+      const json j = {{"aperture", b.aperture},  {"aspect", b.aspect},
+                      {"kappa0", kappa0},        {"cavity_qk", t.cavity_qk},
+                      {"chimney_qk", t.chimney_qk}, {"cavity_y_star", t.cavity_y},
+                      {"cavity_qstar", kappa0 * t.cavity_qk}, {"chimney_qstar", kappa0 * t.chimney_qk}};
+      if (*as_json)
+        std::cout << j.dump(2) << "\n";
+      else
+        fmt::print("cavity_qk {:.10g}\nchimney_qk {:.10g}\ncavity_qstar {:.6g}\nchimney_qstar {:.6g}\nkappa0 {:.6g}\n",
+                   t.cavity_qk, t.chimney_qk, kappa0 * t.cavity_qk, kappa0 * t.chimney_qk, kappa0);
+      return 0;
+    };
+  });
+}
+
+void register_diagram(CLI::App& parent, Action& action) {
+  auto* c = parent.add_subcommand(
+      "diagram",
+      "Regime diagram in the a*-q plane (static/expansion below cavity onset, cavity, chimney above)\n"
+      "for a band aperture. Writes DIR/diagram.csv (a_star,cavity_qk,chimney_qk,cavity_qstar,\n"
+      "chimney_qstar,cavity_y_star), DIR/diagram.json and DIR/diagram.png. q* = kappa0 q*_k.");
+  auto band = std::make_shared<BandOpts>();
+  auto kap = std::make_shared<Kappa>();
+  auto count = std::make_shared<int>(50);
+  auto amin = std::make_shared<double>(0.02);
+  auto out = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false), quiet = std::make_shared<bool>(false),
+       no_plot = std::make_shared<bool>(false);
+  band->add(c, false);
+  kap->add(c);
+  c->add_option("--count", *count, "number of apertures [-], in [2, 1000]; default 50")->check(CLI::Range(2, 1000));
+  c->add_option("--amin", *amin, "smallest aperture a* [-], in (0, 1); default 0.02")->check(in_range(0.0, 1.0, true, true));
+  c->add_option("--out", *out, "output folder (created)")->required();
+  c->add_flag("--json", *as_json, "print the JSON summary on stdout");
+  c->add_flag("--quiet", *quiet, "no progress on stderr");
+  c->add_flag("--no-plot", *no_plot, "write the CSV only");
+  c->callback([=, &action] {
+    action = [=] {
+      const double kappa0 = kap->value();
+      an::make_band(1.0, band->aspect, 0.0, "option");
+      io::ensure_output_dir(*out);
+      const auto apertures = an::diagram_apertures(*count, *amin);
+      io::CsvWriter csv(fs::path(*out) / "diagram.csv",
+                        {"a_star", "cavity_qk", "chimney_qk", "cavity_qstar", "chimney_qstar", "cavity_y_star"});
+      Progress prog("analytic diagram", "apertures", *quiet);
+      const auto t0 = std::chrono::steady_clock::now();
+      for (std::size_t i = 0; i < apertures.size(); ++i) {
+        const an::BandThresholds t = an::band_thresholds(apertures[i], band->aspect);
+        csv.row({apertures[i], t.cavity_qk, t.chimney_qk, kappa0 * t.cavity_qk, kappa0 * t.chimney_qk, t.cavity_y});
+        prog.update(static_cast<double>(i + 1), static_cast<double>(apertures.size()),
+                    fmt::format("a*={:.3f}", apertures[i]));
+      }
+      prog.finish();
+      csv.close();
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      json j = {{"verb", "analytic diagram"}, {"aspect", band->aspect}, {"kappa0", kappa0},
+                {"porosity", kap->kappa0 > 0.0 ? json(nullptr) : json(kap->porosity)},
+                {"count", *count}, {"diagram_s", s}, {"csv", (fs::path(*out) / "diagram.csv").string()}};
+      io::write_json_atomic(fs::path(*out) / "diagram.json", j);
+      const std::string png = *no_plot ? std::string() : plot("diagram", *out, "diagram.png", *quiet);
+      j["png"] = png.empty() ? json(nullptr) : json(png);
+      io::write_json_atomic(fs::path(*out) / "diagram.json", j);
+      if (*as_json) std::cout << j.dump(2) << "\n";
+      return 0;
+    };
+  });
+}
+
+void register_cavity(CLI::App& parent, Action& action) {
+  auto* c = parent.add_subcommand(
+      "cavity",
+      "Cavity height versus flux. --geometry band: 2D band aperture (dimensionless, Hc/H vs q*_k and\n"
+      "q*); --geometry disc: 3D walled box L x S x H with a disc orifice of diameter d at the bottom\n"
+      "centre (SI units, Hc [m] vs Q [m^3/s]). Writes DIR/cavity.csv, DIR/cavity.json, DIR/cavity.png.");
+  auto geometry = std::make_shared<std::string>("band");
+  auto band = std::make_shared<BandOpts>();
+  auto kap = std::make_shared<Kappa>();
+  auto disc = std::make_shared<an::DiscSetup>();
+  auto points = std::make_shared<int>(60);
+  auto span = std::make_shared<double>(1.3);
+  auto out = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false), quiet = std::make_shared<bool>(false),
+       no_plot = std::make_shared<bool>(false);
+  c->add_option("--geometry", *geometry, "band (2D) or disc (3D box); default band")
+      ->check(CLI::IsMember({"band", "disc"}));
+  band->add(c, false);
+  kap->add(c);
+  c->add_option("--width", disc->L, "disc: box width [m], > 0; default 0.20")->check(positive("m"));
+  c->add_option("--depth", disc->S, "disc: box depth [m], > 0; default 0.08")->check(positive("m"));
+  c->add_option("--height", disc->H, "disc: layer height [m], > 0; default 0.12")->check(positive("m"));
+  c->add_option("--orifice", disc->d, "disc: orifice diameter [m], in (0, min(L, S)); default 0.014")->check(positive("m"));
+  c->add_option("--bead", disc->D, "disc: bead diameter [m], > 0; default 0.005")->check(positive("m"));
+  c->add_option("--rho-s", disc->rho_s, "disc: solid density [kg/m^3], > 0; default 2230")->check(positive("kg/m^3"));
+  c->add_option("--rho-f", disc->rho_f, "disc: fluid density [kg/m^3], > 0, < rho_s; default 850")->check(positive("kg/m^3"));
+  c->add_option("--mu", disc->mu, "disc: viscosity [Pa s], > 0; default 0.0183")->check(positive("Pa s"));
+  c->add_option("--points", *points, "flux values [-], in [2, 10000]; default 60")->check(CLI::Range(2, 10000));
+  c->add_option("--span", *span, "largest flux / chimney flux [-], in (0, 100]; default 1.3")->check(in_range(0.0, 100.0, true));
+  c->add_option("--out", *out, "output folder (created)")->required();
+  c->add_flag("--json", *as_json, "print the JSON summary on stdout");
+  c->add_flag("--quiet", *quiet, "no progress on stderr");
+  c->add_flag("--no-plot", *no_plot, "write the CSV only");
+  c->callback([=, &action] {
+    action = [=] {
+      const double kappa0 = kap->value();
+      json j;
+      if (*geometry == "band") {
+        const an::Band b0 = an::make_band(band->aperture, band->aspect, 0.0, "option");
+        io::ensure_output_dir(*out);
+        const an::BandThresholds t = an::band_thresholds(b0.aperture, b0.aspect);
+        io::CsvWriter csv(fs::path(*out) / "cavity.csv", {"qk", "qstar", "Hc_over_H"});
+        Progress prog("analytic cavity", "fluxes", *quiet);
+        for (int i = 0; i < *points; ++i) {
+          const double q = *span * t.chimney_qk * i / (*points - 1);
+          csv.row({q, kappa0 * q, an::band_cavity_height(an::Band{b0.aperture, b0.aspect, q})});
+          prog.update(i + 1, *points);
+        }
+        prog.finish();
+        csv.close();
+        j = {{"verb", "analytic cavity"}, {"geometry", "band"}, {"aperture", b0.aperture},
+             {"aspect", b0.aspect}, {"kappa0", kappa0}, {"cavity_qk", t.cavity_qk},
+             {"chimney_qk", t.chimney_qk}, {"cavity_qstar", kappa0 * t.cavity_qk},
+             {"chimney_qstar", kappa0 * t.chimney_qk}};
+      } else {
+        an::DiscSetup in = *disc;
+        in.porosity = kap->porosity;
+        in.kappa0 = kap->kappa0;
+        const an::DiscModel m(in);  // validates before anything is written
+        io::ensure_output_dir(*out);
+        const an::DiscThresholds t = m.thresholds();
+        const auto& s = m.setup();
+        io::CsvWriter csv(fs::path(*out) / "cavity.csv", {"Q_m3_per_s", "Q_l_per_h", "Hc_m", "Hc_over_H"});
+        Progress prog("analytic cavity", "fluxes", *quiet);
+        for (int i = 0; i < *points; ++i) {
+          const double q = *span * t.chimney_Q * i / (*points - 1);
+          const double hc = m.cavity_height(q);
+          csv.row({q, q * 3.6e6, hc, hc / s.H});
+          prog.update(i + 1, *points);
+        }
+        prog.finish();
+        csv.close();
+        j = {{"verb", "analytic cavity"}, {"geometry", "disc"}, {"L", s.L}, {"S", s.S}, {"H", s.H},
+             {"d", s.d}, {"D", s.D}, {"porosity", s.porosity}, {"kappa0", s.kappa0}, {"K", s.K},
+             {"rho_s", s.rho_s}, {"rho_f", s.rho_f}, {"mu", s.mu}, {"sigma0_Pa", s.sigma0},
+             {"cavity_Q", t.cavity_Q}, {"chimney_Q", t.chimney_Q}, {"cavity_y_m", t.cavity_y},
+             {"inlet_Pa_per_m3s", t.inlet_unit}};
+      }
+      j["csv"] = (fs::path(*out) / "cavity.csv").string();
+      io::write_json_atomic(fs::path(*out) / "cavity.json", j);
+      const std::string png = *no_plot ? std::string() : plot("cavity", *out, "cavity.png", *quiet);
+      j["png"] = png.empty() ? json(nullptr) : json(png);
+      io::write_json_atomic(fs::path(*out) / "cavity.json", j);
+      if (*as_json) std::cout << j.dump(2) << "\n";
+      return 0;
+    };
+  });
+}
+
+}  // namespace
+
+void register_analytic(CLI::App& parent, Action& action) {
+  auto* a = parent.add_subcommand("analytic", "Closed-form Darcy + effective-stress model (paper section 2.3, appendix)");
+  a->require_subcommand(1);
+  register_field(*a, action);
+  register_thresholds(*a, action);
+  register_diagram(*a, action);
+  register_cavity(*a, action);
+}
+
 }  // namespace fluidize::app

@@ -36,7 +36,7 @@ inline double mode_profile(double kh, double y_star) {
 // Tail sum_{n > N} r^n / n^2 by Euler's transformation of a power series:
 // sum_{m>=0} r^m f(m) = 1/(1-r) sum_k (r/(1-r))^k Delta^k f(0), f(m) = 1/(N+1+m)^2.
 // Asymptotic; stops at the smallest term. Returns the sum including the factor r^{N+1}.
-cd euler_tail_inv_sq(cd r, int n_direct) {
+cd euler_transform_tail(cd r, long n_direct) {
   constexpr int kK = 24;
   double f[kK + 1];
   for (int m = 0; m <= kK; ++m) {
@@ -58,7 +58,27 @@ cd euler_tail_inv_sq(cd r, int n_direct) {
     for (int m = 0; m < kK - k; ++m) f[m] = f[m + 1] - f[m];
     wk *= w;
   }
-  return std::pow(r, n_direct + 1) * sum / one_minus;
+  return std::pow(r, static_cast<double>(n_direct + 1)) * sum / one_minus;
+}
+
+// sum_{n > N} r^n / n^2 for |r| <= 1. The Euler transform needs N |1 - r| >> 1; closer to r = 1
+// (a band edge on the bottom) the terms are first summed directly up to N' = 40/|1 - r| (at most
+// 4e6; the Riemann zeta tail closes the sum at r = 1 exactly).
+cd tail_inv_sq(cd r, long n_direct) {
+  const double gap = std::abs(1.0 - r);
+  if (gap * static_cast<double>(n_direct) >= 40.0) return euler_transform_tail(r, n_direct);
+  constexpr long kMax = 4000000;
+  const long n2 = gap > 0.0 ? std::min(kMax, static_cast<long>(40.0 / gap) + 1) : kMax;
+  cd z = std::pow(r, static_cast<double>(n_direct)), sum = 0.0;
+  for (long n = n_direct + 1; n <= n2; ++n) {
+    z *= r;
+    const double nn = static_cast<double>(n);
+    sum += z / (nn * nn);
+  }
+  if (gap * static_cast<double>(n2) >= 40.0) return sum + euler_transform_tail(r, n2);
+  // |1 - r| < 1e-5: the remaining terms are r^n / n^2 with r^n ~ const over the tail.
+  const double N = static_cast<double>(n2);
+  return sum + std::pow(r, N) * (1.0 / N - 0.5 / (N * N) + 1.0 / (6.0 * N * N * N));
 }
 
 // Fourier evaluation at one point, fully general.
@@ -97,7 +117,7 @@ double fourier_point(const Band& b, double x, double y) {
     // sin(pi n a) cos(2 pi n x) e^{-n t} = (1/2) Im[(e^{-t + i alpha})^n + (e^{-t + i beta})^n]
     const double alpha = kPi * (a + 2.0 * x), beta = kPi * (a - 2.0 * x);
     const cd ra = std::polar(std::exp(-t), alpha), rb = std::polar(std::exp(-t), beta);
-    s += 0.5 * (euler_tail_inv_sq(ra, n_need) + euler_tail_inv_sq(rb, n_need)).imag();
+    s += 0.5 * (tail_inv_sq(ra, n_need) + tail_inv_sq(rb, n_need)).imag();
   }
   p += s / (kPi * kPi * a);
   return b.qk * p;
@@ -243,7 +263,7 @@ std::vector<double> band_pressure_grid(const Band& b, const std::vector<double>&
       for (std::size_t i = 0; i < nx; ++i) {
         const double alpha = kPi * (a + 2.0 * xs[i]), beta = kPi * (a - 2.0 * xs[i]);
         const cd ra = std::polar(std::exp(-t), alpha), rb = std::polar(std::exp(-t), beta);
-        row[i] += 0.5 * (euler_tail_inv_sq(ra, n_need) + euler_tail_inv_sq(rb, n_need)).imag() /
+        row[i] += 0.5 * (tail_inv_sq(ra, n_need) + tail_inv_sq(rb, n_need)).imag() /
                   (kPi * kPi * a);
       }
     }

@@ -78,7 +78,7 @@ DiscModel::DiscModel(const DiscSetup& setup) : s_(make_disc_setup(setup)) {
   // doubling k1 and the width, tests/analytic).
   const double wall = std::min(s_.L, s_.S);
   k1_ = 60.0 / wall;
-  k2_ = k1_ + 300.0 / wall;
+  k2_ = k1_ + 150.0 / wall;
   const double R = 0.5 * s_.d;
   const double kmax = std::max(k2_, 40.0 / s_.H);
   const int imax = static_cast<int>(std::ceil(kmax * s_.L / (2.0 * kPi)));
@@ -88,7 +88,9 @@ DiscModel::DiscModel(const DiscSetup& setup) : s_(make_disc_setup(setup)) {
       if (i == 0 && j == 0) continue;
       const double k = std::hypot(2.0 * kPi * i / s_.L, 2.0 * kPi * j / s_.S);
       if (k > kmax) continue;
-      modes_.push_back(Mode{k, disc_factor(k, R) / k, window(k, k1_, k2_)});
+      const double wk = window(k, k1_, k2_);
+      if (wk == 0.0 && k * s_.H > 20.0) continue;  // no windowed part, no finite-depth correction
+      modes_.push_back(Mode{k, disc_factor(k, R) / k, wk});
     }
   // Composite 8-point Gauss-Legendre on [0, k2], panels short against the J1 oscillation.
   const int panels = static_cast<int>(std::ceil(k2_ * R / 0.5)) + 16;
@@ -114,8 +116,13 @@ double DiscModel::axis_unit(double y) const {
   // e^{-ky}, which decays like e^{-k (2H - y)}).
   double sum = 0.0;
   for (const Mode& m : modes_) {
-    const double prof = profile(m.k, s_.H, y);
-    sum += m.phi_over_k * (m.window * prof + (1.0 - m.window) * (prof - std::exp(-m.k * y)));
+    const double e = std::exp(-m.k * y);
+    if (m.k * (2.0 * s_.H - y) > 40.0) {  // profile = e^{-ky} to round-off
+      sum += m.phi_over_k * m.window * e;
+    } else {
+      const double prof = profile(m.k, s_.H, y);
+      sum += m.phi_over_k * (m.window * prof + (1.0 - m.window) * (prof - e));
+    }
   }
   return p + sum / (s_.K * A);
 }
