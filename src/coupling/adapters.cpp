@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "io/vtk.hpp"
 
@@ -19,7 +21,7 @@ void DemGranular::set_external(std::span<const Vec3> force, std::span<const Vec3
 
 PfvFlow::PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, double period_x,
                  double period_z)
-    : flow_(params), inlet_(inlet) {
+    : params_(params), flow_(params), inlet_(inlet) {
   box_.period_x = period_x;
   box_.period_z = period_z;
   box_.top = 0.0;  // follows the top of the packing at each remesh
@@ -27,7 +29,22 @@ PfvFlow::PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, dou
 }
 
 void PfvFlow::remesh(std::span<const Vec3> positions, std::span<const double> radii) {
-  flow_.remesh(positions, radii, box_);
+  // flow.hpp: a ghost band too narrow for the current packing is detected at remesh
+  // (std::runtime_error). Loose, agitated layers (a chimney) need a wider band than the settled
+  // layer: widen it by 1.5x (up to the documented maximum 10) and rebuild, keeping the injection.
+  for (;;) {
+    try {
+      flow_.remesh(positions, radii, box_);
+      return;
+    } catch (const std::runtime_error& e) {
+      const bool ghost = std::string(e.what()).find("ghost") != std::string::npos;
+      if (!ghost || params_.ghost_band >= 10.0) throw;
+      params_.ghost_band = std::min(10.0, 1.5 * params_.ghost_band);
+      flow_ = pfv::FlowSolver(params_);
+      flow_.set_injection(inlet_);
+      ++ghost_widenings_;
+    }
+  }
 }
 
 void PfvFlow::set_injection(double Q) {

@@ -43,7 +43,10 @@ Schema build_schema() {
       {"fluid", "Pore fluid",
        {real_param("fluid.density", "kg/m3", 850.0, 0.0, 1e5, "fluid density rho_f (gravity acts on the buoyant weight)"),
         real_param("fluid.viscosity", "Pa.s", 0.0183, 0.0, 1e3, "dynamic viscosity mu", true),
-        real_param("fluid.permeability_factor", "-", 1.0, 0.0, 1e3, "factor on every throat conductance", true)}},
+        real_param("fluid.permeability_factor", "-", 1.0, 0.0, 1e3, "factor on every throat conductance", true),
+        string_param("fluid.solver", "cholmod", {"cholmod", "pcg"}, "pressure solver: Cholesky once per remesh + back-substitution, or warm-started PCG"),
+        real_param("fluid.pcg_tolerance", "-", 1e-8, 0.0, 1.0, "pcg: relative residual", true, true),
+        real_param("fluid.ghost_band", "D", 2.5, 1.0, 10.0, "width of the periodic ghost band of the pore model, in max diameters")}},
       {"injection", "Bottom inlet",
        {string_param("injection.shape", "band", {"band", "disc"}, "band |x - x0| < a/2 over the whole depth, or a disc"),
         real_param("injection.a_star", "-", 0.1, 0.0, 1.0, "band: aperture a* = a / l", true),
@@ -64,8 +67,8 @@ Schema build_schema() {
         real_param("schedule.max_duration", "s", 1.0, 0.0, kInf, "steady mode: cap on the level time (level flagged steady = 0)", true, true),
         real_param("schedule.settle", "s", 0.0, 0.0, kInf, "zero-flux time before the first level", false, true)}},
       {"remesh", "Pore network updates and fluid solve frequency",
-       {int_param("remesh.interval", 500, 0, 1e9, "DEM steps between remeshes (0 = only the displacement trigger)"),
-        real_param("remesh.max_displacement", "D", 0.1, 0.0, 100.0, "remesh when a grain moved more than this since the last remesh (0 = off)"),
+       {int_param("remesh.interval", 1000, 0, 1e9, "DEM steps between remeshes (0 = only the displacement trigger)"),
+        real_param("remesh.max_displacement", "D", 0.5, 0.0, 100.0, "remesh when a grain moved more than this since the last remesh (0 = off)"),
         int_param("remesh.fluid_interval", 1, 1, 1000, "DEM steps per pressure solve (1 = every step; forces held in between)")}},
       {"measure", "Porosity and height measurements",
        {real_param("measure.region_width", "m", 0.0, 0.0, kInf, "width of the porosity band above the inlet (0 = inlet width)", false, true),
@@ -111,6 +114,9 @@ InjectConfig read_inject_config(const io::Scenario& s) {
   c.fluid_density = s.real("fluid.density");
   c.viscosity = s.real("fluid.viscosity");
   c.permeability_factor = s.real("fluid.permeability_factor");
+  c.solver = s.str("fluid.solver");
+  c.pcg_tolerance = s.real("fluid.pcg_tolerance");
+  c.ghost_band = s.real("fluid.ghost_band");
   if (!(c.fluid_density < c.density))
     throw s.error("fluid.density", fmt::format("must be below particles.density = {:g} kg/m3 (grains must sink)", c.density));
 

@@ -31,6 +31,9 @@ struct InjectConfig {
   double fluid_density = 850.0;     ///< fluid.density ρf [kg/m³]
   double viscosity = 0.0183;        ///< fluid.viscosity μ [Pa·s]
   double permeability_factor = 1.0; ///< fluid.permeability_factor multiplies every conductance [-]
+  std::string solver = "cholmod";   ///< fluid.solver cholmod|pcg
+  double pcg_tolerance = 1e-8;      ///< fluid.pcg_tolerance relative residual of pcg [-]
+  double ghost_band = 2.5;          ///< fluid.ghost_band periodic ghost band [max diameters]
 
   // [injection]
   std::string shape = "band";  ///< injection.shape band|disc
@@ -49,8 +52,8 @@ struct InjectConfig {
   double settle = 0.0;          ///< schedule.settle zero-flux time before the first level [s]
 
   // [remesh]
-  long remesh_interval = 500;     ///< remesh.interval steps between remeshes (0 = no count trigger)
-  double remesh_displacement = 0.1; ///< remesh.max_displacement in D since the last remesh (0 = off)
+  long remesh_interval = 1000;    ///< remesh.interval steps between remeshes (0 = no count trigger)
+  double remesh_displacement = 0.5; ///< remesh.max_displacement in D since the last remesh (0 = off)
   long fluid_interval = 1;        ///< remesh.fluid_interval DEM steps per pressure solve
 
   // [measure]

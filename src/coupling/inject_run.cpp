@@ -155,21 +155,33 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   pfv::FlowParams fp;
   fp.viscosity = c.viscosity;
   fp.permeability_factor = c.permeability_factor;
+  fp.solver = c.solver == "pcg" ? pfv::LinearSolver::pcg : pfv::LinearSolver::cholmod;
+  fp.pcg_tolerance = c.pcg_tolerance;
+  fp.ghost_band = c.ghost_band;
   pfv::Injection inlet;
   inlet.shape = c.shape == "band" ? pfv::Aperture::band : pfv::Aperture::disc;
   inlet.x0 = c.x0_star * l;
   inlet.z0 = c.z0_star * s;
   inlet.width = width;
-  PfvFlow flow(fp, inlet, l, s);
 
   const BedState bed0 = measure_bed(ls, granular);
   res.aspect = bed0.height / l;
   // The pore model's own permeability of the initial layer, to calibrate Kozeny–Carman.
-  const auto perm = pfv::measure_permeability(granular.positions(), granular.radii(), l, s, fp);
+  pfv::PermeabilityResult perm;
+  for (;;) {  // widen the ghost band if this packing needs it (see PfvFlow::remesh)
+    try {
+      perm = pfv::measure_permeability(granular.positions(), granular.radii(), l, s, fp);
+      break;
+    } catch (const std::runtime_error& e) {
+      if (std::string(e.what()).find("ghost") == std::string::npos || fp.ghost_band >= 10.0) throw;
+      fp.ghost_band = std::min(10.0, 1.5 * fp.ghost_band);
+    }
+  }
   res.kappa0_pfv = perm.K * c.viscosity / (D * D);
   res.kappa0_kc = kozeny_carman_kappa0(bed0.porosity);
   res.scales.kc_factor = res.kappa0_pfv / res.kappa0_kc;
   ls.scales = res.scales;
+  PfvFlow flow(fp, inlet, l, s);
   if (c.shape == "band") {
     res.analytic_slope = analytic::band_inlet_pressure(
         analytic::make_band(res.aperture_star, std::clamp(res.aspect, 0.02, 50.0), 1.0));
@@ -212,6 +224,8 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   j["peak_q_star"] = peak_q;
   j["max_mass_residual"] = sum.max_mass_residual;
   j["cells"] = flow.cells();
+  j["ghost_band"] = flow.ghost_band();
+  j["ghost_widenings"] = flow.ghost_widenings();
   j["remeshes"] = t.remeshes;
   j["solves"] = t.solves;
   j["time_split_s"] = {{"dem", t.dem_s}, {"remesh", t.remesh_s}, {"solve", t.solve_s},
