@@ -18,23 +18,23 @@ Schema deposit_schema() {
   Schema s;
   s.push_back({"particles", "The spheres of the layer.",
                {int_param("particles.count", 5000, 1, 1e7, "number of spheres"),
-                real_param("particles.diameter", "m", 0.0166, 0, inf, "mean diameter D", true),
+                real_param("particles.diameter", "m", 0.0166, 0, inf, "mean diameter D", true, true),
                 real_param("particles.spread", "-", 0.02, 0, 0.5,
                            "diameters uniform in D (1 +- spread)", false, true),
-                real_param("particles.density", "kg/m^3", 2230, 0, inf, "solid density rho_s", true),
+                real_param("particles.density", "kg/m^3", 2230, 0, inf, "solid density rho_s", true, true),
                 int_param("particles.seed", 1, 0, 9007199254740992.0, "seed of the random cloud")}});
   s.push_back({"box", "Box: periodic in x and z by default, bottom plane at y = 0.",
-               {real_param("box.period_x", "m", 0.5312, 0, inf, "width l along x (period or wall distance)", true),
-                real_param("box.period_z", "m", 0.1162, 0, inf, "depth s along z (period or wall distance)", true),
+               {real_param("box.period_x", "m", 0.5312, 0, inf, "width l along x (period or wall distance)", true, true),
+                real_param("box.period_z", "m", 0.1162, 0, inf, "depth s along z (period or wall distance)", true, true),
                 bool_param("box.periodic_x", true, "periodic along x (false: frictional walls at x = 0 and l)"),
                 bool_param("box.periodic_z", true, "periodic along z (false: frictional walls at z = 0 and s)"),
                 bool_param("box.lid", false, "frictional lid at y = box.lid_height"),
-                real_param("box.lid_height", "m", 2.0, 0, inf, "height of the lid (used when box.lid)", true)}});
+                real_param("box.lid_height", "m", 2.0, 0, inf, "height of the lid (used when box.lid)", true, true)}});
   s.push_back({"fluid", "Fluid seen by the particles during deposition.",
                {real_param("fluid.density", "kg/m^3", 850, 0, inf,
-                           "rho_f; weight is (rho_s - rho_f) V g; 0 = dry")}});
+                           "rho_f; weight is (rho_s - rho_f) V g; 0 = dry", false, true)}});
   s.push_back({"contact", "Contact law (Cundall-Strack): kn = 2 E r1 r2/(r1+r2), ks = alpha kn, Coulomb friction.",
-               {real_param("contact.young", "Pa", 1e7, 0, inf, "Young modulus E", true),
+               {real_param("contact.young", "Pa", 1e7, 0, inf, "Young modulus E", true, true),
                 real_param("contact.stiffness_ratio", "-", 0.5, 0, 1e3, "alpha = ks/kn"),
                 real_param("contact.friction_deg", "deg", 30, 0, 90, "friction angle phi (restored at the end of deposition)", false, true),
                 real_param("contact.restitution", "-", 1.0, 0, 1,

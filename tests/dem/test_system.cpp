@@ -1,0 +1,191 @@
+// Invariants of the DEM engine: periodic contacts equal the in-box pair, momentum conservation,
+// neighbour list rebuilds keep the contact history, and the smoke deposition.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/constants.hpp"
+#include "core/rng.hpp"
+#include "dem/deposit.hpp"
+#include "dem/system.hpp"
+#include "io/scenario.hpp"
+
+namespace fluidize::dem {
+namespace {
+
+SystemConfig no_gravity() {
+  SystemConfig c;
+  c.gravity = 0.0;
+  c.boundaries.bottom = false;
+  c.contact.friction_deg = 30.0;
+  return c;
+}
+
+// Two overlapping spheres with given centre of the first and offset of the second; both have
+// velocities and spins so that normal, tangential and twisting terms are all exercised.
+System pair_at(const Vec3& a, const Vec3& offset) {
+  Packing p;
+  p.period_x = 0.2;
+  p.period_z = 0.15;
+  p.centers = {a, a + offset};
+  p.radii = {0.005, 0.0052};
+  System s(p, no_gravity());
+  s.set_dt(0.2 * s.dt());
+  s.velocities()[0] = {0.01, -0.02, 0.015};
+  s.velocities()[1] = {-0.01, 0.01, -0.005};
+  s.angular_velocities()[0] = {1.0, -2.0, 0.5};
+  s.angular_velocities()[1] = {-0.5, 3.0, 1.0};
+  return s;
+}
+
+void expect_same_history(System& inside, System& across, const std::string& what) {
+  int in_contact = 0;
+  for (int k = 0; k < 30; ++k) {
+    inside.step();
+    across.step();
+    in_contact += inside.pair_contact_count() > 0 ? 1 : 0;
+    EXPECT_EQ(inside.pair_contact_count(), across.pair_contact_count()) << what << ": same contacts";
+    for (int i = 0; i < 2; ++i) {
+      const Vec3 fa = inside.forces()[i], fb = across.forces()[i];
+      const Vec3 ta = inside.torques()[i], tb = across.torques()[i];
+      const double scale = norm(fa) + 1e-12, tscale = norm(ta) + 1e-15;
+      EXPECT_NEAR(norm(fa - fb), 0.0, 1e-8 * scale) << what << ": contact force equals the in-box pair";
+      EXPECT_NEAR(norm(ta - tb), 0.0, 1e-8 * tscale) << what << ": torque equals the in-box pair";
+    }
+  }
+  EXPECT_GE(in_contact, 3) << what << ": the pair must stay in contact for a few steps";
+}
+
+TEST(DemPeriodic, ContactAcrossXEqualsInBoxPair) {
+  const Vec3 off{0.0101, 0.001, 0.0005};
+  System inside = pair_at({0.05, 0.05, 0.07}, off);
+  System across = pair_at({0.2 - 0.004, 0.05, 0.07}, off);
+  expect_same_history(inside, across, "x period");
+}
+
+TEST(DemPeriodic, ContactAcrossZEqualsInBoxPair) {
+  const Vec3 off{0.0005, -0.001, 0.0101};
+  System inside = pair_at({0.05, 0.05, 0.07}, off);
+  System across = pair_at({0.05, 0.05, 0.15 - 0.003}, off);
+  expect_same_history(inside, across, "z period");
+}
+
+TEST(DemPeriodic, ContactAcrossCornerEqualsInBoxPair) {
+  const Vec3 off{0.007, 0.001, 0.007};
+  System inside = pair_at({0.05, 0.05, 0.07}, off);
+  System across = pair_at({0.2 - 0.002, 0.05, 0.15 - 0.003}, off);
+  expect_same_history(inside, across, "x and z periods");
+}
+
+TEST(DemInvariants, MomentumConservedWithoutWallsAndGravity) {
+  DepositParams dp;
+  dp.count = 300;
+  dp.diameter = 0.01;
+  dp.period_x = 0.1;
+  dp.period_z = 0.1;
+  dp.cloud_fraction = 0.3;
+  Packing p = random_cloud(dp);
+  SystemConfig c = no_gravity();
+  c.contact.restitution = 0.7;
+  System s(p, c);
+  Rng rng(3);
+  for (auto& v : s.velocities()) v = {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)};
+  for (auto& w : s.angular_velocities()) w = {rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)};
+  auto momentum = [&] {
+    Vec3 P{};
+    double scale = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      P += s.masses()[i] * s.velocities()[i];
+      scale += s.masses()[i] * norm(s.velocities()[i]);
+    }
+    return std::pair{P, scale};
+  };
+  const auto [p0, scale] = momentum();
+  const double ke0 = s.kinetic_energy();
+  s.run(3000);
+  const auto [p1, unused] = momentum();
+  EXPECT_GT(s.timings().rebuilds, 1) << "the Verlet list must have been rebuilt during the run";
+  EXPECT_LT(s.kinetic_energy(), ke0) << "inelastic collisions dissipate energy";
+  EXPECT_NEAR(norm(p1 - p0), 0.0, 1e-12 * scale) << "total momentum sum m v is conserved (Newton's third law)";
+}
+
+TEST(DemInvariants, ParallelStepMatchesSerial) {
+  DepositParams dp;
+  dp.count = 400;
+  dp.diameter = 0.01;
+  dp.period_x = 0.08;
+  dp.period_z = 0.08;
+  dp.cloud_fraction = 0.25;
+  Packing p = random_cloud(dp);
+  SystemConfig c;
+  c.local_damping = 0.2;
+  System a(p, c);
+  c.threads = 2;
+  System b(p, c);
+  a.run(1500);  // the cloud falls and first contacts form
+  b.run(1500);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, norm(a.positions()[i] - b.positions()[i]));
+  // Summation order differs between one and two threads, and granular dynamics amplify rounding
+  // differences exponentially; 1500 steps keep them far below the micrometre.
+  EXPECT_GT(a.pair_contact_count(), 0u) << "the test needs contacts";
+  EXPECT_LT(worst, 1e-9) << "two threads give the serial trajectory (same sums up to rounding)";
+}
+
+TEST(DemDeposit, SmokeReachesEquilibriumDenseAndWithoutLargeOverlap) {
+  const io::Scenario sc(std::string(FLUIDIZE_SOURCE_DIR) + "/studies/deposit/smoke.toml", deposit_schema());
+  const DepositParams p = deposit_params(sc);
+  const DepositResult r = deposit(p);
+  EXPECT_TRUE(r.converged) << "smoke deposition meets unbalanced < " << p.unbalanced << " within max_time";
+  EXPECT_LT(r.unbalanced, p.unbalanced) << "unbalanced force ratio at the end";
+  EXPECT_LT(r.max_overlap, 0.01) << "no overlap above 1 % of a radius";
+  const double n = layer_porosity(r.packing);
+  EXPECT_GT(n, 0.35) << "porosity band of a dense random packing of a small periodic box [0.35, 0.41]";
+  EXPECT_LT(n, 0.41) << "porosity band of a dense random packing of a small periodic box [0.35, 0.41]";
+  EXPECT_GT(r.coordination, 4.0) << "a settled frictional packing has coordination > 4";
+  for (std::size_t i = 0; i < r.packing.size(); ++i)
+    ASSERT_GE(r.packing.centers[i].y, r.packing.radii[i] * 0.99) << "no sphere sinks into the bottom";
+}
+
+TEST(DemDeposit, SlabPorosityOfOneSphereIsExact) {
+  Packing p;
+  p.period_x = 0.1;
+  p.period_z = 0.1;
+  p.centers = {{0.05, 0.05, 0.05}};
+  p.radii = {0.01};
+  const double vs = 4.0 / 3.0 * kPi * 1e-6;
+  EXPECT_NEAR(slab_porosity(p, 0.0, 0.1), 1.0 - vs / 1e-3, 1e-14) << "whole sphere in the slab";
+  EXPECT_NEAR(slab_porosity(p, 0.05, 0.1), 1.0 - 0.5 * vs / 5e-4, 1e-14) << "half sphere (cap formula)";
+}
+
+TEST(DemScenario, DocsScenarioMdMatchesSchema) {
+  std::ifstream f(std::string(FLUIDIZE_SOURCE_DIR) + "/docs/scenario.md");
+  ASSERT_TRUE(f.good()) << "docs/scenario.md must exist";
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string md = schema_markdown(deposit_schema());
+  EXPECT_NE(ss.str().find(md), std::string::npos)
+      << "docs/scenario.md must contain the generated deposit schema (run fluidize deposit --help-scenario)";
+}
+
+TEST(DemScenario, CrossKeyRulesNameFileAndKey) {
+  try {
+    const auto sc = io::Scenario::from_string("[fluid]\ndensity = 3000.0\n", "bad.toml", deposit_schema());
+    (void)deposit_params(sc);
+    FAIL() << "fluid density above solid density must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.toml: fluid.density = 3000"), std::string::npos) << e.what();
+  }
+  try {
+    const auto sc = io::Scenario::from_string("[box]\nperiod_z = 0.03\n", "bad.toml", deposit_schema());
+    (void)deposit_params(sc);
+    FAIL() << "a period below twice the cut-off must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("box.period_z"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace fluidize::dem
