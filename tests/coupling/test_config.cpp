@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "coupling/config.hpp"
@@ -63,4 +64,18 @@ TEST(InjectConfig, SchemaDocumentsEveryKey) {
   for (const char* k : {"packing.file", "schedule.tolerance", "remesh.fluid_interval", "injection.a_star",
                         "measure.region_width", "output.vtk_levels"})
     EXPECT_NE(md.find(k), std::string::npos) << "schema markdown lists " << k;
+}
+
+TEST(InjectConfig, StudyScenariosAreValid) {
+  const auto dir = std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/inject";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".toml") continue;
+    EXPECT_NO_THROW((void)load_inject_config(e.path())) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 5) << "smoke, paper, paper_a09 and the two viscosity variants";
+  const auto a09 = load_inject_config(dir / "paper_a09.toml");
+  EXPECT_DOUBLE_EQ(a09.a_star, 0.9);
+  EXPECT_EQ(load_inject_config(dir / "paper.toml").level_values().size(), 80u) << "paper cycle: 80 levels";
 }

@@ -86,15 +86,20 @@ TEST(InjectSmoke, LowFluxIsLinearAndOnTheAnalyticLine) {
         << ", H/l=" << res.aspect << ")";
 }
 
-TEST(InjectSmoke, SolvingEverySecondStepKeepsLevelPressures) {
-  InjectOptions o1, o2;
+TEST(InjectSmoke, SolvingEveryFourthStepKeepsLevelPressures) {
+  // The paper scenarios solve the pressure every 4 DEM steps. Compare with every-step solving on
+  // a static level and on one where the bed expands (q* = 1.4e-3, p* ~ 0.9 for a* = 0.2).
+  auto c1 = low_flux_config(1), c4 = low_flux_config(4);
+  c1.levels = c4.levels = {1e-4, 1.4e-3};
+  InjectOptions o1, o4;
   o1.out = out_dir("fi1");
-  o2.out = out_dir("fi2");
-  o1.quiet = o2.quiet = true;
-  const auto a = run_inject(low_flux_config(1), o1);
-  const auto b = run_inject(low_flux_config(2), o2);
+  o4.out = out_dir("fi4");
+  o1.quiet = o4.quiet = true;
+  const auto a = run_inject(c1, o1);
+  const auto b = run_inject(c4, o4);
   ASSERT_EQ(a.summary.levels.size(), b.summary.levels.size());
   for (std::size_t i = 0; i < a.summary.levels.size(); ++i)
-    EXPECT_NEAR(b.summary.levels[i].p_star, a.summary.levels[i].p_star, 0.01 * a.summary.levels[i].p_star)
-        << "fluid solved every 2 steps: level p* within 1 % of every-step solving";
+    EXPECT_NEAR(b.summary.levels[i].p_star, a.summary.levels[i].p_star, 0.02 * a.summary.levels[i].p_star)
+        << "fluid solved every 4 steps: level p* within 2 % of every-step solving (level " << i << ")";
+  EXPECT_LT(b.summary.timings.solves, a.summary.timings.solves / 3) << "about a quarter of the solves";
 }
