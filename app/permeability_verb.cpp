@@ -2,14 +2,18 @@
 // packing by the PFV model under a uniform upward flux through the whole bottom.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "analytic/band.hpp"
 #include "app/cli.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
+#include "io/csv.hpp"
 #include "io/packing_file.hpp"
 #include "io/vtk.hpp"
 #include "pfv/flow.hpp"
@@ -39,6 +43,66 @@ void write_network_vtk(const std::filesystem::path& dir, const pfv::FlowSolver& 
   io::write_vtp(dir / "pore_network.vtp", d);
 }
 
+/// Band-injection check (paper figs. 13-14): the same frozen packing with a band a* at the box
+/// centre, compared with the analytic field p = (q/K) p*(x*, y*) using the packing's own K.
+/// Bin averages (pore-volume weighted) on an nbx x nby grid of (x*, y*); writes them to `csv`
+/// and returns the largest relative error away from the inlet (outside |x*| < 0.15 for
+/// y* < 0.25) and below y* = 0.75, plus the inlet pressures.
+struct BandCheck {
+  double max_rel_error = 0, p_inlet_pfv = 0, p_inlet_analytic = 0;
+  int bins = 0;
+};
+BandCheck band_check(const Packing& p, const pfv::FlowParams& params, double k, double h_eq,
+                     double a_star, const std::string& csv) {
+  pfv::FlowSolver flow(params);
+  flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
+  const double x0 = 0.5 * p.period_x, flux = 1e-5;
+  flow.set_injection({pfv::Aperture::band, x0, 0.0, a_star * p.period_x, flux});
+  flow.solve();
+  const double h = h_eq;  // the homogeneous layer equivalent to the packing (see PermeabilityResult)
+  const double scale = flux / p.period_z / k;
+  const analytic::Band band = analytic::make_band(a_star, h / p.period_x, 1.0, "option");
+  const pfv::PoreNetwork net = flow.network();
+  constexpr int nbx = 32, nby = 12;
+  std::vector<double> w(nbx * nby, 0.0), pn(nbx * nby, 0.0), pa(nbx * nby, 0.0);
+  for (std::size_t c = 0; c < net.pore_center.size(); ++c) {
+    if (net.pore_kind[c] == 2) continue;
+    const Vec3& x = net.pore_center[c];
+    double xs = (x.x - x0) / p.period_x;
+    xs -= std::round(xs);
+    const double ys = std::clamp(x.y / h, 0.0, 1.0);
+    const int bx = std::min(nbx - 1, static_cast<int>((xs + 0.5) * nbx));
+    const int by = std::min(nby - 1, static_cast<int>(ys * nby));
+    const auto b = static_cast<std::size_t>(by * nbx + bx);
+    const double v = net.pore_volume[c];
+    w[b] += v;
+    pn[b] += v * net.pore_pressure[c];
+    pa[b] += v * scale * analytic::band_pressure(band, xs, ys);
+  }
+  BandCheck out;
+  io::CsvWriter writer(csv, {"x_star", "y_star", "p_pfv_Pa", "p_analytic_Pa", "rel_error",
+                             "away_from_inlet"});
+  for (int by = 0; by < nby; ++by) {
+    for (int bx = 0; bx < nbx; ++bx) {
+      const auto b = static_cast<std::size_t>(by * nbx + bx);
+      if (!(w[b] > 0)) continue;
+      const double xc = (bx + 0.5) / nbx - 0.5, yc = (by + 0.5) / nby;
+      const double num = pn[b] / w[b], an = pa[b] / w[b];
+      const double err = (num - an) / an;
+      const bool away = yc < 0.75 && !(std::abs(xc) < 0.15 && yc < 0.25);
+      if (away) {
+        out.max_rel_error = std::max(out.max_rel_error, std::abs(err));
+        ++out.bins;
+      }
+      writer.row({xc, yc, num, an, err, away ? 1.0 : 0.0});
+    }
+  }
+  writer.close();
+  out.p_inlet_pfv = flow.inlet_pressure();
+  out.p_inlet_analytic = scale * analytic::band_inlet_pressure(band);
+  return out;
+}
+
 }  // namespace
 
 void register_permeability(CLI::App& parent, Action& action) {
@@ -51,6 +115,8 @@ void register_permeability(CLI::App& parent, Action& action) {
     bool xyzr = false;
     std::string up = "z";
     double period_x = 0.0, period_z = 0.0;
+    double band = 0.0;
+    std::string band_csv;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = parent.add_subcommand(
@@ -67,6 +133,11 @@ void register_permeability(CLI::App& parent, Action& action) {
       ->check(positive())->capture_default_str();
   cmd->add_flag("--json", o->json, "print a JSON summary on stdout");
   cmd->add_option("--vtk", o->vtk, "write the pore network DIR/pore_network.vtp for ParaView");
+  cmd->add_option("--band-check", o->band_csv,
+                  "also inject through a band a* (--band) at the box centre and write the "
+                  "bin-averaged PFV vs analytic pressures to this CSV");
+  cmd->add_option("--band", o->band, "aperture a* = a / l of --band-check [-]")
+      ->check(in_range(0, 1, true, false))->default_val(0.1);
   cmd->add_flag("--xyzr", o->xyzr, "read a whitespace `x y z r` file (YADE export)");
   cmd->add_option("--up", o->up, "vertical axis of the --xyzr file")
       ->check(CLI::IsMember({"x", "y", "z"}))->capture_default_str();
@@ -101,6 +172,11 @@ void register_permeability(CLI::App& parent, Action& action) {
       const auto mb = flow.mass_balance();
       const auto& t = flow.timings();
       if (!o->vtk.empty()) write_network_vtk(o->vtk, flow);
+      BandCheck bc;
+      const pfv::PermeabilityResult pr =
+          pfv::measure_permeability(p.centers, p.radii, p.period_x, p.period_z, params);
+      if (!o->band_csv.empty())
+        bc = band_check(p, params, pr.K_bulk, pr.height_equivalent, o->band, o->band_csv);
       if (o->json) {
         nlohmann::json j;
         j["K"] = k;
@@ -115,13 +191,26 @@ void register_permeability(CLI::App& parent, Action& action) {
         j["viscosity_Pa_s"] = o->viscosity;
         j["inlet_pressure_Pa"] = dp;
         j["K_kozeny_carman"] = kkc;
+        j["K_bulk"] = pr.K_bulk;
+        j["height_equivalent_m"] = pr.height_equivalent;
         j["mass_balance_residual"] = mb.max_residual / (q * area);
         j["triangulate_s"] = t.triangulate_s;
         j["geometry_s"] = t.geometry_s;
         j["factorize_s"] = t.factorize_s;
         j["solve_ms"] = 1e3 * t.solve_s;
+        if (!o->band_csv.empty()) {
+          j["band_a_star"] = o->band;
+          j["band_max_rel_error_away"] = bc.max_rel_error;
+          j["band_bins_compared"] = bc.bins;
+          j["band_inlet_pressure_pfv_Pa"] = bc.p_inlet_pfv;
+          j["band_inlet_pressure_analytic_Pa"] = bc.p_inlet_analytic;
+        }
         fmt::print("{}\n", j.dump(2));
       } else {
+        if (!o->band_csv.empty())
+          fmt::print("band a* = {:g}: max relative error away from the inlet {:.3f} over {} bins; "
+                     "inlet pressure PFV {:.4g} Pa, analytic {:.4g} Pa\n",
+                     o->band, bc.max_rel_error, bc.bins, bc.p_inlet_pfv, bc.p_inlet_analytic);
         fmt::print("spheres {}  pores {}  throats {}  porosity {:.4f}  H {:.4g} m  D {:.4g} m\n",
                    p.size(), flow.pores(), flow.throats(), n, h, d);
         fmt::print("K = {:.5g} m^2/(Pa s)  kappa0 = K mu/D^2 = {:.5g}  (Kozeny-Carman K = {:.5g})\n",

@@ -314,6 +314,26 @@ PermeabilityResult measure_permeability(std::span<const Vec3> centers,
   const double d = 2 * rsum / static_cast<double>(radii.size());
   r.kappa0 = r.K * params.viscosity / (d * d);
   r.porosity = flow.porosity();
+  {
+    // least-squares line through the pore pressures of 0.2 H < y < 0.7 H, weighted by volume
+    const PoreNetwork net = flow.network();
+    double sw = 0, sy = 0, sp = 0, syy = 0, syp = 0;
+    for (std::size_t c = 0; c < net.pore_center.size(); ++c) {
+      const double y = net.pore_center[c].y;
+      if (net.pore_kind[c] != 0 || y < 0.2 * r.height || y > 0.7 * r.height) continue;
+      const double w = net.pore_volume[c], pc = net.pore_pressure[c];
+      sw += w; sy += w * y; sp += w * pc; syy += w * y * y; syp += w * y * pc;
+    }
+    const double var = syy * sw - sy * sy;
+    if (sw > 0 && var > 0) {
+      const double slope = (syp * sw - sy * sp) / var;
+      const double icpt = (sp - slope * sy) / sw;
+      if (slope < 0) {
+        r.K_bulk = q / -slope;
+        r.height_equivalent = -icpt / slope;
+      }
+    }
+  }
   r.cells = flow.pores();
   r.throats = flow.throats();
   r.timings = flow.timings();

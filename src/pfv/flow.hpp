@@ -189,6 +189,11 @@ struct PermeabilityResult {
   double porosity = 0.0;   ///< from the pores
   double inlet_pressure = 0.0;  ///< Δp [Pa]
   double height = 0.0;     ///< top plane height H [m]
+  /// Bulk values from a linear fit of the pore pressure p(y) over 0.2 H < y < 0.7 H (away from
+  /// the wall and the loose top layer): K_bulk = q / |dp/dy|, and the height where the fit
+  /// reaches p = 0 (the equivalent free-surface height of a homogeneous layer).
+  double K_bulk = 0.0;
+  double height_equivalent = 0.0;
   std::size_t cells = 0, throats = 0;
   FlowTimings timings;
 };

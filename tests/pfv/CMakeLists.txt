@@ -7,3 +7,8 @@ fluidize_add_test(pfv_verification_tests
   SOURCES test_pfv_analytic.cpp
   LIBS fluidize_pfv fluidize_analytic fluidize_core
   LABELS "pfv;verification")
+# Smoke run of the permeability study (1000-sphere packing): K, band error map, VTK.
+add_test(NAME pfv_permeability_demo_smoke
+  COMMAND ${CMAKE_COMMAND} -E env FLUIDIZE_SMOKE=1 FLUIDIZE_BIN=$<TARGET_FILE:fluidize>
+          ${PROJECT_SOURCE_DIR}/studies/permeability/demo ${PROJECT_BINARY_DIR}/smoke/permeability)
+set_tests_properties(pfv_permeability_demo_smoke PROPERTIES LABELS "pfv;smoke" TIMEOUT 300)
