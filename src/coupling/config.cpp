@@ -31,7 +31,7 @@ Schema build_schema() {
                         "packing file in the fluidize v1 format (what `fluidize deposit` writes), "
                         "relative to the scenario file")}},
       {"particles", "Grains (same keys and meaning as in the deposit scenario)",
-       {real_param("particles.density", "kg/m3", 2230.0, 0.0, 1e5, "grain density rho_s", true)}},
+       {real_param("particles.density", "kg/m^3", 2230.0, 0.0, 1e5, "grain density rho_s", true)}},
       {"contact", "Contact law (same keys as in the deposit scenario)",
        {real_param("contact.young", "Pa", 1e7, 0.0, 1e12, "contact Young modulus E, kn = 2 E r1 r2/(r1+r2)", true),
         real_param("contact.stiffness_ratio", "-", 0.5, 0.0, 1e3, "ks/kn"),
@@ -41,8 +41,8 @@ Schema build_schema() {
       {"time", "Time step",
        {real_param("time.dt_factor", "-", 0.3, 0.0, 1.0, "dt = c min sqrt(m/kn)", true)}},
       {"fluid", "Pore fluid",
-       {real_param("fluid.density", "kg/m3", 850.0, 0.0, 1e5, "fluid density rho_f (gravity acts on the buoyant weight)"),
-        real_param("fluid.viscosity", "Pa.s", 0.0183, 0.0, 1e3, "dynamic viscosity mu", true),
+       {real_param("fluid.density", "kg/m^3", 850.0, 0.0, 1e5, "fluid density rho_f (gravity acts on the buoyant weight)"),
+        real_param("fluid.viscosity", "Pa s", 0.0183, 0.0, 1e3, "dynamic viscosity mu", true),
         real_param("fluid.permeability_factor", "-", 1.0, 0.0, 1e3, "factor on every throat conductance", true),
         string_param("fluid.solver", "cholmod", {"cholmod", "pcg"}, "pressure solver: Cholesky once per remesh + back-substitution, or warm-started PCG"),
         real_param("fluid.pcg_tolerance", "-", 1e-8, 0.0, 1.0, "pcg: relative residual", true, true),
@@ -54,10 +54,10 @@ Schema build_schema() {
         real_param("injection.x0_star", "-", 0.5, 0.0, 1.0, "inlet centre x0 / l"),
         real_param("injection.z0_star", "-", 0.5, 0.0, 1.0, "disc centre z0 / s")}},
       {"schedule", "Flux levels and the rule that ends each level",
-       {string_param("schedule.unit", "q_star", {"q_star", "flux"}, "unit of levels, max, step: q* or Q [m3/s]"),
-        real_array("schedule.levels", "q* or m3/s", 0.0, kInf, "explicit levels; when given, max/step/down are ignored"),
-        real_param("schedule.max", "q* or m3/s", 2.3e-3, 0.0, kInf, "ramp: highest level (largest multiple of step not above it)", true, true),
-        real_param("schedule.step", "q* or m3/s", 5.7e-5, 0.0, kInf, "ramp: increment (paper: 5.7e-5)", true, true),
+       {string_param("schedule.unit", "q_star", {"q_star", "flux"}, "unit of levels, max, step: q* or Q [m^3/s]"),
+        real_array("schedule.levels", "q* or m^3/s", 0.0, kInf, "explicit levels; when given, max/step/down are ignored"),
+        real_param("schedule.max", "q* or m^3/s", 2.3e-3, 0.0, kInf, "ramp: highest level (largest multiple of step not above it)", true, true),
+        real_param("schedule.step", "q* or m^3/s", 5.7e-5, 0.0, kInf, "ramp: increment (paper: 5.7e-5)", true, true),
         bool_param("schedule.down", true, "ramp: come back down to 0 after the top"),
         string_param("schedule.hold", "steady", {"steady", "duration"}, "a level ends when steady (with a cap) or after a fixed duration"),
         real_param("schedule.duration", "s", 0.2, 0.0, kInf, "duration mode: simulated time per level", true, true),
@@ -118,7 +118,7 @@ InjectConfig read_inject_config(const io::Scenario& s) {
   c.pcg_tolerance = s.real("fluid.pcg_tolerance");
   c.ghost_band = s.real("fluid.ghost_band");
   if (!(c.fluid_density < c.density))
-    throw s.error("fluid.density", fmt::format("must be below particles.density = {:g} kg/m3 (grains must sink)", c.density));
+    throw s.error("fluid.density", fmt::format("must be below particles.density = {:g} kg/m^3 (grains must sink)", c.density));
 
   c.shape = s.str("injection.shape");
   c.a_star = s.real("injection.a_star");

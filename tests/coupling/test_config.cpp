@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "coupling/config.hpp"
@@ -51,7 +53,7 @@ TEST(InjectConfig, BadInputNamesFileKeyValueAndRule) {
   EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[injection]\nshape = \"disc\"\n"),
             "run.toml: injection.diameter = 0: must be > 0 m when injection.shape = \"disc\"");
   EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[fluid]\ndensity = 3000\n"),
-            "run.toml: fluid.density = 3000: must be below particles.density = 2230 kg/m3 (grains must sink)");
+            "run.toml: fluid.density = 3000: must be below particles.density = 2230 kg/m^3 (grains must sink)");
   EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[schedule]\nstep = 0.01\n"),
             "run.toml: schedule.step = 0.01: must be <= schedule.max = 0.0023");
   EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[remesh]\ninterval = 0\nmax_displacement = 0\n"),
@@ -78,4 +80,12 @@ TEST(InjectConfig, StudyScenariosAreValid) {
   const auto a09 = load_inject_config(dir / "paper_a09.toml");
   EXPECT_DOUBLE_EQ(a09.a_star, 0.9);
   EXPECT_EQ(load_inject_config(dir / "paper.toml").level_values().size(), 80u) << "paper cycle: 80 levels";
+}
+
+TEST(InjectConfig, DocsScenarioHoldsTheGeneratedTable) {
+  std::ifstream in(std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "docs/scenario.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find(schema_markdown(inject_schema())), std::string::npos)
+      << "docs/scenario.md must contain `fluidize inject --help-scenario` verbatim (regenerate it)";
 }
