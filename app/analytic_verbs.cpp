@@ -149,6 +149,7 @@ void register_field(CLI::App& parent, Action& action) {
                       {"qk", b.qk},
                       {"qstar", b.qk * kappa0},
                       {"kappa0", kappa0},
+                      {"porosity", kap->kappa0 > 0.0 ? json(nullptr) : json(kap->porosity)},
                       {"method", *method},
                       {"nx", *nx},
                       {"ny", *ny},
@@ -302,7 +303,8 @@ void register_cavity(CLI::App& parent, Action& action) {
         prog.finish();
         csv.close();
         j = {{"verb", "analytic cavity"}, {"geometry", "band"}, {"aperture", b0.aperture},
-             {"aspect", b0.aspect}, {"kappa0", kappa0}, {"cavity_qk", t.cavity_qk},
+             {"aspect", b0.aspect}, {"kappa0", kappa0},
+             {"porosity", kap->kappa0 > 0.0 ? json(nullptr) : json(kap->porosity)}, {"cavity_qk", t.cavity_qk},
              {"chimney_qk", t.chimney_qk}, {"cavity_qstar", kappa0 * t.cavity_qk},
              {"chimney_qstar", kappa0 * t.chimney_qk}};
       } else {
