@@ -27,7 +27,7 @@ out = args[3] if len(args) > 3 else None
 N = len(rows)
 rmin = min(r[3] for r in rows)
 verlet = 0.05 * rmin
-gap = 2.0 * verlet
+gap = 5.0 * verlet  # both bounds are enlarged by verletDist: the gap must exceed 2 verletDist
 ytop = max(r[1] + r[3] for r in rows)
 
 from yade import utils
@@ -61,6 +61,7 @@ t0 = time.time()
 O.run(steps, True)
 wall = time.time() - t0
 ymin2 = min(b.state.pos[1] - b.shape.radius for b in O.bodies if isinstance(b.shape, Sphere))
+fallen = sum(1 for b in O.bodies if isinstance(b.shape, Sphere) and b.state.pos[1] - b.shape.radius < -0.1 * rmin)
 split = {}
 for e in O.engines:
     name = e.__class__.__name__
@@ -70,7 +71,7 @@ res = {"peer": "yade", "version": "2023.02a", "packing": os.path.abspath(path), 
        "dt": dt, "threads": 1, "wall_s": wall, "us_per_particle_step": wall / (steps * N) * 1e6,
        "warmup_steps": warm, "warmup_s": warm_s, "contacts": contacts,
        "coordination": 2.0 * contacts / N, "min_bottom_gap_after_warmup": ymin,
-       "min_bottom_gap_end": ymin2, "engine_split_s": split, "unbalanced_force": utils.unbalancedForce(),
+       "min_bottom_gap_end": ymin2, "fallen_through_bottom": fallen, "engine_split_s": split, "unbalanced_force": utils.unbalancedForce(),
        "machine": pl.machine(), "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
 if out:
     with open(out + ".tmp", "w") as f:

@@ -1,6 +1,7 @@
 # YADE 2023.02a periodic deposition -> fluidize packing v1.
 #
-#   yade -n -j1 -x bench/peers/yade_deposit.py OUT.csv N PERIOD_X_IN_D PERIOD_Z_IN_D [SEED [DEPOSITION_FRICTION_DEG [UNB1 KE1]]]
+#   yade -n -j1 -x bench/peers/yade_deposit.py OUT.csv N PERIOD_X_IN_D PERIOD_Z_IN_D [SEED [DEPOSITION_FRICTION_DEG [UNB1 KE1 [MAX1]]]]
+#   MAX1: cap on the phase-1 steps (default 400000); a frictionless layer creeps for very long.
 #   UNB1, KE1: the phase-1 stopping thresholds (unbalanced force, kinetic energy / (weight D)),
 #   default 1e-2 and 1e-6; the committed 5-deg packings and yade_periodic_1000_dense used 1e-3 1e-9.
 #
@@ -31,6 +32,7 @@ seed = int(args[4]) if len(args) > 4 else 1
 phi_dep_deg = float(args[5]) if len(args) > 5 else 5.0
 unb1 = float(args[6]) if len(args) > 6 else 1e-2
 ke1 = float(args[7]) if len(args) > 7 else 1e-6
+max1 = int(args[8]) if len(args) > 8 else 400000
 rng = random.Random(seed)
 
 rho_s, rho_f, g = 2230.0, 850.0, 9.81
@@ -120,7 +122,7 @@ def settle(max_steps, chunk=2000, tol_unb=1e-3, tol_ke=1e-9):
 
 # Phase 1 stops at the issue-3 threshold (unbalanced force < 0.01, kinetic energy small): a
 # frictionless layer keeps creeping slowly for a long time after that without changing much.
-ok1 = settle(400000, tol_unb=unb1, tol_ke=ke1)
+ok1 = settle(max1, tol_unb=unb1, tol_ke=ke1)
 # restore the final friction on the material and every existing contact
 O.materials[mat].frictionAngle = phi_final
 for I in O.interactions:
@@ -164,9 +166,9 @@ with open(tmp, "w") as f:
     f.write("# fluidize packing v1 period_x=%.17g period_z=%.17g\n" % (lx, lz))
     f.write("# made by YADE 2023.02a bench/peers/yade_deposit.py N=%d seed=%d: D=%.4g m +-2%% uniform, "
             "rho_s=%g, buoyant g=%.4g, E=%g, ks/kn=%g, friction %g deg deposition then 30 deg, "
-            "local damping 0.2, dt=%.4g s, steps=%d; bulk porosity %.4f (between 2D and top-3D), "
+            "local damping 0.2, dt=%.4g s, phase-1 stop unb<%g ke<%g or %d steps, steps=%d; bulk porosity %.4f (between 2D and top-3D), "
             "H=%.4f m = %.2f D, top sphere surface %.4f m\n" %
-            (N, seed, D, rho_s, g_buoy, E, alpha, phi_dep_deg, O.dt, O.iter, n_bulk, H, H / D, ytop_max))
+            (N, seed, D, rho_s, g_buoy, E, alpha, phi_dep_deg, O.dt, unb1, ke1, max1, O.iter, n_bulk, H, H / D, ytop_max))
     f.write("x,y,z,radius\n")
     for r in rows:
         f.write("%.17g,%.17g,%.17g,%.17g\n" % r)
