@@ -3,7 +3,11 @@
 // particle-step with the split neighbour search / contacts / integration.
 #include <fmt/format.h>
 
+#include <time.h>
+
+#include <algorithm>
 #include <chrono>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -19,6 +23,7 @@ void register_bench_dem(CLI::App& bench, Action& action) {
     std::string packing;
     long steps = 2000;
     long warmup = 200;
+    int repeat = 3;
     int threads = 1;
     double friction = 30.0;
     double damping = 0.0;
@@ -39,6 +44,8 @@ void register_bench_dem(CLI::App& bench, Action& action) {
       ->capture_default_str();
   cmd->add_option("--warmup", o->warmup, "untimed steps before timing")
       ->check(CLI::Range(0L, 100000000L))->capture_default_str();
+  cmd->add_option("--repeat", o->repeat, "timed repeats of --steps; the fastest is reported")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_option("--friction", o->friction, "contact friction angle [deg]")
@@ -77,12 +84,28 @@ void register_bench_dem(CLI::App& bench, Action& action) {
       cfg.threads = o->threads;
       dem::System sys(p, cfg);
       sys.run(o->warmup);
-      sys.reset_timings();
-      const auto t0 = std::chrono::steady_clock::now();
-      sys.run(o->steps);
-      const double wall =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const auto& tm = sys.timings();
+      auto cpu_now = [] {
+        timespec ts{};
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+        return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+      };
+      double wall = std::numeric_limits<double>::infinity(), cpu = 0.0;
+      std::vector<double> walls;
+      dem::StepTimings tm;
+      for (int rep = 0; rep < o->repeat; ++rep) {
+        sys.reset_timings();
+        const double c0 = cpu_now();
+        const auto t0 = std::chrono::steady_clock::now();
+        sys.run(o->steps);
+        const double w =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        walls.push_back(w);
+        if (w < wall) {
+          wall = w;
+          cpu = cpu_now() - c0;
+          tm = sys.timings();
+        }
+      }
       const double ps = static_cast<double>(sys.size()) * static_cast<double>(o->steps);
       const double us = wall / ps * 1e6;
       nlohmann::json j;
@@ -92,6 +115,9 @@ void register_bench_dem(CLI::App& bench, Action& action) {
       j["threads"] = o->threads;
       j["dt"] = sys.dt();
       j["wall_s"] = wall;
+      j["wall_s_repeats"] = walls;
+      j["cpu_s"] = cpu;
+      j["cpu_us_per_particle_step"] = cpu / ps * 1e6;
       j["us_per_particle_step"] = us;
       j["split_us_per_particle_step"] = {{"neighbour", tm.neighbour_s / ps * 1e6},
                                          {"contacts", tm.contacts_s / ps * 1e6},
@@ -112,6 +138,8 @@ void register_bench_dem(CLI::App& bench, Action& action) {
         fmt::print("  {:.4f} us per particle-step (neighbour {:.4f}, contacts {:.4f}, integration {:.4f})\n",
                    us, tm.neighbour_s / ps * 1e6, tm.contacts_s / ps * 1e6,
                    tm.integration_s / ps * 1e6);
+        fmt::print("  fastest of {} repeats; process CPU time {:.4f} us per particle-step\n",
+                   o->repeat, cpu / ps * 1e6);
         fmt::print("  rebuilds {}  pair contacts {}  list entries {}  unbalanced {:.3g}\n",
                    tm.rebuilds, sys.pair_contact_count(), sys.neighbour_entries(),
                    sys.unbalanced_force());

@@ -236,6 +236,13 @@ DepositResult deposit(const DepositParams& p, const DepositObserver& observer) {
     observer.snapshot(sys, sys.steps());
 
   res.packing = sys.packing();
+  // The packing format wants y >= r: lift the layer by the largest bottom overlap (a few
+  // micrometres; inter-particle contacts are unchanged).
+  double lift = 0.0;
+  for (std::size_t i = 0; i < res.packing.size(); ++i)
+    lift = std::max(lift, res.packing.radii[i] - res.packing.centers[i].y);
+  for (Vec3& c : res.packing.centers) c.y += lift;
+  res.bottom_lift = lift;
   sort_spatially(res.packing, 2.0 * p.diameter);
   res.steps = sys.steps();
   res.time = sys.time();

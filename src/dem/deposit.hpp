@@ -71,7 +71,8 @@ struct DepositSample {
 };
 
 struct DepositResult {
-  Packing packing;          ///< settled layer, sorted by cells
+  Packing packing;          ///< settled layer, sorted by cells, lifted by bottom_lift
+  double bottom_lift = 0.0; ///< largest overlap with the bottom, added to every y [m]
   long steps = 0;
   double time = 0.0;        ///< simulated [s]
   double wall_s = 0.0;      ///< wall-clock [s]

@@ -1,8 +1,8 @@
 // DEM engine implementation. Layout and hot loops:
 //   * one array per quantity (positions, velocities, spins, radii, ...), indexed by particle;
 //   * a half Verlet list (each pair once, j > i) in CSR form, built from a cell list with cells of
-//     size 2 r_max + skin, rebuilt only when the largest possible displacement since the last
-//     build exceeds skin/2 (bounded by the sum over steps of max|v| dt);
+//     size 2 r_max + skin, rebuilt only when the largest displacement since the last build
+//     exceeds skin/2 (checked exactly every step in the integration loop);
 //   * the contact history (tangential force, last normal, normal force, overlap) lives in the
 //     list entry and is carried to the new list on a rebuild;
 //   * OpenMP: each thread handles a contiguous range of list owners (balanced by entries) and
@@ -22,6 +22,12 @@
 
 #include "core/constants.hpp"
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define FLUIDIZE_DEM_CLONES __attribute__((target_clones("default", "arch=x86-64-v3")))
+#else
+#define FLUIDIZE_DEM_CLONES
+#endif
+
 namespace fluidize::dem {
 
 namespace {
@@ -37,6 +43,11 @@ struct Hist {
   Vec3 n;           ///< normal at the last step (i -> j)
   double fn = 0.0;  ///< normal force magnitude at the last step [N]
   double un = 0.0;  ///< overlap at the last step [m]; 0 = not in contact
+};
+
+/// Position and radius packed in 32 bytes: the one gather the pair loop does for every entry.
+struct alignas(32) PosRad {
+  double x, y, z, r;
 };
 
 struct WallHist {
@@ -74,7 +85,8 @@ struct System::Impl {
   double lx = 0, lz = 0, hlx = 0, hlz = 0;
   bool px = true, pz = true;
 
-  std::vector<Vec3> x, v, w, ext_f, ext_t, f_out, t_out;
+  std::vector<Vec3> x, v, w, ext_f, ext_t, f_out, t_out, x_build;
+  std::vector<PosRad> xr;  // copy of x and r for the pair loop
   std::vector<double> r, m, inv_m, inv_I, weight;
   std::vector<std::uint8_t> fixed;  // bit 0 translation, bit 1 rotation
 
@@ -87,7 +99,6 @@ struct System::Impl {
   std::vector<std::uint32_t> owner_split;
   std::vector<Wall> walls;
   bool dirty = true;
-  double drift = 0.0;
   double skin_abs = 0.0, rmax = 0.0, rmean = 0.0;
 
   // Cell list scratch.
@@ -159,6 +170,9 @@ struct System::Impl {
       if (pz) x[i].z -= lz * std::floor(x[i].z / lz);
     }
     rmean = rsum / static_cast<double>(n);
+    xr.resize(n);
+    for (std::size_t i = 0; i < n; ++i) xr[i] = {x[i].x, x[i].y, x[i].z, r[i]};
+    x_build = x;
     skin_abs = c.skin * 2.0 * rmean;
     const double cutoff = 2.0 * rmax + skin_abs;
     if (px) check(lx > 2.0 * cutoff, "period_x must exceed twice the cut-off 2 r_max + skin");
@@ -325,20 +339,20 @@ struct System::Impl {
         else wl.hist[p] = WallHist{};
       }
     }
+    x_build = x;
+    for (std::size_t p = 0; p < n; ++p) xr[p] = {x[p].x, x[p].y, x[p].z, r[p]};
     dirty = false;
-    drift = 0.0;
     ++tim.rebuilds;
   }
 
   // ---------------------------------------------------------------------------------------
   template <bool PX, bool PZ, bool VISC>
-  void pair_forces(int t) {
+  [[gnu::always_inline]] inline void pair_forces(int t) {
     Vec3* __restrict F = fbuf[static_cast<std::size_t>(t)].data();
     Vec3* __restrict Tq = tbuf[static_cast<std::size_t>(t)].data();
-    const Vec3* __restrict X = x.data();
+    const PosRad* __restrict P = xr.data();
     const Vec3* __restrict V = v.data();
     const Vec3* __restrict W = w.data();
-    const double* __restrict R = r.data();
     const double* __restrict M = m.data();
     const std::uint32_t* __restrict J = nj.data();
     Hist* __restrict H = hist.data();
@@ -347,16 +361,18 @@ struct System::Impl {
     const std::uint32_t i0 = owner_split[static_cast<std::size_t>(t)];
     const std::uint32_t i1 = owner_split[static_cast<std::size_t>(t) + 1];
     for (std::uint32_t i = i0; i < i1; ++i) {
-      const Vec3 xi = X[i], vi = V[i], wi = W[i];
-      const double ri = R[i];
+      const PosRad pi = P[i];
+      const Vec3 vi = V[i], wi = W[i];
+      const double ri = pi.r;
       Vec3 Fi{}, Ti{};
       const std::uint32_t k1 = nstart[i + 1];
       for (std::uint32_t k = nstart[i]; k < k1; ++k) {
         const std::uint32_t j = J[k];
-        Vec3 d = X[j] - xi;
+        const PosRad pj = P[j];
+        Vec3 d{pj.x - pi.x, pj.y - pi.y, pj.z - pi.z};
         if constexpr (PX) d.x = wrap_delta(d.x, Lx, Hx);
         if constexpr (PZ) d.z = wrap_delta(d.z, Lz, Hz);
-        const double rj = R[j];
+        const double rj = pj.r;
         const double rs = ri + rj;
         const double d2 = norm2(d);
         Hist& h = H[k];
@@ -407,7 +423,7 @@ struct System::Impl {
   }
 
   template <bool VISC>
-  void wall_forces(int t) {
+  [[gnu::always_inline]] inline void wall_forces(int t) {
     Vec3* __restrict F = fbuf[static_cast<std::size_t>(t)].data();
     Vec3* __restrict Tq = tbuf[static_cast<std::size_t>(t)].data();
     const double h_dt = 0.5 * dt, ksdt = ks_ratio * dt, tp = tanphi, cb = beta2;
@@ -454,12 +470,12 @@ struct System::Impl {
     }
   }
 
-  double integrate(int t) {
+  FLUIDIZE_DEM_CLONES double integrate(int t) {
     const std::size_t i0 = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
     const std::size_t i1 = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(T);
     const double d = cfg.local_damping, h = dt, hh = 0.5 * dt;
     const bool damp = d > 0.0;
-    double vmax2 = 0.0;
+    double disp2 = 0.0;
     for (std::size_t i = i0; i < i1; ++i) {
       Vec3 F = ext_f[i];
       F.y -= weight[i];
@@ -490,13 +506,20 @@ struct System::Impl {
         else if (xi.z < 0.0) xi.z += lz;
       }
       x[i] = xi;
+      xr[i].x = xi.x;
+      xr[i].y = xi.y;
+      xr[i].z = xi.z;
       if (!(fx & 2u)) w[i] += (h * inv_I[i]) * Tt;
-      vmax2 = std::max(vmax2, norm2(vi));
+      Vec3 dd = xi - x_build[i];
+      if (px) dd.x = wrap_delta(dd.x, lx, hlx);
+      if (pz) dd.z = wrap_delta(dd.z, lz, hlz);
+      disp2 = std::max(disp2, norm2(dd));
     }
-    return vmax2;
+    return disp2;
   }
 
-  void forces(int t) {
+  // Compiled twice (baseline x86-64 and x86-64-v3 with AVX2/FMA), chosen at load time.
+  FLUIDIZE_DEM_CLONES void forces(int t) {
     std::fill(fbuf[static_cast<std::size_t>(t)].begin(), fbuf[static_cast<std::size_t>(t)].end(), Vec3{});
     std::fill(tbuf[static_cast<std::size_t>(t)].begin(), tbuf[static_cast<std::size_t>(t)].end(), Vec3{});
     const bool visc = beta2 > 0.0;
@@ -541,8 +564,8 @@ struct System::Impl {
     tim.contacts_s += seconds(t1, tc);
     tim.integration_s += seconds(tc, t2);
     ++tim.steps;
-    drift += std::sqrt(vmax2) * dt;
-    if (drift > 0.5 * skin_abs) dirty = true;
+    // Largest displacement since the last build (vmax2 holds it squared).
+    if (vmax2 > 0.25 * skin_abs * skin_abs) dirty = true;
     time += dt;
     ++nsteps;
   }
@@ -586,6 +609,7 @@ void System::set_position(std::size_t i, const Vec3& p) {
   if (s.px) q.x -= s.lx * std::floor(q.x / s.lx);
   if (s.pz) q.z -= s.lz * std::floor(q.z / s.lz);
   s.x[i] = q;
+  s.xr[i] = {q.x, q.y, q.z, s.r[i]};
   s.dirty = true;
 }
 
