@@ -4,3 +4,15 @@ fluidize_add_test(coupling_tests
 fluidize_add_test(coupling_smoke_tests
   SOURCES test_smoke.cpp
   LIBS fluidize_coupling LABELS "smoke;coupling")
+
+# The study smoke run through the command line, and its bad-input path (exit status 2, message
+# naming the file).
+add_test(NAME inject_cli_smoke
+  COMMAND fluidize inject ${PROJECT_SOURCE_DIR}/studies/inject/smoke.toml
+          --out ${PROJECT_BINARY_DIR}/tests/coupling/out/cli_smoke --quiet --json)
+set_tests_properties(inject_cli_smoke PROPERTIES LABELS "smoke;coupling"
+  PASS_REGULAR_EXPRESSION "\"peak_p_star\"")
+add_test(NAME inject_cli_bad_input
+  COMMAND fluidize inject ${PROJECT_SOURCE_DIR}/studies/inject/no_such.toml --out ${PROJECT_BINARY_DIR}/tests/coupling/out/bad)
+set_tests_properties(inject_cli_bad_input PROPERTIES LABELS "unit;coupling"
+  PASS_REGULAR_EXPRESSION "no_such.toml: scenario = .*must be a readable TOML file")
