@@ -24,6 +24,7 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
     int repeat = 3;
     int steps = 50;
     std::string solver = "cholmod";
+    std::string ordering = "metis";
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
@@ -37,16 +38,20 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
       ->capture_default_str();
   cmd->add_option("--solver", o->solver, "linear solver")
       ->check(CLI::IsMember({"cholmod", "pcg"}))->capture_default_str();
+  cmd->add_option("--ordering", o->ordering, "CHOLMOD fill-reducing ordering")
+      ->check(CLI::IsMember({"metis", "geometric"}))->capture_default_str();
   cmd->add_flag("--json", o->json, "print a JSON summary on stdout");
   cmd->callback([o, &action] {
     action = [o] {
       const Packing p = io::read_packing(o->packing);
       pfv::FlowParams params;
       params.solver = o->solver == "pcg" ? pfv::LinearSolver::pcg : pfv::LinearSolver::cholmod;
+      params.ordering = o->ordering == "geometric" ? pfv::FillOrdering::geometric : pfv::FillOrdering::metis;
       pfv::FlowSolver flow(params);
       const double inf = std::numeric_limits<double>::infinity();
       double tri = inf, geo = inf, fac = inf, remesh = inf, rates = inf, solve = inf, forces = inf,
              step = inf;
+      double tri_c = inf, geo_c = inf, fac_c = inf, remesh_c = inf, step_c = inf;
       Rng rng(1);
       std::vector<Vec3> v(p.size());
       for (int r = 0; r < o->repeat; ++r) {
@@ -56,6 +61,10 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
         geo = std::min(geo, t.geometry_s);
         fac = std::min(fac, t.factorize_s);
         remesh = std::min(remesh, t.triangulate_s + t.geometry_s + t.factorize_s);
+        tri_c = std::min(tri_c, t.triangulate_cpu_s);
+        geo_c = std::min(geo_c, t.geometry_cpu_s);
+        fac_c = std::min(fac_c, t.factorize_cpu_s);
+        remesh_c = std::min(remesh_c, t.triangulate_cpu_s + t.geometry_cpu_s + t.factorize_cpu_s);
         flow.set_injection({pfv::Aperture::band, 0.5 * p.period_x, 0, 0.1 * p.period_x, 1e-4});
         for (int s = 0; s < o->steps; ++s) {
           for (auto& x : v) x = Vec3{rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)};
@@ -66,6 +75,7 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
           solve = std::min(solve, t.solve_s);
           forces = std::min(forces, t.forces_s);
           step = std::min(step, t.rates_s + t.solve_s + t.forces_s);
+          step_c = std::min(step_c, t.rates_cpu_s + t.solve_cpu_s + t.forces_cpu_s);
         }
       }
       if (o->json) {
@@ -74,6 +84,7 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
         j["cells"] = flow.pores();
         j["throats"] = flow.throats();
         j["solver"] = o->solver;
+        j["ordering"] = o->ordering;
         j["repeat"] = o->repeat;
         j["steps"] = o->steps;
         j["triangulate_s"] = tri;
@@ -84,6 +95,14 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
         j["solve_ms"] = 1e3 * solve;
         j["forces_ms"] = 1e3 * forces;
         j["step_ms"] = 1e3 * step;
+        j["triangulate_cpu_s"] = tri_c;
+        j["geometry_cpu_s"] = geo_c;
+        j["factorize_cpu_s"] = fac_c;
+        j["remesh_cpu_s"] = remesh_c;
+        j["step_cpu_ms"] = 1e3 * step_c;
+        j["analyse_cpu_s"] = flow.timings().analyse_cpu_s;
+        j["factor_nnz"] = flow.timings().factor_nnz;
+        j["factor_flops"] = flow.timings().factor_flops;
         fmt::print("{}\n", j.dump(2));
       } else {
         fmt::print("spheres {}  pores {}  throats {}  solver {}  (min of {} remeshes x {} steps)\n",
@@ -92,6 +111,8 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
                    remesh, tri, geo, fac);
         fmt::print("step {:.3f} ms = rates {:.3f} + solve {:.3f} + forces {:.3f}\n", 1e3 * step,
                    1e3 * rates, 1e3 * solve, 1e3 * forces);
+        fmt::print("process CPU: remesh {:.4f} s (triangulate {:.4f}, geometry {:.4f}, factorize "
+                   "{:.4f}), step {:.3f} ms\n", remesh_c, tri_c, geo_c, fac_c, 1e3 * step_c);
       }
       return 0;
     };

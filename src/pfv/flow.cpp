@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -22,6 +23,7 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 void check_params(const FlowParams& p) {
   auto num = [](double v) { return std::to_string(v); };
@@ -96,6 +98,7 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   if (!(box.period_x > 0) || !(box.period_z > 0))
     throw std::invalid_argument("pfv::remesh: periods must be > 0");
   const auto t0 = Clock::now();
+  const double c0 = cpu_now();
   m.lx = box.period_x;
   m.lz = box.period_z;
   std::vector<Vec3> wrapped(centers.begin(), centers.end());
@@ -124,14 +127,22 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
     }
   }
   m.timings.triangulate_s = seconds_since(t0);
+  m.timings.triangulate_cpu_s = cpu_now() - c0;
 
   const auto t1 = Clock::now();
+  const double c1 = cpu_now();
   m.geo = detail::build_geometry(mesh, wrapped, radii, m.lx, m.lz, m.top, m.params);
   m.timings.geometry_s = seconds_since(t1);
+  m.timings.geometry_cpu_s = cpu_now() - c1;
 
   const auto t2 = Clock::now();
+  const double c2 = cpu_now();
   m.solver.setup(m.geo, m.params);
   m.timings.factorize_s = seconds_since(t2);
+  m.timings.factorize_cpu_s = cpu_now() - c2;
+  m.timings.analyse_cpu_s = m.solver.analyse_cpu_s();
+  m.timings.factor_nnz = m.solver.factor_nnz();
+  m.timings.factor_flops = m.solver.factor_flops();
 
   m.nspheres = centers.size();
   m.meshed = true;
@@ -159,6 +170,7 @@ void FlowSolver::set_velocities(std::span<const Vec3> velocities) {
   if (velocities.size() != m.nspheres)
     throw std::invalid_argument("pfv::set_velocities: size differs from the meshed spheres");
   const auto t0 = Clock::now();
+  const double c0 = cpu_now();
   const auto& g = m.geo;
   const std::size_t n = g.pores();
   for (std::size_t c = 0; c < n; ++c) {
@@ -170,6 +182,7 @@ void FlowSolver::set_velocities(std::span<const Vec3> velocities) {
     m.rate[c] = r;
   }
   m.timings.rates_s = seconds_since(t0);
+  m.timings.rates_cpu_s = cpu_now() - c0;
 }
 
 void FlowSolver::clear_volume_rates() { std::fill(impl_->rate.begin(), impl_->rate.end(), 0.0); }
@@ -178,8 +191,10 @@ const std::vector<double>& FlowSolver::solve() {
   Impl& m = *impl_;
   if (!m.meshed) throw std::logic_error("pfv::solve before remesh");
   const auto t0 = Clock::now();
+  const double c0 = cpu_now();
   m.solver.solve(m.source, m.rate, m.pressure);
   m.timings.solve_s = seconds_since(t0);
+  m.timings.solve_cpu_s = cpu_now() - c0;
   return m.pressure;
 }
 
@@ -196,6 +211,7 @@ double FlowSolver::inlet_pressure() const {
 void FlowSolver::compute_forces() {
   Impl& m = *impl_;
   const auto t0 = Clock::now();
+  const double c0 = cpu_now();
   std::fill(m.force.begin(), m.force.end(), Vec3{});
   std::fill(m.torque.begin(), m.torque.end(), Vec3{});
   const auto& g = m.geo;
@@ -223,6 +239,7 @@ void FlowSolver::compute_forces() {
     m.wall_force += dp * g.throat_wall_force[t];
   }
   m.timings.forces_s = seconds_since(t0);
+  m.timings.forces_cpu_s = cpu_now() - c0;
 }
 
 const std::vector<Vec3>& FlowSolver::forces() const { return impl_->force; }

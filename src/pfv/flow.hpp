@@ -49,6 +49,12 @@ enum class LinearSolver {
   pcg,      ///< Jacobi-preconditioned conjugate gradient, warm-started from the last pressure
 };
 
+/// Fill-reducing ordering of the CHOLMOD factorization.
+enum class FillOrdering {
+  metis,      ///< METIS nested dissection on the graph (best fill, slower analysis)
+  geometric,  ///< nested dissection by coordinate bisection of the pore centres (fast analysis)
+};
+
 /// Parameters of the flow model (validated by the FlowSolver constructor; InputError otherwise).
 struct FlowParams {
   double viscosity = 0.0183;         ///< mu [Pa s], > 0
@@ -64,6 +70,7 @@ struct FlowParams {
   double g_min_ratio = 1e-4;
   double g_max_ratio = 100.0;
   LinearSolver solver = LinearSolver::cholmod;
+  FillOrdering ordering = FillOrdering::metis;
   double pcg_tolerance = 1e-10;  ///< relative residual of the PCG option, in (0, 1)
   int pcg_max_iterations = 20000;
 };
@@ -100,7 +107,14 @@ struct FlowTimings {
   double factorize_s = 0.0;    ///< matrix assembly + CHOLMOD analyse + factorize
   double rates_s = 0.0;        ///< last set_velocities
   double solve_s = 0.0;        ///< last solve
-  double forces_s = 0.0;       ///< last compute_forces
+  double forces_s = 0.0;        ///< last compute_forces
+  /// Process CPU seconds of the same phases (all threads summed): on a loaded machine this is
+  /// closer to the single-thread time of an idle one than the wall time.
+  double triangulate_cpu_s = 0.0, geometry_cpu_s = 0.0, factorize_cpu_s = 0.0;
+  double rates_cpu_s = 0.0, solve_cpu_s = 0.0, forces_cpu_s = 0.0;
+  double analyse_cpu_s = 0.0;  ///< part of factorize_cpu_s spent in the symbolic analysis
+  double factor_nnz = 0.0;     ///< nonzeros of the Cholesky factor
+  double factor_flops = 0.0;   ///< flops of the numeric factorization
 };
 
 /// Mass balance of the last solve [m^3/s]: injected = outflow_top + sum dV/dt (to round-off).

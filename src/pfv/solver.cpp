@@ -6,10 +6,59 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <ctime>
 #include <utility>
 #include <stdexcept>
 
 namespace fluidize::pfv::detail {
+
+namespace {
+
+/// Geometric nested dissection of the pore graph: split a set of pores at the median of its
+/// widest coordinate, order both halves recursively, and the pores of one side that touch the
+/// other (a vertex separator) last. O(n log n); reuses no state. `adj` is CSR without diagonal.
+void dissect(std::vector<int>& set, const std::vector<Vec3>& pos, const std::vector<int>& ptr,
+             const std::vector<int>& adj, std::vector<int>& side, std::vector<int>& order) {
+  if (set.size() <= 48) {
+    order.insert(order.end(), set.begin(), set.end());
+    return;
+  }
+  // try the three axes, keep the smallest separator
+  std::vector<int> best_left, best_right, best_sep;
+  std::vector<int> work(set);
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto mid = work.begin() + static_cast<std::ptrdiff_t>(work.size() / 2);
+    std::nth_element(work.begin(), mid, work.end(), [&](int a, int b) {
+      return pos[static_cast<std::size_t>(a)][axis] < pos[static_cast<std::size_t>(b)][axis];
+    });
+    for (auto it = work.begin(); it != mid; ++it) side[static_cast<std::size_t>(*it)] = 1;
+    for (auto it = mid; it != work.end(); ++it) side[static_cast<std::size_t>(*it)] = 2;
+    std::vector<int> sep, left_in;
+    for (auto it = work.begin(); it != mid; ++it) {
+      const int v = *it;
+      bool touches = false;
+      for (int q = ptr[static_cast<std::size_t>(v)]; q < ptr[static_cast<std::size_t>(v) + 1]; ++q)
+        if (side[static_cast<std::size_t>(adj[static_cast<std::size_t>(q)])] == 2) { touches = true; break; }
+      (touches ? sep : left_in).push_back(v);
+    }
+    for (int v : work) side[static_cast<std::size_t>(v)] = 0;
+    if (axis == 0 || sep.size() < best_sep.size()) {
+      best_sep = std::move(sep);
+      best_left = std::move(left_in);
+      best_right.assign(mid, work.end());
+    }
+  }
+  set.clear();
+  set.shrink_to_fit();
+  work.clear();
+  work.shrink_to_fit();
+  dissect(best_left, pos, ptr, adj, side, order);
+  dissect(best_right, pos, ptr, adj, side, order);
+  order.insert(order.end(), best_sep.begin(), best_sep.end());
+}
+
+}  // namespace
 
 struct PressureSolver::Impl {
   cholmod_common cc{};
@@ -29,6 +78,7 @@ struct PressureSolver::Impl {
   std::vector<int> row_ptr, col;
   std::vector<double> val, diag;
   std::vector<double> x_last;
+  double analyse_cpu_s = 0, flops = 0;
 
   Impl() {
     cholmod_start(&cc);
@@ -60,6 +110,8 @@ PressureSolver::PressureSolver(PressureSolver&&) noexcept = default;
 PressureSolver& PressureSolver::operator=(PressureSolver&&) noexcept = default;
 std::size_t PressureSolver::unknowns() const { return impl_->pore_of.size(); }
 int PressureSolver::last_iterations() const { return impl_->iterations; }
+double PressureSolver::analyse_cpu_s() const { return impl_->analyse_cpu_s; }
+double PressureSolver::factor_flops() const { return impl_->flops; }
 double PressureSolver::factor_nnz() const {
   if (!impl_->L) return 0.0;
   // supernodal: xsize is the number of entries stored
@@ -151,7 +203,32 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
     }
   }
   Ap[nu] = static_cast<int>(pos);
-  m.L = cholmod_analyze(A, &m.cc);
+  const double c0 = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+  if (params.ordering == FillOrdering::geometric) {
+    // adjacency without the diagonal, pore centres of the unknowns
+    std::vector<int> ptr(nu + 1, 0), adj;
+    adj.reserve(m.col.size());
+    std::vector<Vec3> centre(nu);
+    for (std::size_t i = 0; i < nu; ++i) {
+      centre[i] = geo.center[static_cast<std::size_t>(m.pore_of[i])];
+      for (int q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q)
+        if (m.col[static_cast<std::size_t>(q)] != static_cast<int>(i)) adj.push_back(m.col[static_cast<std::size_t>(q)]);
+      ptr[i + 1] = static_cast<int>(adj.size());
+    }
+    std::vector<int> set(nu), order, side(nu, 0);
+    order.reserve(nu);
+    for (std::size_t i = 0; i < nu; ++i) set[i] = static_cast<int>(i);
+    dissect(set, centre, ptr, adj, side, order);
+    m.cc.nmethods = 1;
+    m.cc.method[0].ordering = CHOLMOD_GIVEN;
+    m.L = cholmod_analyze_p(A, order.data(), nullptr, 0, &m.cc);
+  } else {
+    m.cc.nmethods = 1;
+    m.cc.method[0].ordering = CHOLMOD_METIS;
+    m.L = cholmod_analyze(A, &m.cc);
+  }
+  m.analyse_cpu_s = static_cast<double>(std::clock()) / CLOCKS_PER_SEC - c0;
+  m.flops = m.cc.fl;
   if (!m.L) { cholmod_free_sparse(&A, &m.cc); throw std::runtime_error("pfv: CHOLMOD analyse failed"); }
   cholmod_factorize(A, m.L, &m.cc);
   cholmod_free_sparse(&A, &m.cc);

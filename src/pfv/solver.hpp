@@ -26,6 +26,8 @@ class PressureSolver {
   [[nodiscard]] std::size_t unknowns() const;
   [[nodiscard]] int last_iterations() const;  ///< PCG iterations of the last solve (0 for CHOLMOD)
   [[nodiscard]] double factor_nnz() const;    ///< nonzeros of the Cholesky factor
+  [[nodiscard]] double analyse_cpu_s() const;  ///< CPU time of the last symbolic analysis
+  [[nodiscard]] double factor_flops() const;   ///< flop count of the factorization
 
  private:
   struct Impl;
