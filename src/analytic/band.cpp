@@ -123,34 +123,74 @@ double fourier_point(const Band& b, double x, double y) {
   return b.qk * p;
 }
 
+// The image rows that matter at height y*: weights (-1)^j and rho_j = exp(-2 pi (H/l)|y* - 2j|),
+// j = 0, then 1, -1, 2, -2, ... until the bound on the rest (|Im Li2(z)| <= |z|/(1 - |z|), rows
+// decaying geometrically) is below kTol relative to the O(1) row sum scale.
+struct RowWeights {
+  int count = 0;
+  double sign[512];
+  double rho[512];
+};
+void image_rows(double asp, double y, RowWeights& w) {
+  w.count = 0;
+  w.sign[w.count] = 1.0;
+  w.rho[w.count++] = std::exp(-2.0 * kPi * asp * y);
+  const double ratio = std::exp(-4.0 * kPi * asp);
+  for (int j = 1; w.count + 2 <= 512; ++j) {
+    const double sign = (j % 2 == 0) ? 1.0 : -1.0;
+    for (double d : {2.0 * j - y, 2.0 * j + y}) {
+      w.sign[w.count] = sign;
+      w.rho[w.count++] = std::exp(-2.0 * kPi * asp * d);
+    }
+    const double rho_next = std::exp(-2.0 * kPi * asp * (2.0 * (j + 1) - y));
+    if (4.0 * rho_next / ((1.0 - rho_next) * (1.0 - ratio)) < kTol) break;
+  }
+}
+
+// Sum over the image rows for one x*, given cos/sin of 2 pi (x* +- a*/2).
+double images_rows(const RowWeights& w, double cp, double sp, double cm, double sm) {
+  double s = 0.0;
+  for (int r = w.count - 1; r >= 0; --r)  // small rows first
+    s += w.sign[r] * (im_li2_polar(w.rho[r], cp, sp) - im_li2_polar(w.rho[r], cm, sm));
+  return s;
+}
+
 // Image rows: p*/q*_k = (H/l)(1 - y*) + 1/(2 pi^2 a*) sum_j (-1)^j
 //   [Im Li2(zeta_j(x* + a*/2)) - Im Li2(zeta_j(x* - a*/2))],
 // zeta_j(u) = exp(-2 pi (H/l) |y* - 2 j|) e^{2 pi i u}: row j holds the sources of sign (-1)^j
 // at height 2 j H; the periodic sum over the horizontal images of a row is ln|2 sin(pi z/l)|,
 // whose linear part (pi |Y| / l) sums over the rows to the mean gradient (H/l)(1 - y*).
+struct EdgeTrig {
+  double cp, sp, cm, sm;
+};
+EdgeTrig edge_trig(double x, double a) {
+  // Angles reduced to (-pi, pi] (the reflection formula uses arg z).
+  auto red = [](double t) { return t - 2.0 * kPi * std::round(t / (2.0 * kPi)); };
+  const double tp = red(2.0 * kPi * (x + 0.5 * a)), tm = red(2.0 * kPi * (x - 0.5 * a));
+  return {std::cos(tp), std::sin(tp), std::cos(tm), std::sin(tm)};
+}
+
 double images_point(const Band& b, double x, double y) {
   const double a = b.aperture, asp = b.aspect;
   const double lin = asp * (1.0 - y);
   if (a >= 1.0) return b.qk * lin;
-  const cd ep = std::polar(1.0, 2.0 * kPi * (x + 0.5 * a));
-  const cd em = std::polar(1.0, 2.0 * kPi * (x - 0.5 * a));
-  auto row = [&](double dist) {  // dist = |y* - 2j| >= 0
-    const double rho = std::exp(-2.0 * kPi * asp * dist);
-    return im_li2(rho * ep) - im_li2(rho * em);
-  };
-  double s = row(y);  // j = 0
-  // Rows j = 1, -1, 2, -2, ...: distances 2j - y and 2j + y.
-  const double ratio = std::exp(-4.0 * kPi * asp);
-  for (int j = 1; j < 100000; ++j) {
-    const double sign = (j % 2 == 0) ? 1.0 : -1.0;
-    const double d1 = 2.0 * j - y, d2 = 2.0 * j + y;
-    s += sign * (row(d1) + row(d2));
-    // |Im Li2(z)| <= |z| / (1 - |z|) and the row weights decay geometrically: bound the rest.
-    const double rho_next = std::exp(-2.0 * kPi * asp * (2.0 * (j + 1) - y));
-    const double bound = 4.0 * rho_next / ((1.0 - rho_next) * (1.0 - ratio));
-    if (bound < kTol * std::max(1.0, std::abs(s))) break;
+  const EdgeTrig t = edge_trig(x, a);
+  RowWeights w;
+  image_rows(asp, y, w);
+  return b.qk * (lin + images_rows(w, t.cp, t.sp, t.cm, t.sm) / (2.0 * kPi * kPi * a));
+}
+
+// For a grid symmetric about x* = 0 the field is computed once per |x*|: mirror[i] = index of
+// an earlier node at -xs[i], or i itself.
+std::vector<std::size_t> mirror_map(const std::vector<double>& xs) {
+  std::vector<std::size_t> m(xs.size());
+  const std::size_t n = xs.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    m[i] = i;
+    const std::size_t k = n - 1 - i;
+    if (k < i && std::abs(xs[k] + xs[i]) < 1e-14) m[i] = k;
   }
-  return b.qk * (lin + s / (2.0 * kPi * kPi * a));
+  return m;
 }
 
 }  // namespace
@@ -219,23 +259,48 @@ std::vector<double> band_pressure_grid(const Band& b, const std::vector<double>&
                                        const std::vector<double>& ys, Method m) {
   const std::size_t nx = xs.size(), ny = ys.size();
   std::vector<double> out(nx * ny, 0.0);
-  if (m == Method::images || b.aperture >= 1.0) {
+  const std::vector<std::size_t> mirror = mirror_map(xs);
+  if (b.aperture >= 1.0) {
     for (std::size_t j = 0; j < ny; ++j)
-      for (std::size_t i = 0; i < nx; ++i) out[j * nx + i] = band_pressure(b, xs[i], ys[j], m);
+      for (std::size_t i = 0; i < nx; ++i) out[j * nx + i] = b.qk * b.aspect * (1.0 - ys[j]);
+    return out;
+  }
+  if (m == Method::images) {
+    std::vector<EdgeTrig> trig(nx);
+    for (std::size_t i = 0; i < nx; ++i) trig[i] = edge_trig(xs[i], b.aperture);
+    const double scale = 1.0 / (2.0 * kPi * kPi * b.aperture);
+    RowWeights w;
+    for (std::size_t j = 0; j < ny; ++j) {
+      image_rows(b.aspect, ys[j], w);
+      double* row = &out[j * nx];
+      const double lin = b.aspect * (1.0 - ys[j]);
+      for (std::size_t i = 0; i < nx; ++i) {
+        if (mirror[i] != i) {
+          row[i] = row[mirror[i]];
+          continue;
+        }
+        const EdgeTrig& t = trig[i];
+        row[i] = b.qk * (lin + images_rows(w, t.cp, t.sp, t.cm, t.sm) * scale);
+      }
+    }
     return out;
   }
   // Fourier, separable: table of sin(pi n a) cos(2 pi n x_i) / (pi^2 n^2 a), then per row a
   // dot product with the mode profiles; rows near the bottom add the Euler tail per point.
   const double a = b.aperture, asp = b.aspect;
-  const int n_direct = fourier_direct_modes(asp);
+  // More direct modes than the point path: a row's direct sum is cheap, per-point tails are not.
+  const int n_direct = std::max(1024, fourier_direct_modes(asp));
   std::vector<double> table(static_cast<std::size_t>(n_direct) * nx);
+  std::vector<double> coef(static_cast<std::size_t>(n_direct));
+  for (int n = 1; n <= n_direct; ++n) {
+    const double nn = n;
+    coef[n - 1] = std::sin(kPi * nn * a) / (kPi * kPi * nn * nn * a);
+  }
   for (std::size_t i = 0; i < nx; ++i) {
     const double cx = std::cos(2.0 * kPi * xs[i]);
     double cos_prev = 1.0, cos_n = cx;
     for (int n = 1; n <= n_direct; ++n) {
-      const double nn = n;
-      table[static_cast<std::size_t>(n - 1) * nx + i] =
-          std::sin(kPi * nn * a) * cos_n / (kPi * kPi * nn * nn * a);
+      table[static_cast<std::size_t>(n - 1) * nx + i] = coef[n - 1] * cos_n;
       const double cn = 2.0 * cx * cos_n - cos_prev;
       cos_prev = cos_n;
       cos_n = cn;
@@ -261,13 +326,14 @@ std::vector<double> band_pressure_grid(const Band& b, const std::vector<double>&
     }
     if (need_tail) {
       for (std::size_t i = 0; i < nx; ++i) {
+        if (mirror[i] != i) continue;
         const double alpha = kPi * (a + 2.0 * xs[i]), beta = kPi * (a - 2.0 * xs[i]);
         const cd ra = std::polar(std::exp(-t), alpha), rb = std::polar(std::exp(-t), beta);
         row[i] += 0.5 * (tail_inv_sq(ra, n_need) + tail_inv_sq(rb, n_need)).imag() /
                   (kPi * kPi * a);
       }
     }
-    for (std::size_t i = 0; i < nx; ++i) row[i] *= b.qk;
+    for (std::size_t i = 0; i < nx; ++i) row[i] = mirror[i] != i ? row[mirror[i]] : row[i] * b.qk;
   }
   return out;
 }

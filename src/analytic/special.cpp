@@ -80,4 +80,52 @@ cd li2(cd z) {
 
 double im_li2(cd z) { return li2(z).imag(); }
 
+namespace {
+// Bernoulli series for (re, im) = Li2(zr + i zi) with Re z <= 1/2, |z| <= 1, real arithmetic.
+inline void li2_bernoulli_real(double zr, double zi, double& out_r, double& out_i) {
+  const double wr = 1.0 - zr, wi = -zi;
+  const double ur = -0.5 * std::log(wr * wr + wi * wi), ui = -std::atan2(wi, wr);
+  const double u2r = ur * ur - ui * ui, u2i = 2.0 * ur * ui;
+  double ar = kCoef.back(), ai = 0.0;
+  for (int k = static_cast<int>(kCoef.size()) - 2; k >= 0; --k) {
+    const double tr = ar * u2r - ai * u2i + kCoef[static_cast<std::size_t>(k)];
+    ai = ar * u2i + ai * u2r;
+    ar = tr;
+  }
+  const double u3r = u2r * ur - u2i * ui, u3i = u2r * ui + u2i * ur;
+  out_r = ur - 0.25 * u2r + (u3r * ar - u3i * ai);
+  out_i = ui - 0.25 * u2i + (u3r * ai + u3i * ar);
+}
+}  // namespace
+
+double im_li2_polar(double rho, double c, double s) {
+  if (rho < 0.35) {
+    // sum rho^m sin(m theta) / m^2 with the Chebyshev recurrence for sin(m theta).
+    double sm1 = 0.0, sm = s, pm = rho, sum = 0.0;
+    for (int m = 1; m <= 40; ++m) {
+      sum += pm * sm / static_cast<double>(m * m);
+      pm *= rho;
+      if (pm < 1e-18) break;
+      const double sn = 2.0 * c * sm - sm1;
+      sm1 = sm;
+      sm = sn;
+    }
+    return sum;
+  }
+  const double zr = rho * c, zi = rho * s;
+  double lr = 0.0, li = 0.0;
+  if (zr > 0.5) {
+    // Li2(z) = pi^2/6 - ln(z) ln(1-z) - Li2(1-z); Im of the product with ln z = (ln rho, theta).
+    const double wr = 1.0 - zr, wi = -zi;
+    const double w2 = wr * wr + wi * wi;
+    if (w2 < 1e-300) return 0.0;
+    const double lnz_r = std::log(rho), lnz_i = std::atan2(s, c);
+    const double lnw_r = 0.5 * std::log(w2), lnw_i = std::atan2(wi, wr);
+    li2_bernoulli_real(wr, wi, lr, li);
+    return -(lnz_r * lnw_i + lnz_i * lnw_r) - li;
+  }
+  li2_bernoulli_real(zr, zi, lr, li);
+  return li;
+}
+
 }  // namespace fluidize::analytic

@@ -12,4 +12,8 @@ std::complex<double> li2(std::complex<double> z);
 /// Im Li2(z) for |z| <= 1; for z = e^{i theta} this is the Clausen function Cl2(theta).
 double im_li2(std::complex<double> z);
 
+/// Im Li2(rho e^{i theta}) for 0 <= rho <= 1 from rho, cos(theta), sin(theta) (theta in (-pi, pi]),
+/// with real arithmetic only (the hot path of the image-source sums). Same accuracy as im_li2.
+double im_li2_polar(double rho, double cos_t, double sin_t);
+
 }  // namespace fluidize::analytic

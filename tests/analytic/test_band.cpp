@@ -25,6 +25,14 @@ TEST(Dilogarithm, KnownValues) {
   EXPECT_NEAR(std::abs(li2(z) - s), 0.0, 1e-15) << "Li2 power series sum z^k/k^2";
 }
 
+TEST(Dilogarithm, RealArithmeticPathMatchesComplex) {
+  for (double rho : {0.0, 0.1, 0.34, 0.36, 0.6, 0.9, 0.999, 1.0})
+    for (double t : {-3.1, -1.2, -0.05, 0.0, 0.3, 1.0, 2.0, 3.14159}) {
+      const double ref = im_li2(std::polar(rho, t));
+      EXPECT_NEAR(im_li2_polar(rho, std::cos(t), std::sin(t)), ref, 2e-15) << "Im Li2 at rho=" << rho << " theta=" << t;
+    }
+}
+
 // (a) images vs (b) Fourier at points away from the band edges, several a*, H/l.
 TEST(BandPressure, ImagesAgreeWithFourier) {
   for (double a : {0.02, 0.1, 0.5, 0.8, 0.97})
