@@ -65,19 +65,34 @@ struct FlowSolver::Impl {
   Vec3 wall_force;
   FlowTimings timings;
 
+  // aperture share of every pore, recomputed only when the mesh or the aperture changes (a flux
+  // schedule only rescales it)
+  std::vector<double> share;
+  Injection share_of;
+  bool share_valid = false;
+
   void distribute_injection() {
     source.assign(geo.pores(), 0.0);
     if (!meshed || injection.shape == Aperture::none) return;
-    double total = 0.0;
-    for (std::size_t c = 0; c < geo.pores(); ++c) {
-      if (geo.kind[c] != detail::PoreKind::bottom) continue;
-      const double a = detail::aperture_area(geo.bottom_triangle[c], injection, lx, lz);
-      source[c] = a;
-      total += a;
+    const bool same = share_valid && share_of.shape == injection.shape &&
+                      share_of.x0 == injection.x0 && share_of.z0 == injection.z0 &&
+                      share_of.width == injection.width;
+    if (!same) {
+      share.assign(geo.pores(), 0.0);
+      double total = 0.0;
+      for (std::size_t c = 0; c < geo.pores(); ++c) {
+        if (geo.kind[c] != detail::PoreKind::bottom) continue;
+        const double a = detail::aperture_area(geo.bottom_triangle[c], injection, lx, lz);
+        share[c] = a;
+        total += a;
+      }
+      if (!(total > 0))
+        throw std::runtime_error("pfv: the injection aperture covers no bottom pore");
+      for (auto& x : share) x /= total;
+      share_of = injection;
+      share_valid = true;
     }
-    if (!(total > 0))
-      throw std::runtime_error("pfv: the injection aperture covers no bottom pore");
-    for (auto& s : source) s *= injection.flux / total;
+    for (std::size_t c = 0; c < source.size(); ++c) source[c] = share[c] * injection.flux;
   }
 };
 
@@ -146,6 +161,7 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
 
   m.nspheres = centers.size();
   m.meshed = true;
+  m.share_valid = false;
   m.rate.assign(m.geo.pores(), 0.0);
   m.pressure.assign(m.geo.pores(), 0.0);
   m.force.assign(m.nspheres, Vec3{});

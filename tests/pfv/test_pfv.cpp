@@ -115,6 +115,10 @@ TEST(PfvSolve, MassBalanceWithMovingSpheres) {
   EXPECT_NEAR(b.injected, b.outflow_top + b.volume_rate, 1e-10 * 2e-5)
       << "mass balance: sum Q = top outflow + sum dV/dt";
   EXPECT_LT(b.max_residual, 1e-10 * 2e-5) << "continuity residual of every pore";
+  // a flux schedule on the same aperture rescales the sources
+  flow.set_injection({Aperture::band, 0.3 * p.period_x, 0.0, 0.2 * p.period_x, 4e-5});
+  flow.solve();
+  EXPECT_NEAR(flow.mass_balance().injected, 4e-5, 1e-18) << "injected flux follows a new Q";
   // total pore volume is fixed by the box: sum of all rates (free and p = 0 pores) is zero
   flow.set_injection({Aperture::none, 0, 0, 0, 0});
   flow.solve();
