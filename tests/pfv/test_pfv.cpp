@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <string>
 #include <cmath>
 #include <numeric>
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "io/packing_file.hpp"
 #include "pfv/flow.hpp"
 #include "pfv/geometry.hpp"
 #include "tests/pfv/packings.hpp"
@@ -220,6 +223,41 @@ TEST(PfvParams, BadParametersAreInputErrors) {
   p = FlowParams{};
   p.ghost_band = 0.2;
   EXPECT_THROW(FlowSolver{p}, InputError) << "ghost_band must be in [1, 10]";
+}
+
+}  // namespace
+}  // namespace fluidize::pfv
+
+namespace fluidize::pfv {
+namespace {
+
+TEST(PfvPermeability, YadeDensePackingWithinFactor15OfKozenyCarman) {
+  const std::string path = FLUIDIZE_SOURCE_DIR "/studies/data/yade_periodic_1000_dense.csv";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "YADE packing not committed: " << path;
+  const Packing p = io::read_packing(path);
+  const FlowParams params;
+  const auto r = measure_permeability(p.centers, p.radii, p.period_x, p.period_z, params);
+  double rs = 0;
+  for (double x : p.radii) rs += x;
+  const double d = 2 * rs / static_cast<double>(p.size());
+  const double n = r.porosity;
+  const double kkc = d * d * n * n * n / (180.0 * params.viscosity * (1 - n) * (1 - n));
+  EXPECT_GT(r.K, kkc / 1.5) << "YADE-made dense packing: K within 1.5x of Kozeny-Carman, n = " << n;
+  EXPECT_LT(r.K, kkc * 1.5) << "YADE-made dense packing: K within 1.5x of Kozeny-Carman, n = " << n;
+}
+
+TEST(PfvSolve, DiscInjectionMassBalanceAndInletPressure) {
+  const Packing p = testing::fcc_packing(5, 4, 3, 0.0166, 1.06, 0.01, 9);
+  FlowSolver flow(FlowParams{});
+  flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
+  flow.set_injection({Aperture::disc, 0.5 * p.period_x, 0.5 * p.period_z, 0.3 * p.period_z, 1e-5});
+  flow.solve();
+  const MassBalance b = flow.mass_balance();
+  EXPECT_NEAR(b.outflow_top, 1e-5, 1e-10 * 1e-5) << "steady disc injection: top outflow = Q";
+  double pmax = 0;
+  for (double x : flow.network().pore_pressure) pmax = std::max(pmax, x);
+  EXPECT_GT(flow.inlet_pressure(), 0.0) << "positive inlet pressure";
+  EXPECT_LE(flow.inlet_pressure(), pmax * (1 + 1e-12)) << "flux-weighted mean <= max pressure";
 }
 
 }  // namespace
