@@ -207,6 +207,10 @@ Band make_band(double aperture, double aspect, double qk, const char* where) {
 }
 
 double band_pressure(const Band& b, double x_star, double y_star, Method m) {
+  // The series are valid inside the layer (and just above it, for derivatives at the surface).
+  if (!(y_star >= 0.0 && y_star <= 1.01) || !std::isfinite(x_star))
+    throw bad_input("band_pressure", "(x*, y*)", fmt::format("({:g}, {:g})", x_star, y_star),
+                    "y* must be in [0, 1] and x* finite");
   return m == Method::images ? images_point(b, x_star, y_star) : fourier_point(b, x_star, y_star);
 }
 

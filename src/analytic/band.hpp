@@ -45,6 +45,7 @@ struct Band {
 Band make_band(double aperture, double aspect, double qk, const char* where = "band");
 
 /// Normalised excess pressure p*(x*, y*) (see the convention above). Exact (both methods).
+/// y* outside [0, 1] (beyond a 1 % margin above the surface) throws InputError.
 double band_pressure(const Band& b, double x_star, double y_star, Method m = Method::fourier);
 
 /// Normalised vertical effective stress sigma'* = (y* - 1) + p*  (paper eq. 10; fluidized >= 0).

@@ -84,6 +84,8 @@ def plot_fields(args):
         norm, cmap = TwoSlopeNorm(0.0, -1.0, top), "RdBu_r"
     for k, ((xs, ys, z), meta) in enumerate(zip(fields, metas)):
         ax = axes[k // cols][k % cols]
+        if quantity == "p":  # own scale per panel: the isobars' shape is the point of figure 4
+            levels = np.linspace(0.0, np.percentile(z, 99.5), 21)
         zc = np.clip(z, levels[0], levels[-1])
         cs = ax.contourf(xs, ys, zc, levels=levels, cmap=cmap, norm=norm, extend="max")
         if quantity == "p":
@@ -91,6 +93,9 @@ def plot_fields(args):
         elif z.max() >= 0.0:
             ax.contour(xs, ys, z, levels=[0.0], colors="k", linewidths=1.8)
             ax.contourf(xs, ys, z, levels=[0.0, np.inf], colors="none", hatches=["//"])
+        if quantity == "p":
+            cb = fig.colorbar(cs, ax=ax, shrink=0.9, format="%.2f", pad=0.02)
+            cb.set_label(label, fontsize=9)
         ax.set_aspect(aspect)
         ax.set_xlabel("$x^* = x/l$ [-]")
         ax.set_ylabel("$y^* = y/H$ [-]")
@@ -99,8 +104,9 @@ def plot_fields(args):
         ax.set_title(f"({chr(97 + k)}) $a^*$ = {meta['aperture']:g}, $q^*$ = {meta['qstar']:.5f}, "
                      f"$q^*_k$ = {meta['qk']:.3f}\n{regime}; inlet $p^*$ = {meta['inlet_p_star']:.3f}", fontsize=9)
         ax.axvspan(-meta["aperture"] / 2, meta["aperture"] / 2, ymin=0, ymax=0.025, color="orange")
-    cb = fig.colorbar(cs, ax=axes.ravel().tolist(), shrink=0.85, format="%.2f", pad=0.02)
-    cb.set_label(label)
+    if quantity != "p":  # one shared scale: the sign of sigma'* is the point of figure 5
+        cb = fig.colorbar(cs, ax=axes.ravel().tolist(), shrink=0.85, format="%.2f", pad=0.02)
+        cb.set_label(label)
     for k in range(n, rows * cols):
         axes[k // cols][k % cols].axis("off")
     what = "excess pore pressure $p^*$" if quantity == "p" else \
@@ -147,7 +153,11 @@ def plot_cavity(args):
         metas.append(meta)
         if meta["geometry"] == "band":
             ax.plot(f["qstar"], f["Hc_over_H"], "-", lw=1.8, label=f"band, $a^*$ = {meta['aperture']:g}")
-            ax.set_xlabel("normalised flux $q^*$ [-]")
+            ax.set_xlabel("normalised flux $q^* = q\\mu/(D^2\\sigma'_0)$ [-]")
+            k0 = meta["kappa0"]
+            if len(metas) == 1:
+                top = ax.secondary_xaxis("top", functions=(lambda q, k0=k0: q / k0, lambda qk, k0=k0: qk * k0))
+                top.set_xlabel("$q^*_k = q^*/\\kappa_0$ [-]")
         else:
             ax.plot(f["Q_m3_per_s"] * 1e6, f["Hc_over_H"], "-", lw=1.8,
                     label=f"disc d = {meta['d'] * 1e3:g} mm in {meta['L']:g} x {meta['S']:g} x {meta['H']:g} m box")
