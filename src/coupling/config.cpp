@@ -18,18 +18,15 @@ ParamSpec real_array(std::string key, std::string unit, double lo, double hi, st
   return p;
 }
 
-ParamSpec required_string(std::string key, std::string doc) {
-  auto p = string_param(std::move(key), "", {}, std::move(doc));
-  p.required = true;
-  return p;
-}
-
 Schema build_schema() {
   return {
       {"packing", "Initial layer",
-       {required_string("packing.file",
-                        "packing file in the fluidize v1 format (what `fluidize deposit` writes), "
-                        "relative to the scenario file")}},
+       {string_param("packing.file", "", {},
+                     "packing file in the fluidize v1 format (what `fluidize deposit` writes), "
+                     "relative to the scenario file"),
+        string_param("packing.deposit", "", {},
+                     "instead of a file: a `fluidize deposit` scenario, relative to this file; the "
+                     "layer is deposited first and written to packing.csv in --out")}},
       {"particles", "Grains (same keys and meaning as in the deposit scenario)",
        {real_param("particles.density", "kg/m^3", 2230.0, 0.0, 1e5, "grain density rho_s", true)}},
       {"contact", "Contact law (same keys as in the deposit scenario)",
@@ -100,8 +97,13 @@ std::vector<double> InjectConfig::level_values() const {
 InjectConfig read_inject_config(const io::Scenario& s) {
   InjectConfig c;
   c.packing_file = s.str("packing.file");
-  if (c.packing_file.empty()) throw s.error("packing.file", "must name a packing file");
-  if (c.packing_file.is_relative()) c.packing_file = s.dir() / c.packing_file;
+  c.deposit_scenario = s.str("packing.deposit");
+  if (c.packing_file.empty() == c.deposit_scenario.empty())
+    throw s.error("packing.file", "give exactly one of packing.file (a packing) and packing.deposit "
+                                  "(a deposit scenario)");
+  if (!c.packing_file.empty() && c.packing_file.is_relative()) c.packing_file = s.dir() / c.packing_file;
+  if (!c.deposit_scenario.empty() && c.deposit_scenario.is_relative())
+    c.deposit_scenario = s.dir() / c.deposit_scenario;
 
   c.density = s.real("particles.density");
   c.young = s.real("contact.young");

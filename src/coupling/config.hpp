@@ -17,6 +17,7 @@ namespace fluidize::coupling {
 struct InjectConfig {
   // [packing]
   std::filesystem::path packing_file;  ///< packing.file: fluidize v1 packing, relative to the scenario
+  std::filesystem::path deposit_scenario;  ///< packing.deposit: deposit scenario (instead of a file)
 
   // [particles], [contact], [time] — same keys and meaning as in the deposit scenario
   double density = 2230.0;        ///< particles.density ρs [kg/m³]

@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "analytic/band.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "coupling/adapters.hpp"
+#include "dem/deposit.hpp"
+#include "io/scenario.hpp"
 #include "io/atomic_file.hpp"
 #include "io/packing_file.hpp"
 #include "io/vtk.hpp"
@@ -103,8 +106,24 @@ double mean_diameter(std::span<const double> radii) {
 
 InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   // --- inputs, checked before any output ------------------------------------------------------
-  Packing packing = io::read_packing(c.packing_file);
-  const std::string pf = c.packing_file.string();
+  // A deposit scenario is validated now (bad input before any output), deposited after the
+  // output folder exists.
+  std::optional<dem::DepositParams> dep;
+  if (!c.deposit_scenario.empty())
+    dep = dem::deposit_params(io::Scenario(c.deposit_scenario, dem::deposit_schema()));
+  Packing packing;
+  std::string pf;
+  if (dep) {
+    io::ensure_output_dir(opt.out);
+    if (!opt.quiet) fmt::print(stderr, "inject: depositing {} spheres ({})\n", dep->count, c.deposit_scenario.string());
+    const auto d = dem::deposit(*dep);
+    packing = d.packing;
+    pf = (opt.out / "packing.csv").string();
+    io::write_packing(pf, packing);
+  } else {
+    packing = io::read_packing(c.packing_file);
+    pf = c.packing_file.string();
+  }
   if (packing.size() < 4) throw bad_input(pf, "spheres", std::to_string(packing.size()), "must be at least 4");
   const double l = packing.period_x, s = packing.period_z;
   const double D = mean_diameter(packing.radii);
@@ -201,6 +220,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
     }
   const auto& t = sum.timings;
   nlohmann::json j;
+  j["packing"] = pf;
   j["particles"] = res.particles;
   j["levels"] = sum.levels.size();
   j["steps"] = t.steps;

@@ -45,7 +45,11 @@ TEST(InjectConfig, ExplicitLevelsAndDurationMode) {
 }
 
 TEST(InjectConfig, BadInputNamesFileKeyValueAndRule) {
-  EXPECT_EQ(message_of(""), "run.toml: packing.file = (missing): is required; must be a string");
+  EXPECT_EQ(message_of(""), "run.toml: packing.file = \"\": give exactly one of packing.file (a packing) "
+                            "and packing.deposit (a deposit scenario)");
+  EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\ndeposit = \"d.toml\"\n"),
+            "run.toml: packing.file = \"p.csv\": give exactly one of packing.file (a packing) and "
+            "packing.deposit (a deposit scenario)");
   EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[injection]\na_star = 1.5\n"),
             "run.toml: injection.a_star = 1.5: must be a finite number in (0, 1]");
   EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[schedule]\nhold = \"duration\"\nduration = 0.01\n"),
