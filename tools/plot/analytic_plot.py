@@ -90,7 +90,7 @@ def plot_fields(args):
         cs = ax.contourf(xs, ys, zc, levels=levels, cmap=cmap, norm=norm, extend="max")
         if quantity == "p":
             ax.contour(xs, ys, z, levels=levels[::2], colors="k", linewidths=0.4)
-        elif z.max() >= 0.0:
+        elif z.max() > 1e-9:  # fluidized somewhere below the surface (sigma = 0 on top)
             ax.contour(xs, ys, z, levels=[0.0], colors="k", linewidths=1.8)
             ax.contourf(xs, ys, z, levels=[0.0, np.inf], colors="none", hatches=["//"])
         if quantity == "p":
