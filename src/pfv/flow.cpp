@@ -6,6 +6,7 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -26,23 +27,17 @@ double seconds_since(Clock::time_point t0) {
 double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 void check_params(const FlowParams& p) {
-  auto num = [](double v) { return std::to_string(v); };
-  if (!(p.viscosity > 0) || !std::isfinite(p.viscosity))
-    throw bad_input("pfv", "viscosity", num(p.viscosity), "must be > 0 [Pa s]");
-  if (!(p.permeability_factor > 0) || !std::isfinite(p.permeability_factor))
-    throw bad_input("pfv", "permeability_factor", num(p.permeability_factor), "must be > 0");
-  if (!(p.ghost_band >= 1 && p.ghost_band <= 10))
-    throw bad_input("pfv", "ghost_band", num(p.ghost_band), "must be in [1, 10] diameters");
-  if (!(p.top_gap >= 0) || !std::isfinite(p.top_gap))
-    throw bad_input("pfv", "top_gap", num(p.top_gap), "must be >= 0 [m]");
-  if (!(p.g_min_ratio > 0 && p.g_min_ratio <= 1))
-    throw bad_input("pfv", "g_min_ratio", num(p.g_min_ratio), "must be in (0, 1]");
-  if (!(p.g_max_ratio >= 1) || !std::isfinite(p.g_max_ratio))
-    throw bad_input("pfv", "g_max_ratio", num(p.g_max_ratio), "must be >= 1");
-  if (!(p.pcg_tolerance > 0 && p.pcg_tolerance < 1))
-    throw bad_input("pfv", "pcg_tolerance", num(p.pcg_tolerance), "must be in (0, 1)");
-  if (p.pcg_max_iterations < 1)
-    throw bad_input("pfv", "pcg_max_iterations", std::to_string(p.pcg_max_iterations), "must be >= 1");
+  const ParamSection sec = flow_param_section();
+  const double values[] = {p.viscosity,   p.permeability_factor, p.ghost_band,
+                           p.top_gap,     p.g_min_ratio,         p.g_max_ratio,
+                           p.pcg_tolerance, static_cast<double>(p.pcg_max_iterations)};
+  for (std::size_t i = 0; i < sec.params.size(); ++i) {
+    if (!sec.params[i].accepts(values[i])) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.17g", values[i]);
+      throw bad_input("pfv", sec.params[i].key, buf, sec.params[i].rule());
+    }
+  }
 }
 
 }  // namespace
@@ -95,6 +90,27 @@ struct FlowSolver::Impl {
     for (std::size_t c = 0; c < source.size(); ++c) source[c] = share[c] * injection.flux;
   }
 };
+
+ParamSection flow_param_section() {
+  const double inf = std::numeric_limits<double>::infinity();
+  return ParamSection{
+      "flow",
+      "PFV flow model (src/pfv/flow.hpp FlowParams)",
+      {real_param("flow.viscosity", "Pa s", 0.0183, 0.0, inf, "fluid dynamic viscosity mu", true, true),
+       real_param("flow.permeability_factor", "-", 1.0, 0.0, inf,
+                  "factor on every throat conductance", true, true),
+       real_param("flow.ghost_band", "-", 2.5, 1.0, 10.0,
+                  "periodic ghost band per side, in max sphere diameters (x2 under the free top)"),
+       real_param("flow.top_gap", "m", 0.0, 0.0, inf,
+                  "gap between the packing top max(y + r) and the p = 0 plane", false, true),
+       real_param("flow.g_min_ratio", "-", 1e-4, 0.0, 1.0,
+                  "lower conductance clamp, times the mean conductance", true, false),
+       real_param("flow.g_max_ratio", "-", 100.0, 1.0, inf,
+                  "upper conductance clamp, times the mean conductance", false, true),
+       real_param("flow.pcg_tolerance", "-", 1e-10, 0.0, 1.0,
+                  "relative residual of the PCG option", true, true),
+       int_param("flow.pcg_max_iterations", 20000, 1, 1e9, "iteration cap of the PCG option")}};
+}
 
 FlowSolver::FlowSolver(const FlowParams& params) : impl_(std::make_unique<Impl>()) {
   check_params(params);

@@ -39,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "core/params.hpp"
 #include "core/vec3.hpp"
 
 namespace fluidize::pfv {
@@ -74,6 +75,11 @@ struct FlowParams {
   double pcg_tolerance = 1e-10;  ///< relative residual of the PCG option, in (0, 1)
   int pcg_max_iterations = 20000;
 };
+
+/// The documented specs of FlowParams' numeric fields (section "flow": key, unit, default,
+/// range, meaning), used by the constructor's validation and available to scenario schemas
+/// and docs (schema_markdown).
+ParamSection flow_param_section();
 
 /// Box of the flow domain.
 struct FlowBox {

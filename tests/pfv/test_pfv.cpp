@@ -220,6 +220,12 @@ TEST(PfvParams, BadParametersAreInputErrors) {
   FlowParams p;
   p.viscosity = -1;
   EXPECT_THROW(FlowSolver{p}, InputError) << "viscosity must be > 0";
+  try {
+    FlowSolver f{p};
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("flow.viscosity = -1: must be a finite number in (0, inf)"), std::string::npos)
+        << "message names key, value and range: " << e.what();
+  }
   p = FlowParams{};
   p.ghost_band = 0.2;
   EXPECT_THROW(FlowSolver{p}, InputError) << "ghost_band must be in [1, 10]";
