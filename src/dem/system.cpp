@@ -103,6 +103,7 @@ struct System::Impl {
 
   // Cell list scratch.
   std::vector<std::uint32_t> cell_of, cell_start, cell_list;
+  std::vector<std::vector<std::uint32_t>> tl_j;  // per-thread list buffers of a rebuild
 
   double dt = 0.0, time = 0.0;
   long nsteps = 0;
@@ -273,50 +274,75 @@ struct System::Impl {
     std::swap(old_j, nj);
     std::swap(old_hist, hist);
     nstart.resize(n + 1);
-    nj.clear();
     const bool first = old_j.empty() && old_hist.empty() && tim.rebuilds == 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      nstart[i] = static_cast<std::uint32_t>(nj.size());
-      const Vec3 xi = x[i];
-      const double ri = r[i];
-      int cx, cy, cz;
-      cell_coord(xi, cx, cy, cz);
-      for (int a = 0; a < noy; ++a) {
-        const int yy = cy + oy[a];
-        if (yy < 0 || yy >= ncy) continue;
-        for (int b = 0; b < noz; ++b) {
-          int zz = cz + oz[b];
-          if (pz) zz = (zz + ncz) % ncz;
-          else if (zz < 0 || zz >= ncz) continue;
-          for (int c = 0; c < nox; ++c) {
-            int xx = cx + ox[c];
-            if (px) xx = (xx + ncx) % ncx;
-            else if (xx < 0 || xx >= ncx) continue;
-            const std::size_t cell = (static_cast<std::size_t>(yy) * ncz + zz) * ncx + xx;
-            for (std::uint32_t s = cell_start[cell]; s < cell_start[cell + 1]; ++s) {
-              const std::uint32_t j = cell_list[s];
-              if (j <= i) continue;
-              Vec3 d = x[j] - xi;
-              if (px) d.x = wrap_delta(d.x, lx, hlx);
-              if (pz) d.z = wrap_delta(d.z, lz, hlz);
-              const double cut = ri + r[j] + skin_abs;
-              if (norm2(d) < cut * cut) nj.push_back(j);
+    for (std::size_t p = 0; p < n; ++p) xr[p] = {x[p].x, x[p].y, x[p].z, r[p]};
+    // Each thread scans a contiguous range of owners into its own buffer; the buffers are then
+    // concatenated in owner order.
+    tl_j.resize(static_cast<std::size_t>(T));
+#pragma omp parallel num_threads(T) if (T > 1)
+    {
+      const int t = omp_get_thread_num();
+      const std::size_t i0 = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
+      const std::size_t i1 = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(T);
+      std::vector<std::uint32_t>& lj = tl_j[static_cast<std::size_t>(t)];
+      lj.clear();
+      const PosRad* P = xr.data();
+      for (std::size_t i = i0; i < i1; ++i) {
+        const std::size_t before = lj.size();
+        const PosRad pi = P[i];
+        const double ri = pi.r;
+        int cx, cy, cz;
+        cell_coord(x[i], cx, cy, cz);
+        for (int a = 0; a < noy; ++a) {
+          const int yy = cy + oy[a];
+          if (yy < 0 || yy >= ncy) continue;
+          for (int b = 0; b < noz; ++b) {
+            int zz = cz + oz[b];
+            if (pz) zz = (zz + ncz) % ncz;
+            else if (zz < 0 || zz >= ncz) continue;
+            for (int c = 0; c < nox; ++c) {
+              int xx = cx + ox[c];
+              if (px) xx = (xx + ncx) % ncx;
+              else if (xx < 0 || xx >= ncx) continue;
+              const std::size_t cell = (static_cast<std::size_t>(yy) * ncz + zz) * ncx + xx;
+              for (std::uint32_t q = cell_start[cell]; q < cell_start[cell + 1]; ++q) {
+                const std::uint32_t j = cell_list[q];
+                if (j <= i) continue;
+                const PosRad pj = P[j];
+                Vec3 d{pj.x - pi.x, pj.y - pi.y, pj.z - pi.z};
+                if (px) d.x = wrap_delta(d.x, lx, hlx);
+                if (pz) d.z = wrap_delta(d.z, lz, hlz);
+                const double cut = ri + pj.r + skin_abs;
+                if (norm2(d) < cut * cut) lj.push_back(j);
+              }
             }
           }
         }
+        std::sort(lj.begin() + static_cast<std::ptrdiff_t>(before), lj.end());
+        nstart[i + 1] = static_cast<std::uint32_t>(lj.size() - before);  // count, summed below
       }
-      std::sort(nj.begin() + nstart[i], nj.end());
     }
-    nstart[n] = static_cast<std::uint32_t>(nj.size());
-    hist.assign(nj.size(), Hist{});
-    // Carry the history of the contacts that were active.
-    if (!first && old_start.size() == n + 1) {
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto b = nj.begin() + nstart[i], e = nj.begin() + nstart[i + 1];
-        for (std::uint32_t k = old_start[i]; k < old_start[i + 1]; ++k) {
-          if (old_hist[k].un == 0.0) continue;
-          const auto it = std::lower_bound(b, e, old_j[k]);
-          if (it != e && *it == old_j[k]) hist[static_cast<std::size_t>(it - nj.begin())] = old_hist[k];
+    nstart[0] = 0;
+    for (std::size_t i = 0; i < n; ++i) nstart[i + 1] += nstart[i];
+    nj.resize(nstart[n]);
+    hist.resize(nj.size());
+#pragma omp parallel num_threads(T) if (T > 1)
+    {
+      const int t = omp_get_thread_num();
+      const std::size_t i0 = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
+      const std::size_t i1 = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(T);
+      const std::vector<std::uint32_t>& lj = tl_j[static_cast<std::size_t>(t)];
+      std::copy(lj.begin(), lj.end(), nj.begin() + nstart[i0]);
+      std::fill(hist.begin() + nstart[i0], hist.begin() + nstart[i1], Hist{});
+      // Carry the history of the contacts that were active (same owner i: j > i is kept).
+      if (!first && old_start.size() == n + 1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+          const auto b = nj.begin() + nstart[i], e = nj.begin() + nstart[i + 1];
+          for (std::uint32_t k = old_start[i]; k < old_start[i + 1]; ++k) {
+            if (old_hist[k].un == 0.0) continue;
+            const auto it = std::lower_bound(b, e, old_j[k]);
+            if (it != e && *it == old_j[k]) hist[static_cast<std::size_t>(it - nj.begin())] = old_hist[k];
+          }
         }
       }
     }
@@ -340,7 +366,6 @@ struct System::Impl {
       }
     }
     x_build = x;
-    for (std::size_t p = 0; p < n; ++p) xr[p] = {x[p].x, x[p].y, x[p].z, r[p]};
     dirty = false;
     ++tim.rebuilds;
   }
