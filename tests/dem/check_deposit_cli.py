@@ -31,7 +31,7 @@ check(summary == json.load(open(os.path.join(out, "summary.json"))), "--json pri
 N = summary["N"]
 check(N == 400, "N = particles.count = 400")
 check(summary["converged"], "smoke deposition converged")
-check(0.35 < summary["porosity"] < 0.41, "porosity %.4f in [0.35, 0.41]" % summary["porosity"])
+check(0.35 < summary["porosity"] < 0.39, "porosity %.4f in [0.35, 0.39]" % summary["porosity"])
 for k in ("H", "coordination", "steps", "wall_time_s"):
     check(k in summary, "summary.json has " + k)
 lines = open(os.path.join(out, "packing.csv")).read().splitlines()

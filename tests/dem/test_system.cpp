@@ -142,8 +142,8 @@ TEST(DemDeposit, SmokeReachesEquilibriumDenseAndWithoutLargeOverlap) {
   EXPECT_LT(r.unbalanced, p.unbalanced) << "unbalanced force ratio at the end";
   EXPECT_LT(r.max_overlap, 0.01) << "no overlap above 1 % of a radius";
   const double n = layer_porosity(r.packing);
-  EXPECT_GT(n, 0.35) << "porosity band of a dense random packing of a small periodic box [0.35, 0.41]";
-  EXPECT_LT(n, 0.41) << "porosity band of a dense random packing of a small periodic box [0.35, 0.41]";
+  EXPECT_GT(n, 0.35) << "porosity band of a dense random packing of a small periodic box [0.35, 0.39]";
+  EXPECT_LT(n, 0.39) << "porosity band of a dense random packing of a small periodic box [0.35, 0.39]";
   EXPECT_GT(r.coordination, 4.0) << "a settled frictional packing has coordination > 4";
   for (std::size_t i = 0; i < r.packing.size(); ++i)
     ASSERT_GE(r.packing.centers[i].y, r.packing.radii[i] * 0.99) << "no sphere sinks into the bottom";
