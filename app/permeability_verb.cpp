@@ -147,6 +147,13 @@ void register_permeability(CLI::App& parent, Action& action) {
       ->check(non_negative("m"))->capture_default_str();
   cmd->callback([o, &action] {
     action = [o] {
+      // output locations are checked before any work
+      if (!o->vtk.empty()) io::ensure_output_dir(o->vtk, "--vtk");
+      if (!o->band_csv.empty()) {
+        const auto parent = std::filesystem::path(o->band_csv).parent_path();
+        if (!parent.empty() && !std::filesystem::is_directory(parent))
+          throw bad_input("option", "--band-check", o->band_csv, "its directory must exist");
+      }
       const Packing p = o->xyzr ? io::read_xyzr_text(o->packing, o->up[0], o->period_x, o->period_z)
                                 : io::read_packing(o->packing);
       if (p.size() < 4)
