@@ -150,8 +150,8 @@ void register_permeability(CLI::App& parent, Action& action) {
       // output locations are checked before any work
       if (!o->vtk.empty()) io::ensure_output_dir(o->vtk, "--vtk");
       if (!o->band_csv.empty()) {
-        const auto parent = std::filesystem::path(o->band_csv).parent_path();
-        if (!parent.empty() && !std::filesystem::is_directory(parent))
+        const auto csv_dir = std::filesystem::path(o->band_csv).parent_path();
+        if (!csv_dir.empty() && !std::filesystem::is_directory(csv_dir))
           throw bad_input("option", "--band-check", o->band_csv, "its directory must exist");
       }
       const Packing p = o->xyzr ? io::read_xyzr_text(o->packing, o->up[0], o->period_x, o->period_z)
