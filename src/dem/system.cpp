@@ -235,7 +235,10 @@ struct System::Impl {
     }
     const int ncx = std::max(1, static_cast<int>(std::floor(lx / cs)));
     const int ncz = std::max(1, static_cast<int>(std::floor(lz / cs)));
-    const int ncy = std::max(1, static_cast<int>(std::floor((ymax - ymin) / cs)) + 1);
+    // Cells along y; capped (the top cell then extends upwards) so that a stray sphere far above
+    // the layer cannot blow up the cell array.
+    const double span = std::min((ymax - ymin) / cs, 8.0 * static_cast<double>(n) + 1000.0);
+    const int ncy = std::max(1, static_cast<int>(std::floor(span)) + 1);
     const double ix = ncx / lx, iz = ncz / lz, iy = 1.0 / cs;
     const std::size_t ncell = static_cast<std::size_t>(ncx) * ncy * ncz;
     auto cell_coord = [&](const Vec3& q, int& cx, int& cy, int& cz) {
