@@ -132,6 +132,7 @@ void register_deposit(CLI::App& parent, Action& action) {
       j["unbalanced"] = std::isfinite(res.unbalanced) ? res.unbalanced : -1.0;
       j["kinetic_energy"] = res.kinetic;
       j["max_overlap_over_radius"] = res.max_overlap;
+      j["bottom_lift"] = res.bottom_lift;
       j["friction_deg"] = p.system.contact.friction_deg;
       j["deposit_friction_deg"] = p.friction_deg;
       j["seed"] = p.seed;
