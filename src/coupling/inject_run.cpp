@@ -53,7 +53,6 @@ class FileObserver final : public LoopObserver {
         network_pvd_.add(r.sim_time_s, nname);
       }
     }
-    last_p_ = r.p_star;
   }
 
   void on_progress(const ProgressInfo& p) override {
@@ -95,7 +94,6 @@ class FileObserver final : public LoopObserver {
   bool vtk_network_;
   Progress progress_;
   int nlevels_;
-  double last_p_ = 0.0;
 };
 
 double mean_diameter(std::span<const double> radii) {

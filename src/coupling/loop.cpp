@@ -82,8 +82,7 @@ void InjectionLoop::remesh() {
   since_remesh_ = 0;
 }
 
-void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_inlet, double t_rel) {
-  (void)t_rel;
+void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_inlet) {
   const double dt = g_.time_step();
   // 1–2: fluid, every fluid_interval steps (and always first after a remesh).
   if (since_solve_ == 0 || since_solve_ >= s_.fluid_interval) {
@@ -160,7 +159,8 @@ RunSummary InjectionLoop::run(LoopObserver& obs) {
 
   // Zero-flux settling before the first level (series level = -1).
   f_.set_injection(0.0);
-  for (double t = 0.0; t < s_.settle - 0.5 * dt; t += dt) do_step(0.0, -1, obs, p_inlet, t);
+  const auto settle_steps = static_cast<long>(std::floor(s_.settle / dt + 0.5));
+  for (long k = 0; k < settle_steps; ++k) do_step(0.0, -1, obs, p_inlet);
 
   const BedState initial = measure_bed(s_, g_);
   sum.initial_porosity = initial.porosity;
@@ -178,7 +178,7 @@ RunSummary InjectionLoop::run(LoopObserver& obs) {
     long k = 0;  // steps in this level; time = k dt without accumulated round-off
     while (!clock.done()) {
       const bool solving = since_solve_ == 0 || since_solve_ >= s_.fluid_interval;
-      do_step(Q, lev, obs, p_inlet, static_cast<double>(k) * dt);
+      do_step(Q, lev, obs, p_inlet);
       const double t = static_cast<double>(++k) * dt;
       if (solving) clock.add(t, p_inlet);
       if (t_.steps % 100 == 0) {

@@ -95,7 +95,7 @@ class InjectionLoop {
   RunSummary run(LoopObserver& observer);
 
  private:
-  void do_step(double Q, int level, LoopObserver& obs, double& p_inlet, double t_rel);
+  void do_step(double Q, int level, LoopObserver& obs, double& p_inlet);
   void remesh();
   LoopSettings s_;
   GranularModel& g_;
