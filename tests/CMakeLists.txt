@@ -11,7 +11,10 @@ function(fluidize_add_test name)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # Tests are found by scanning the sources (TEST/TEST_F), so the label list can be set on each
+  # one (gtest_discover_tests in CMake 3.25 drops all but the first label of a list).
+  gtest_add_tests(TARGET ${name} SOURCES ${T_SOURCES} TEST_LIST found)
+  set_tests_properties(${found} PROPERTIES LABELS "${T_LABELS}" TIMEOUT 600)
 endfunction()
 
 add_subdirectory(core)
