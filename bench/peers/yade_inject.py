@@ -125,14 +125,20 @@ for li, qs in enumerate(qstars):
     # the measurement calls cost time too: time a second run without them
     t0 = time.time(); O.run(nsteps, True); wall2 = time.time() - t0
     pm = sum(ps[nsteps // 2:]) / (nsteps - nsteps // 2)
+    # YADE counts some imposeFlux points 0 or 2 times (see docs/peers.md): the frozen ratio
+    # flux(lid)/Q is a whole number of points over their count; p* rescaled to the flux that
+    # really entered is reported beside the raw one
+    fr = frozen["flux_lid_over_Q"] if frozen else 1.0
     levels.append({"q_star": qs, "Q": Q, "p_inlet_pa": pm, "p_star": pm / sigma0,
-                   "p_star_last": ps[-1] / sigma0, "flux_lid_over_Q_mean": sum(fl) / len(fl),
+                   "p_star_last": ps[-1] / sigma0, "p_star_per_entered_flux": pm / sigma0 / fr, "flux_lid_over_Q_mean": sum(fl) / len(fl),
                    "remesh_step_s": rem, "step_after_remesh_s": rem2,
                    "step_ms_with_probes": wall / nsteps * 1e3, "step_ms": wall2 / nsteps * 1e3,
                    "steps": 2 * nsteps + 2})
     print("level q*=%.3g p*=%.4f flux(lid)/Q=%.4f step %.1f ms remesh %.2f s" %
           (qs, pm / sigma0, sum(fl) / len(fl), wall2 / nsteps * 1e3, rem), flush=True)
-res = {"peer": "yade", "version": "2023.02a", "engine": "PeriodicFlowEngine", "packing": os.path.abspath(path),
+fz = frozen["flux_lid_over_Q"]
+res = {"points_counted": fz * len(pts),
+       "peer": "yade", "version": "2023.02a", "engine": "PeriodicFlowEngine", "packing": os.path.abspath(path),
        "N": N, "a_star": astar, "aperture_m": a, "injection_points": len(pts), "injection_height_D": yinj_d,
        "H": H, "porosity_layer": n_layer, "sigma0_pa": sigma0, "cells": flow.nCells(), "dt": dt,
        "frozen_check": frozen, "levels": levels,
