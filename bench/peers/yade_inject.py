@@ -58,7 +58,12 @@ O.periodic = True
 O.cell.hSize = Matrix3(lx, 0, 0, 0, 3.0 * (lid_y + 2 * t), 0, 0, 0, lz)
 bot = O.bodies.append(box(center=(lx / 2, yoff - t / 2, lz / 2), extents=(lx, t / 2, lz), fixed=True, material=mat))
 lid = O.bodies.append(box(center=(lx / 2, yoff + lid_y + t / 2, lz / 2), extents=(lx, t / 2, lz), fixed=True, material=mat))
-sph = [O.bodies.append(sphere((x, y + yoff, z), r, material=mat)) for (x, y, z, r) in rows]
+# PEERS.md / docs/peers.md pitfall: a sphere whose bound overlaps the box at the first collider pass
+# never gets that contact and falls through; lift by 5 verletDist and let the layer settle back
+# (flow engine off, damping 0.2, 1500 untimed steps) before any flow step.
+verlet = 0.05 * rmean
+lift = 5.0 * verlet
+sph = [O.bodies.append(sphere((x, y + yoff + lift, z), r, material=mat)) for (x, y, z, r) in rows]
 flow = PeriodicFlowEngine(duplicateThreshold=0.5 * min(lx, lz), wallIds=[-1, -1, bot, lid, -1, -1], wallThickness=t)
 flow.useSolver = 3
 flow.viscosity = pl.MU
@@ -68,10 +73,10 @@ flow.defTolerance = -1
 flow.boundaryUseMaxMin = [0] * 6
 flow.bndCondIsPressure = [0, 0, 0, 1, 0, 0]
 flow.bndCondValue = [0, 0, 0, 0, 0, 0]
-newton = NewtonIntegrator(damping=0.0, gravity=(0, -pl.G_BUOY, 0))
+newton = NewtonIntegrator(damping=0.2, gravity=(0, -pl.G_BUOY, 0))
 O.engines = [
     ForceResetter(),
-    InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()], allowBiggerThanPeriod=True, verletDist=0.05 * rmean),
+    InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()], allowBiggerThanPeriod=True, verletDist=verlet),
     InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Box_Sphere_ScGeom()],
                     [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()]),
     flow, newton,
@@ -96,6 +101,11 @@ def inlet_pressure():
 levels = []
 frozen = None
 t_all = time.time()
+flow.dead = True
+t0 = time.time(); O.run(1500, True); settle_s = time.time() - t0
+newton.damping = 0.0
+flow.dead = False
+fallen = sum(1 for i in sph if O.bodies[i].state.pos[1] - O.bodies[i].shape.radius < yoff - 0.1 * rmean)
 # the solver exists only after a first step: imposeFlux before it crashes YADE 2023.02a (segfault)
 for i in sph:
     O.bodies[i].state.blockedDOFs = 'xyzXYZ'
@@ -141,7 +151,9 @@ res = {"points_counted": fz * len(pts),
        "peer": "yade", "version": "2023.02a", "engine": "PeriodicFlowEngine", "packing": os.path.abspath(path),
        "N": N, "a_star": astar, "aperture_m": a, "injection_points": len(pts), "injection_height_D": yinj_d,
        "H": H, "porosity_layer": n_layer, "sigma0_pa": sigma0, "cells": flow.nCells(), "dt": dt,
-       "frozen_check": frozen, "levels": levels,
+       "frozen_check": frozen, "levels": levels, "settle_steps": 1500, "settle_s": settle_s,
+       "fallen_through_bottom_after_settle": fallen,
+       "fallen_through_bottom_end": sum(1 for i in sph if O.bodies[i].state.pos[1] - O.bodies[i].shape.radius < yoff - 0.1 * rmean),
        "step_ms_min": min(l["step_ms"] for l in levels), "wall_s": time.time() - t_all,
        "machine": pl.machine(), "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
 if out:
