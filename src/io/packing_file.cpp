@@ -16,6 +16,8 @@ namespace fluidize::io {
 
 namespace {
 
+constexpr double kMaxBottomOverlap = 0.01;  // fraction of the radius
+
 double parse_number(const std::string& file, int line, const std::string& what,
                     std::string_view text) {
   while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
@@ -86,9 +88,13 @@ Packing read_packing(const std::filesystem::path& path) {
     if (vals[2] < 0 || vals[2] >= p.period_z)
       throw bad_input(file, fmt::format("line {} z", lineno), fmt::format("{}", vals[2]),
                       fmt::format("must be in [0, period_z={})", p.period_z));
-    if (vals[1] - vals[3] < -1e-6 * vals[3])
+    // A settled layer presses on the bottom: its elastic overlap (a fraction of a percent of a
+    // radius) is accepted; a sphere sunk deeper is a defect of the file.
+    if (vals[1] < (1.0 - kMaxBottomOverlap) * vals[3])
       throw bad_input(file, fmt::format("line {} y", lineno), fmt::format("{}", vals[1]),
-                      fmt::format("must be >= radius ({}): spheres stay above the bottom y = 0", vals[3]));
+                      fmt::format("must be >= {} x radius ({}): spheres rest on the bottom y = 0 "
+                                  "with an overlap of at most {} % of their radius",
+                                  1.0 - kMaxBottomOverlap, vals[3], 100 * kMaxBottomOverlap));
     p.centers.push_back({vals[0], vals[1], vals[2]});
     p.radii.push_back(vals[3]);
   }

@@ -4,7 +4,8 @@
 //
 //   # fluidize packing v1 period_x=<l> period_z=<s>
 //   x,y,z,radius
-//   <x>,<y>,<z>,<r>          one row per sphere, metres, bottom at y = 0, y up,
+//   <x>,<y>,<z>,<r>          one row per sphere, metres, bottom at y = 0, y up (y >= 0.99 r:
+//                            the elastic overlap of a settled layer with the bottom is allowed),
 //   ...                      x in [0, l), z in [0, s)
 //
 // Other lines starting with '#' are comments. Files written by other tools can be imported:
@@ -20,7 +21,7 @@ namespace fluidize::io {
 
 /// Reads a fluidize v1 packing. Throws InputError naming the file, line and value on bad input
 /// (missing header, non-numeric or non-finite value, radius <= 0, period <= 0, sphere outside
-/// the period or below the bottom).
+/// the period or sunk into the bottom by more than 1 % of its radius).
 Packing read_packing(const std::filesystem::path& path);
 
 /// Writes a fluidize v1 packing atomically (17 significant digits).

@@ -48,6 +48,11 @@ TEST(PackingFile, BadInputNamesFileLineAndRule) {
   EXPECT_EQ(message_of(path), path.string() + ": line 3 radius = -1: must be > 0 m");
   write(path, "# fluidize packing v1 period_x=1 period_z=1\nx,y,z,radius\n1.5,0.5,0.5,0.1\n");
   EXPECT_EQ(message_of(path), path.string() + ": line 3 x = 1.5: must be in [0, period_x=1)");
+  write(path, "# fluidize packing v1 period_x=1 period_z=1\nx,y,z,radius\n0.5,0.0995,0.5,0.1\n");
+  EXPECT_EQ(message_of(path), "") << "an elastic bottom overlap of 0.5 % of a radius is accepted";
+  write(path, "# fluidize packing v1 period_x=1 period_z=1\nx,y,z,radius\n0.5,0.098,0.5,0.1\n");
+  EXPECT_NE(message_of(path).find("line 3 y = 0.098: must be >= 0.99 x radius"), std::string::npos)
+      << "a sphere sunk by 2 % of its radius is refused";
   write(path, "1 2 3 4\n");
   EXPECT_NE(message_of(path).find("fluidize import"), std::string::npos);
   EXPECT_NE(message_of(temp("missing.csv")).find("must be a readable file"), std::string::npos);
