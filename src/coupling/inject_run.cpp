@@ -17,6 +17,7 @@
 #include "io/atomic_file.hpp"
 #include "io/packing_file.hpp"
 #include "io/vtk.hpp"
+#include "measure/bed.hpp"
 
 namespace fluidize::coupling {
 
@@ -96,10 +97,6 @@ class FileObserver final : public LoopObserver {
   int nlevels_;
 };
 
-double mean_diameter(std::span<const double> radii) {
-  return 2.0 * std::accumulate(radii.begin(), radii.end(), 0.0) / static_cast<double>(radii.size());
-}
-
 }  // namespace
 
 InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
@@ -124,7 +121,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   }
   if (packing.size() < 4) throw bad_input(pf, "spheres", std::to_string(packing.size()), "must be at least 4");
   const double l = packing.period_x, s = packing.period_z;
-  const double D = mean_diameter(packing.radii);
+  const double D = measure::mean_diameter(packing.radii);
   const double width = c.shape == "band" ? c.a_star * l : c.disc_diameter;
   if (c.shape == "disc" && width > std::min(l, s))
     throw bad_input(pf, "injection.diameter", fmt::format("{:g}", width),

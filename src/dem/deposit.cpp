@@ -1,6 +1,8 @@
 // Deposition protocol, cloud generation and layer measures (see deposit.hpp).
 #include "dem/deposit.hpp"
 
+#include "measure/bed.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -55,13 +57,6 @@ Schema deposit_schema() {
   s.push_back({"run", "Execution.",
                {int_param("run.threads", 1, 1, 256, "OpenMP threads")}});
   return s;
-}
-
-double mean_diameter(const Packing& p) {
-  if (p.size() == 0) return 0.0;
-  double s = 0.0;
-  for (double r : p.radii) s += 2.0 * r;
-  return s / static_cast<double>(p.size());
 }
 
 Packing random_cloud(const DepositParams& p) {
@@ -133,44 +128,14 @@ Packing random_cloud(const DepositParams& p) {
 }
 
 double layer_height(const Packing& p) {
-  const double D = mean_diameter(p);
-  if (p.size() == 0 || D <= 0) return 0.0;
-  const int nx = std::max(1, static_cast<int>(p.period_x / D));
-  const int nz = std::max(1, static_cast<int>(p.period_z / D));
-  std::vector<double> top(static_cast<std::size_t>(nx) * nz, -1.0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3& c = p.centers[i];
-    const int cx = std::clamp(static_cast<int>(c.x / p.period_x * nx), 0, nx - 1);
-    const int cz = std::clamp(static_cast<int>(c.z / p.period_z * nz), 0, nz - 1);
-    double& t = top[static_cast<std::size_t>(cz) * nx + cx];
-    t = std::max(t, c.y + p.radii[i]);
-  }
-  double s = 0.0;
-  int k = 0;
-  for (double t : top)
-    if (t >= 0) {
-      s += t;
-      ++k;
-    }
-  return k ? s / k : 0.0;
-}
-
-double slab_porosity(const Packing& p, double y0, double y1) {
-  if (!(y1 > y0)) return std::numeric_limits<double>::quiet_NaN();
-  auto prim = [](double r, double t) { return kPi * (r * r * t - t * t * t / 3.0); };
-  double vs = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double r = p.radii[i], c = p.centers[i].y;
-    const double a = std::max(y0, c - r), b = std::min(y1, c + r);
-    if (b > a) vs += prim(r, b - c) - prim(r, a - c);
-  }
-  return 1.0 - vs / (p.period_x * p.period_z * (y1 - y0));
+  return measure::bed_height(p.centers, p.radii, p.period_x, p.period_z, mean_diameter(p));
 }
 
 double layer_porosity(const Packing& p) {
-  const double D = mean_diameter(p);
-  return slab_porosity(p, D, layer_height(p) - D);
+  return measure::layer_porosity(p.centers, p.radii, p.period_x, p.period_z);
 }
+
+double mean_diameter(const Packing& p) { return measure::mean_diameter(p.radii); }
 
 namespace {
 

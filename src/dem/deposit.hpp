@@ -97,14 +97,11 @@ Packing random_cloud(const DepositParams& p);
 /// Runs the protocol. Throws std::invalid_argument on unusable parameters.
 DepositResult deposit(const DepositParams& p, const DepositObserver& observer = {});
 
-// --- layer measures (also used on any packing) ------------------------------------------------
+// --- layer measures of the summary (thin wrappers over measure/bed.hpp) -------------------------
 
-/// Surface height: mean over columns (square cells of side mean D in x-z) of the highest sphere
-/// top in the column.
+/// Surface height: measure::bed_height with columns of one mean diameter.
 double layer_height(const Packing& p);
-/// Porosity of the slab y in [y0, y1]: 1 - (sphere volume inside the slab) / (l s (y1 - y0)).
-double slab_porosity(const Packing& p, double y0, double y1);
-/// Porosity excluding one mean diameter at the bottom and at the top (surface height).
+/// Porosity excluding one mean diameter at the bottom and at the top: measure::layer_porosity.
 double layer_porosity(const Packing& p);
 double mean_diameter(const Packing& p);
 

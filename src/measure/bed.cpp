@@ -4,6 +4,7 @@
 #include <array>
 #include <utility>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -157,6 +158,34 @@ double bed_height(std::span<const Vec3> centers, std::span<const double> radii, 
       ++n;
     }
   return n ? sum / n : 0.0;
+}
+
+double mean_diameter(std::span<const double> radii) {
+  if (radii.empty()) return 0.0;
+  double s = 0.0;
+  for (double r : radii) s += 2.0 * r;
+  return s / static_cast<double>(radii.size());
+}
+
+double slab_porosity(std::span<const Vec3> centers, std::span<const double> radii, double period_x,
+                     double period_z, double y0, double y1) {
+  if (!(y1 > y0)) return std::numeric_limits<double>::quiet_NaN();
+  // Volume of a sphere of radius r below the plane at height t above its centre, up to a constant.
+  auto prim = [](double r, double t) { return kPi * (r * r * t - t * t * t / 3.0); };
+  double vs = 0.0;
+  for (std::size_t i = 0; i < centers.size(); ++i) {
+    const double r = radii[i], c = centers[i].y;
+    const double a = std::max(y0, c - r), b = std::min(y1, c + r);
+    if (b > a) vs += prim(r, b - c) - prim(r, a - c);
+  }
+  return 1.0 - vs / (period_x * period_z * (y1 - y0));
+}
+
+double layer_porosity(std::span<const Vec3> centers, std::span<const double> radii,
+                      double period_x, double period_z) {
+  const double D = mean_diameter(radii);
+  const double top = bed_height(centers, radii, period_x, period_z, D);
+  return slab_porosity(centers, radii, period_x, period_z, D, top - D);
 }
 
 }  // namespace fluidize::measure

@@ -42,4 +42,17 @@ double band_porosity(std::span<const Vec3> centers, std::span<const double> radi
 double bed_height(std::span<const Vec3> centers, std::span<const double> radii, double period_x,
                   double period_z, double column);
 
+/// Mean diameter 2 mean(r) [m] (0 for no sphere).
+double mean_diameter(std::span<const double> radii);
+
+/// Porosity of the horizontal slab y ∈ [y0, y1] over the whole box: 1 − (sphere volume inside
+/// the slab, exact spherical caps) / (period_x · period_z · (y1 − y0)). NaN unless y1 > y0.
+double slab_porosity(std::span<const Vec3> centers, std::span<const double> radii, double period_x,
+                     double period_z, double y0, double y1);
+
+/// Porosity of a layer excluding one mean diameter at the bottom and one below the surface, the
+/// surface being bed_height() with columns of one mean diameter (the deposit's `porosity`).
+double layer_porosity(std::span<const Vec3> centers, std::span<const double> radii,
+                      double period_x, double period_z);
+
 }  // namespace fluidize::measure

@@ -1,6 +1,6 @@
 # Tests of the dem module: closed forms of the contact law, invariants, smoke deposition.
 fluidize_add_test(dem_tests SOURCES test_contact.cpp test_system.cpp
-                  LIBS fluidize_dem fluidize_io LABELS "unit;dem")
+                  LIBS fluidize_dem fluidize_io fluidize_measure LABELS "unit;dem")
 
 # The verb end to end on the smoke scenario; VTK files read back by VTK's XMLPolyDataReader.
 add_test(NAME dem_deposit_cli

@@ -10,6 +10,7 @@
 #include "core/rng.hpp"
 #include "dem/deposit.hpp"
 #include "dem/system.hpp"
+#include "measure/bed.hpp"
 #include "io/scenario.hpp"
 
 namespace fluidize::dem {
@@ -156,8 +157,8 @@ TEST(DemDeposit, SlabPorosityOfOneSphereIsExact) {
   p.centers = {{0.05, 0.05, 0.05}};
   p.radii = {0.01};
   const double vs = 4.0 / 3.0 * kPi * 1e-6;
-  EXPECT_NEAR(slab_porosity(p, 0.0, 0.1), 1.0 - vs / 1e-3, 1e-14) << "whole sphere in the slab";
-  EXPECT_NEAR(slab_porosity(p, 0.05, 0.1), 1.0 - 0.5 * vs / 5e-4, 1e-14) << "half sphere (cap formula)";
+  EXPECT_NEAR(measure::slab_porosity(p.centers, p.radii, p.period_x, p.period_z, 0.0, 0.1), 1.0 - vs / 1e-3, 1e-14) << "whole sphere in the slab";
+  EXPECT_NEAR(measure::slab_porosity(p.centers, p.radii, p.period_x, p.period_z, 0.05, 0.1), 1.0 - 0.5 * vs / 5e-4, 1e-14) << "half sphere (cap formula)";
 }
 
 TEST(DemScenario, DocsScenarioMdMatchesSchema) {
