@@ -10,7 +10,8 @@ add_executable(fluidize
   inject_verb.cpp
 )
 target_link_libraries(fluidize PRIVATE
-  fluidize_core fluidize_io fluidize_analytic fluidize_dem fluidize_pfv fluidize_coupling
+  fluidize_core fluidize_io fluidize_analytic fluidize_dem fluidize_pfv fluidize_measure
+  fluidize_coupling
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt fluidize_warnings)
 target_include_directories(fluidize PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(fluidize PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -16,6 +16,7 @@
 #include "io/csv.hpp"
 #include "io/packing_file.hpp"
 #include "io/vtk.hpp"
+#include "measure/band_compare.hpp"
 #include "pfv/flow.hpp"
 
 namespace fluidize::app {
@@ -63,31 +64,18 @@ BandCheck band_check(const Packing& p, const pfv::FlowParams& params, double k, 
   const double scale = flux / p.period_z / k;
   const analytic::Band band = analytic::make_band(a_star, h / p.period_x, 1.0, "option");
   const pfv::PoreNetwork net = flow.network();
-  constexpr int nbx = 32, nby = 12;
-  std::vector<double> w(nbx * nby, 0.0), pn(nbx * nby, 0.0), pa(nbx * nby, 0.0);
-  for (std::size_t c = 0; c < net.pore_center.size(); ++c) {
-    if (net.pore_kind[c] == 2) continue;
-    const Vec3& x = net.pore_center[c];
-    double xs = (x.x - x0) / p.period_x;
-    xs -= std::round(xs);
-    const double ys = std::clamp(x.y / h, 0.0, 1.0);
-    const int bx = std::min(nbx - 1, static_cast<int>((xs + 0.5) * nbx));
-    const int by = std::min(nby - 1, static_cast<int>(ys * nby));
-    const auto b = static_cast<std::size_t>(by * nbx + bx);
-    const double v = net.pore_volume[c];
-    w[b] += v;
-    pn[b] += v * net.pore_pressure[c];
-    pa[b] += v * scale * analytic::band_pressure(band, xs, ys);
-  }
+  const measure::BandBins bins =
+      measure::bin_band_comparison(net.pore_center, net.pore_volume, net.pore_pressure,
+                                   net.pore_kind, x0, p.period_x, h, scale, band, 32, 12);
   BandCheck out;
   io::CsvWriter writer(csv, {"x_star", "y_star", "p_pfv_Pa", "p_analytic_Pa", "rel_error",
                              "away_from_inlet"});
-  for (int by = 0; by < nby; ++by) {
-    for (int bx = 0; bx < nbx; ++bx) {
-      const auto b = static_cast<std::size_t>(by * nbx + bx);
-      if (!(w[b] > 0)) continue;
-      const double xc = (bx + 0.5) / nbx - 0.5, yc = (by + 0.5) / nby;
-      const double num = pn[b] / w[b], an = pa[b] / w[b];
+  for (int by = 0; by < bins.nby; ++by) {
+    for (int bx = 0; bx < bins.nbx; ++bx) {
+      const auto b = bins.index(bx, by);
+      if (!(bins.volume[b] > 0)) continue;
+      const double xc = bins.x_centre(bx), yc = bins.y_centre(by);
+      const double num = bins.p_numeric[b], an = bins.p_analytic[b];
       const double err = (num - an) / an;
       const bool away = yc < 0.75 && !(std::abs(xc) < 0.15 && yc < 0.25);
       if (away) {

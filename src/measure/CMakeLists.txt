@@ -1,4 +1,5 @@
 add_library(fluidize_measure
+  band_compare.cpp
   bed.cpp
 )
-target_link_libraries(fluidize_measure PUBLIC fluidize_core PRIVATE fluidize_warnings)
+target_link_libraries(fluidize_measure PUBLIC fluidize_core fluidize_analytic PRIVATE fluidize_warnings)

@@ -5,7 +5,7 @@ fluidize_add_test(pfv_tests
   LABELS "pfv;unit")
 fluidize_add_test(pfv_verification_tests
   SOURCES test_pfv_analytic.cpp
-  LIBS fluidize_pfv fluidize_analytic fluidize_core
+  LIBS fluidize_pfv fluidize_analytic fluidize_measure fluidize_core
   LABELS "pfv;verification")
 # Smoke run of the permeability study (1000-sphere packing): K, band error map, VTK.
 add_test(NAME pfv_permeability_demo_smoke

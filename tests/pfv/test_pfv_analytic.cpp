@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "analytic/band.hpp"
+#include "measure/band_compare.hpp"
 #include "pfv/flow.hpp"
 #include "tests/pfv/packings.hpp"
 
@@ -35,30 +36,18 @@ TEST(PfvVerification, BandInjectionMatchesAnalyticAwayFromInlet) {
   // volume-weighted bin averages of the PFV and analytic pressures over the same pores
   const PoreNetwork net = flow.network();
   constexpr int nbx = 16, nby = 8;
-  std::vector<double> w(nbx * nby, 0.0), pn(nbx * nby, 0.0), pa(nbx * nby, 0.0);
-  for (std::size_t c = 0; c < net.pore_center.size(); ++c) {
-    if (net.pore_kind[c] == 2) continue;
-    const Vec3& x = net.pore_center[c];
-    double xs = (x.x - x0) / p.period_x;
-    xs -= std::round(xs);
-    const double ys = std::clamp(x.y / h, 0.0, 1.0);
-    const int bx = std::min(nbx - 1, static_cast<int>((xs + 0.5) * nbx));
-    const int by = std::min(nby - 1, static_cast<int>(ys * nby));
-    const double v = net.pore_volume[c];
-    const auto b = static_cast<std::size_t>(by * nbx + bx);
-    w[b] += v;
-    pn[b] += v * net.pore_pressure[c];
-    pa[b] += v * scale * analytic::band_pressure(band, xs, ys);
-  }
+  const measure::BandBins bins = measure::bin_band_comparison(
+      net.pore_center, net.pore_volume, net.pore_pressure, net.pore_kind, x0, p.period_x, h, scale,
+      band, nbx, nby);
   double worst = 0.0;
   int checked = 0;
   for (int by = 0; by < nby - 2; ++by) {  // below y* = 0.75 (p -> 0 at the top)
     for (int bx = 0; bx < nbx; ++bx) {
       const double xc = (bx + 0.5) / nbx - 0.5;
       if (std::abs(xc) < 0.15 && by < 2) continue;  // the inlet region
-      const auto b = static_cast<std::size_t>(by * nbx + bx);
-      ASSERT_GT(w[b], 0.0) << "every bin holds pores";
-      const double err = std::abs(pn[b] - pa[b]) / pa[b];
+      const auto b = bins.index(bx, by);
+      ASSERT_GT(bins.volume[b], 0.0) << "every bin holds pores";
+      const double err = std::abs(bins.p_numeric[b] - bins.p_analytic[b]) / bins.p_analytic[b];
       worst = std::max(worst, err);
       ++checked;
     }
