@@ -346,7 +346,7 @@ void register_cavity(CLI::App& parent, Action& action) {
 
 void register_analytic(CLI::App& parent, Action& action) {
   auto* a = parent.add_subcommand("analytic", "Closed-form Darcy + effective-stress model (paper section 2.3, appendix)");
-  a->require_subcommand(1);
+  a->require_subcommand(0, 1);  // main reports a missing verb; CLI11 then names unknown options
   register_field(*a, action);
   register_thresholds(*a, action);
   register_diagram(*a, action);

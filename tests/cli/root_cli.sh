@@ -22,4 +22,7 @@ expect 0 "fluidize 0.1.0" -- --version
 expect 2 "nosuchverb" -- nosuchverb
 expect 2 "--nosuchoption" -- --nosuchoption
 expect 2 "" --
+expect 2 "--bogus" -- bench --bogus
+expect 2 "--bogus" -- analytic --bogus
+expect 2 "a verb is required" -- bench
 exit $fail
