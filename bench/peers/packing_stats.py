@@ -7,7 +7,9 @@ usage: packing_stats.py PACKING.csv   -> JSON on stdout
   porosity_bulk : the same between 2 D and top - 3 D (away from the wall layering and the rough top)
   H             : the height of a layer of bulk porosity holding all the solid, sum(V) / (A (1 - n_bulk))
 """
-import sys, math, json
+import sys, math, json, os
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from peerlib import solid_between  # noqa: E402
 
 
 def read(path):
@@ -24,14 +26,6 @@ def read(path):
     return lx, lz, rows
 
 
-def solid_between(rows, a, b):
-    s = 0.0
-    for (_, y, _, r) in rows:
-        lo, hi = max(a, y - r), min(b, y + r)
-        if hi > lo:
-            f = lambda h: math.pi * (r * r * h - h ** 3 / 3.0)
-            s += f(hi - y) - f(lo - y)
-    return s
 
 
 def stats(path):

@@ -1,6 +1,6 @@
 # Shared helpers for the peer drivers (plain Python, imported by the YADE scripts and by
 # /usr/bin/python3 drivers alike). Reads fluidize v1 packings and holds the project's defaults.
-import math, os, sys
+import json, math, os, sys
 
 D_MEAN = 0.0166          # m
 RHO_S = 2230.0           # kg/m3
@@ -104,3 +104,39 @@ def fluidize_has(verb_words):
 
 def yade_cmd(script, *args):
     return ["yade", "-n", "-j1", "-x", os.path.join(here(), script)] + [str(a) for a in args]
+
+
+def solid_between(rows, a, b):
+    """Solid volume of the spheres (x, y, z, r) between heights a and b (exact spherical slices)."""
+    s = 0.0
+    for (_, y, _, r) in rows:
+        lo, hi = max(a, y - r), min(b, y + r)
+        if hi > lo:
+            f = lambda h: math.pi * (r * r * h - h ** 3 / 3.0)
+            s += f(hi - y) - f(lo - y)
+    return s
+
+
+def write_result(res, out):
+    """Writes the driver's JSON result to `out` (atomically, if given) and prints it as the last
+    stdout line, which the side-by-side scripts read."""
+    if out:
+        with open(out + ".tmp", "w") as f:
+            json.dump(res, f, indent=1)
+        os.replace(out + ".tmp", out)
+    print(json.dumps(res))
+
+
+def configure_flow(flow, pressure_walls, pressure_values):
+    """The settings every YADE FlowEngine driver shares: CHOLMOD (useSolver=3), the project's
+    viscosity, no permeability factor, remeshing only when the driver asks, the walls' own
+    positions; `pressure_walls`/`pressure_values` are bndCondIsPressure/bndCondValue in YADE's
+    order xmin, xmax, ymin, ymax, zmin, zmax."""
+    flow.useSolver = 3
+    flow.viscosity = MU
+    flow.permeabilityFactor = 1.0
+    flow.meshUpdateInterval = 10 ** 9
+    flow.defTolerance = -1
+    flow.boundaryUseMaxMin = [0] * 6
+    flow.bndCondIsPressure = list(pressure_walls)
+    flow.bndCondValue = list(pressure_values)

@@ -73,8 +73,4 @@ res = {"peer": "yade", "version": "2023.02a", "packing": os.path.abspath(path), 
        "coordination": 2.0 * contacts / N, "min_bottom_gap_after_warmup": ymin,
        "min_bottom_gap_end": ymin2, "fallen_through_bottom": fallen, "engine_split_s": split, "unbalanced_force": utils.unbalancedForce(),
        "machine": pl.machine(), "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
-if out:
-    with open(out + ".tmp", "w") as f:
-        json.dump(res, f, indent=1)
-    os.replace(out + ".tmp", out)
-print(json.dumps(res))
+pl.write_result(res, out)

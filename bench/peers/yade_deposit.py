@@ -18,6 +18,9 @@
 # Output: y shifted by the largest bottom overlap so that min(y - r) = 0 (read_packing requires
 # y >= r), x and z wrapped into [0, period).
 import sys, math, random, json, time
+import os
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
+import peerlib as pl  # noqa: E402
 
 args = sys.argv[1:]
 if len(args) < 4:
@@ -147,18 +150,9 @@ vs = sum(4.0 / 3.0 * math.pi * r[3] ** 3 for r in rows)
 ytop_max = max(r[1] + r[3] for r in rows)
 # H such that the solids below y=H over H*A give the bulk porosity of the lower part:
 # measure bulk porosity between 2D and ytop-3D by slicing spheres exactly.
-def solid_between(a, b):
-    s = 0.0
-    for (x, y, z, r) in rows:
-        lo, hi = max(a, y - r), min(b, y + r)
-        if hi > lo:
-            # volume of sphere slice between heights lo and hi (relative to centre)
-            f = lambda h: math.pi * (r * r * h - h ** 3 / 3.0)
-            s += f(hi - y) - f(lo - y)
-    return s
 A = lx * lz
 a, b = 2 * D, ytop_max - 3 * D
-n_bulk = 1.0 - solid_between(a, b) / (A * (b - a))
+n_bulk = 1.0 - pl.solid_between(rows, a, b) / (A * (b - a))
 H = vs / (A * (1.0 - n_bulk))  # height of a layer of the bulk porosity holding all solids
 import os
 tmp = out + ".tmp"

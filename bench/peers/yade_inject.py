@@ -65,14 +65,7 @@ verlet = 0.05 * rmean
 lift = 5.0 * verlet
 sph = [O.bodies.append(sphere((x, y + yoff + lift, z), r, material=mat)) for (x, y, z, r) in rows]
 flow = PeriodicFlowEngine(duplicateThreshold=0.5 * min(lx, lz), wallIds=[-1, -1, bot, lid, -1, -1], wallThickness=t)
-flow.useSolver = 3
-flow.viscosity = pl.MU
-flow.permeabilityFactor = 1.0
-flow.meshUpdateInterval = 10 ** 9
-flow.defTolerance = -1
-flow.boundaryUseMaxMin = [0] * 6
-flow.bndCondIsPressure = [0, 0, 0, 1, 0, 0]
-flow.bndCondValue = [0, 0, 0, 0, 0, 0]
+pl.configure_flow(flow, [0, 0, 0, 1, 0, 0], [0, 0, 0, 0, 0, 0])
 newton = NewtonIntegrator(damping=0.2, gravity=(0, -pl.G_BUOY, 0))
 O.engines = [
     ForceResetter(),
@@ -156,8 +149,4 @@ res = {"points_counted": fz * len(pts),
        "fallen_through_bottom_end": sum(1 for i in sph if O.bodies[i].state.pos[1] - O.bodies[i].shape.radius < yoff - 0.1 * rmean),
        "step_ms_min": min(l["step_ms"] for l in levels), "wall_s": time.time() - t_all,
        "machine": pl.machine(), "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
-if out:
-    with open(out + ".tmp", "w") as f:
-        json.dump(res, f, indent=1)
-    os.replace(out + ".tmp", out)
-print(json.dumps(res))
+pl.write_result(res, out)

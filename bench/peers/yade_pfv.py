@@ -72,14 +72,7 @@ else:
     sph = [O.bodies.append(sphere((x, y, z), r, material=mat)) for (x, y, z, r) in rows]
     flow = FlowEngine(wallIds=wid)
     collider = InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()], verletDist=0.05 * rmean)
-flow.useSolver = 3
-flow.viscosity = pl.MU
-flow.permeabilityFactor = 1.0
-flow.meshUpdateInterval = 10 ** 9
-flow.defTolerance = -1
-flow.boundaryUseMaxMin = [0] * 6
-flow.bndCondIsPressure = [0, 0, 1, 1, 0, 0]
-flow.bndCondValue = [0, 0, dp, 0, 0, 0]
+pl.configure_flow(flow, [0, 0, 1, 1, 0, 0], [0, 0, dp, 0, 0, 0])
 newton = NewtonIntegrator(damping=0.0, gravity=(0, -pl.G_BUOY, 0))
 O.engines = [
     ForceResetter(), collider,
@@ -131,8 +124,4 @@ res = {"peer": "yade", "version": "2023.02a", "engine": "PeriodicFlowEngine" if 
        "flow_step_ms": (step_s - dem_s) * 1e3, "remesh_s": remesh_s, "remesh_step_s": rem,
        "step_after_remesh_s": rem_next, "timed_steps": steps, "duplicate_threshold_over_period": dup if mode == "periodic" else None, "threads": 1,
        "machine": pl.machine(), "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
-if out:
-    with open(out + ".tmp", "w") as f:
-        json.dump(res, f, indent=1)
-    os.replace(out + ".tmp", out)
-print(json.dumps(res))
+pl.write_result(res, out)
