@@ -66,6 +66,20 @@ std::string plot(const std::string& kind, const fs::path& dir, const std::string
   return out.string();
 }
 
+// Writes DIR/<stem>.json; for a verb with a figure (`plot_kind` not empty) then draws the PNG from
+// the CSV and that JSON (unless `no_plot`), records its path (or null) under "png" and rewrites the
+// JSON. Prints the JSON with --json.
+void write_summary(json& j, const fs::path& dir, const std::string& stem,
+                   const std::string& plot_kind, bool no_plot, bool quiet, bool as_json) {
+  io::write_json_atomic(dir / (stem + ".json"), j);
+  if (!plot_kind.empty()) {
+    const std::string png = no_plot ? std::string() : plot(plot_kind, dir, stem + ".png", quiet);
+    j["png"] = png.empty() ? json(nullptr) : json(png);
+    io::write_json_atomic(dir / (stem + ".json"), j);
+  }
+  if (as_json) std::cout << j.dump(2) << "\n";
+}
+
 // Options shared by the verbs that convert q*_k <-> q* = kappa0 q*_k.
 struct Kappa {
   double porosity = 0.365;
@@ -143,7 +157,7 @@ void register_field(CLI::App& parent, Action& action) {
         }
       csv.close();
       const an::BandThresholds t = an::band_thresholds(b.aperture, b.aspect);
-      const json j = {{"verb", "analytic field"},
+      json j = {{"verb", "analytic field"},
                       {"aperture", b.aperture},
                       {"aspect", b.aspect},
                       {"qk", b.qk},
@@ -161,8 +175,7 @@ void register_field(CLI::App& parent, Action& action) {
                       {"chimney_qk", t.chimney_qk},
                       {"field_ms", ms},
                       {"csv", (fs::path(*out) / "field.csv").string()}};
-      io::write_json_atomic(fs::path(*out) / "field.json", j);
-      if (*as_json) std::cout << j.dump(2) << "\n";
+      write_summary(j, *out, "field", "", true, true, *as_json);
       return 0;
     };
   });
@@ -242,11 +255,7 @@ void register_diagram(CLI::App& parent, Action& action) {
       json j = {{"verb", "analytic diagram"}, {"aspect", band->aspect}, {"kappa0", kappa0},
                 {"porosity", kap->kappa0 > 0.0 ? json(nullptr) : json(kap->porosity)},
                 {"count", *count}, {"diagram_s", s}, {"csv", (fs::path(*out) / "diagram.csv").string()}};
-      io::write_json_atomic(fs::path(*out) / "diagram.json", j);
-      const std::string png = *no_plot ? std::string() : plot("diagram", *out, "diagram.png", *quiet);
-      j["png"] = png.empty() ? json(nullptr) : json(png);
-      io::write_json_atomic(fs::path(*out) / "diagram.json", j);
-      if (*as_json) std::cout << j.dump(2) << "\n";
+      write_summary(j, *out, "diagram", "diagram", *no_plot, *quiet, *as_json);
       return 0;
     };
   });
@@ -332,11 +341,7 @@ void register_cavity(CLI::App& parent, Action& action) {
              {"inlet_Pa_per_m3s", t.inlet_unit}};
       }
       j["csv"] = (fs::path(*out) / "cavity.csv").string();
-      io::write_json_atomic(fs::path(*out) / "cavity.json", j);
-      const std::string png = *no_plot ? std::string() : plot("cavity", *out, "cavity.png", *quiet);
-      j["png"] = png.empty() ? json(nullptr) : json(png);
-      io::write_json_atomic(fs::path(*out) / "cavity.json", j);
-      if (*as_json) std::cout << j.dump(2) << "\n";
+      write_summary(j, *out, "cavity", "cavity", *no_plot, *quiet, *as_json);
       return 0;
     };
   });
