@@ -1,8 +1,11 @@
 # pfv: pore-scale finite-volume flow on the regular triangulation. The only module that includes
-# CGAL (triangulation.cpp) and CHOLMOD (solver.cpp); its public header is flow.hpp.
+# CGAL (triangulation.cpp) and CHOLMOD + METIS (solver.cpp); its public header is flow.hpp.
 find_package(CGAL 5.5 REQUIRED)
 find_library(FLUIDIZE_CHOLMOD_LIB cholmod REQUIRED)
 find_path(FLUIDIZE_CHOLMOD_INCLUDE cholmod.h PATHS /usr/include/suitesparse REQUIRED)
+# METIS (Debian libmetis-dev) orders the pore graph for CHOLMOD (solver.cpp)
+find_library(FLUIDIZE_METIS_LIB metis REQUIRED)
+find_path(FLUIDIZE_METIS_INCLUDE metis.h REQUIRED)
 
 add_library(fluidize_pfv
   flow.cpp
@@ -11,10 +14,10 @@ add_library(fluidize_pfv
   triangulation.cpp
 )
 target_include_directories(fluidize_pfv PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_include_directories(fluidize_pfv SYSTEM PRIVATE ${FLUIDIZE_CHOLMOD_INCLUDE})
+target_include_directories(fluidize_pfv SYSTEM PRIVATE ${FLUIDIZE_CHOLMOD_INCLUDE} ${FLUIDIZE_METIS_INCLUDE})
 target_link_libraries(fluidize_pfv
   PUBLIC fluidize_core
-  PRIVATE CGAL::CGAL ${FLUIDIZE_CHOLMOD_LIB} OpenMP::OpenMP_CXX fluidize_warnings)
+  PRIVATE CGAL::CGAL ${FLUIDIZE_CHOLMOD_LIB} ${FLUIDIZE_METIS_LIB} OpenMP::OpenMP_CXX fluidize_warnings)
 # CGAL headers trip the project's strict warnings; keep them quiet in that one file.
 set_source_files_properties(triangulation.cpp PROPERTIES COMPILE_OPTIONS
   "-Wno-conversion;-Wno-old-style-cast;-Wno-shadow;-Wno-cast-align;-Wno-pedantic")

@@ -65,6 +65,7 @@ struct FlowSolver::Impl {
   std::vector<double> share;
   Injection share_of;
   bool share_valid = false;
+  std::vector<std::size_t> wall_throats;  // throats with a viscous share on the bottom wall
 
   void distribute_injection() {
     source.assign(geo.pores(), 0.0);
@@ -175,6 +176,9 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   m.timings.factor_nnz = m.solver.factor_nnz();
   m.timings.factor_flops = m.solver.factor_flops();
 
+  m.wall_throats.clear();
+  for (std::size_t t = 0; t < m.geo.throats(); ++t)
+    if (norm(m.geo.throat_wall_force[t]) > 0.0) m.wall_throats.push_back(t);
   m.nspheres = centers.size();
   m.meshed = true;
   m.share_valid = false;
@@ -265,7 +269,7 @@ void FlowSolver::compute_forces() {
   for (std::size_t c = 0; c < g.pores(); ++c)
     if (g.kind[c] == detail::PoreKind::bottom) wall += m.pressure[c] * g.bottom_area[c];
   m.wall_force = Vec3{0.0, -wall, 0.0};
-  for (std::size_t t = 0; t < nt; ++t) {
+  for (const std::size_t t : m.wall_throats) {
     const double dp = m.pressure[static_cast<std::size_t>(g.throat_pore[t][0])] -
                       m.pressure[static_cast<std::size_t>(g.throat_pore[t][1])];
     m.wall_force += dp * g.throat_wall_force[t];

@@ -1,8 +1,10 @@
 // Pressure solve: CHOLMOD supernodal Cholesky (analyse + factorize once per mesh, one
-// back-substitution per solve) or Jacobi-PCG warm-started from the previous pressure.
+// back-substitution per solve, our own vectorized supernodal kernel) or Jacobi-PCG warm-started
+// from the previous pressure.
 #include "pfv/solver.hpp"
 
 #include <cholmod.h>
+#include <metis.h>
 
 #include <algorithm>
 #include <cmath>
@@ -64,9 +66,6 @@ struct PressureSolver::Impl {
   cholmod_common cc{};
   cholmod_factor* L = nullptr;
   cholmod_dense* B = nullptr;
-  cholmod_dense* X = nullptr;
-  cholmod_dense* Y = nullptr;
-  cholmod_dense* E = nullptr;
   bool started = false;
   LinearSolver kind = LinearSolver::cholmod;
   double tol = 1e-10;
@@ -78,16 +77,19 @@ struct PressureSolver::Impl {
   std::vector<int> row_ptr, col;
   std::vector<double> val, diag;
   std::vector<double> x_last;
+  // permuted right-hand side / solution and the gathered rows of one supernode
+  std::vector<double> y, gather, dots;
+  void solve_double(const double* b, double* x);
   double analyse_cpu_s = 0, flops = 0;
 
   Impl() {
     cholmod_start(&cc);
     started = true;
     cc.supernodal = CHOLMOD_SUPERNODAL;
-    // nested dissection (METIS) only: on these 3D pore graphs it fills about half as much as
-    // AMD, and skipping CHOLMOD's default AMD trial saves analysis time
+    // nested dissection (METIS, see setup) only: on these 3D pore graphs it fills about half as
+    // much as AMD, and skipping CHOLMOD's default AMD trial saves analysis time
     cc.nmethods = 1;
-    cc.method[0].ordering = CHOLMOD_METIS;
+    cc.method[0].ordering = CHOLMOD_GIVEN;
   }
   ~Impl() {
     release();
@@ -96,9 +98,6 @@ struct PressureSolver::Impl {
   void release() {
     if (L) cholmod_free_factor(&L, &cc);
     if (B) cholmod_free_dense(&B, &cc);
-    if (X) cholmod_free_dense(&X, &cc);
-    if (Y) cholmod_free_dense(&Y, &cc);
-    if (E) cholmod_free_dense(&E, &cc);
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
@@ -223,9 +222,30 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
     m.cc.method[0].ordering = CHOLMOD_GIVEN;
     m.L = cholmod_analyze_p(A, order.data(), nullptr, 0, &m.cc);
   } else {
+    // METIS nested dissection of the pore graph, called directly rather than through
+    // CHOLMOD_METIS so that its refinement passes can be set: 1 pass instead of METIS's default
+    // 10 cuts the ordering time by about a quarter with the same fill on the paper packing
+    // (2.34 M vs 2.36 M entries of L; docs/pfv.md). METIS is deterministic for a fixed seed.
+    std::vector<idx_t> ptr(nu + 1, 0), adj;
+    adj.reserve(m.col.size());
+    for (std::size_t i = 0; i < nu; ++i) {
+      for (int q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q)
+        if (m.col[static_cast<std::size_t>(q)] != static_cast<int>(i)) adj.push_back(m.col[static_cast<std::size_t>(q)]);
+      ptr[i + 1] = static_cast<idx_t>(adj.size());
+    }
+    static_assert(sizeof(idx_t) == sizeof(int), "CHOLMOD's int permutation takes METIS's idx_t");
+    idx_t options[METIS_NOPTIONS];
+    METIS_SetDefaultOptions(options);
+    options[METIS_OPTION_NITER] = 1;
+    idx_t nv = static_cast<idx_t>(nu);
+    std::vector<idx_t> perm(nu), iperm(nu);
+    if (METIS_NodeND(&nv, ptr.data(), adj.data(), nullptr, options, perm.data(), iperm.data()) != METIS_OK) {
+      cholmod_free_sparse(&A, &m.cc);
+      throw std::runtime_error("pfv: METIS ordering failed");
+    }
     m.cc.nmethods = 1;
-    m.cc.method[0].ordering = CHOLMOD_METIS;
-    m.L = cholmod_analyze(A, &m.cc);
+    m.cc.method[0].ordering = CHOLMOD_GIVEN;
+    m.L = cholmod_analyze_p(A, perm.data(), nullptr, 0, &m.cc);
   }
   m.analyse_cpu_s = static_cast<double>(std::clock()) / CLOCKS_PER_SEC - c0;
   m.flops = m.cc.fl;
@@ -235,6 +255,132 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
   if (m.cc.status != CHOLMOD_OK)
     throw std::runtime_error("pfv: CHOLMOD factorization failed (matrix not positive definite)");
   m.B = cholmod_zeros(nu, 1, CHOLMOD_REAL, &m.cc);
+  if (!m.L->is_super)
+    throw std::runtime_error("pfv: CHOLMOD returned a simplicial factor (supernodal expected)");
+  m.y.assign(nu, 0.0);
+  std::size_t max_rows = 0;
+  const auto* pi = static_cast<const int*>(m.L->pi);
+  for (std::size_t sn = 0; sn < m.L->nsuper; ++sn)
+    max_rows = std::max(max_rows, static_cast<std::size_t>(pi[sn + 1] - pi[sn]));
+  m.gather.assign(max_rows, 0.0);
+  m.dots.assign(max_rows, 0.0);
+}
+
+namespace {
+
+/// x = A^-1 b with CHOLMOD's supernodal factor P A P^T = L L^T: permute, forward substitution
+/// supernode by supernode (the dense diagonal triangle, then the rows below it as one
+/// column-major block), backward substitution in reverse order, permute back. `y` (size n),
+/// `work` and `dots` (the largest supernode's row count) are scratch. Equivalent to
+/// cholmod_solve2(CHOLMOD_A) up to the order of the sums; the block products go four columns
+/// per pass over the rows, in one loop the compiler vectorizes, instead of one BLAS call
+/// (dtrsv + dgemv) per supernode: 1.5x faster on the paper packing (docs/benchmarks.md).
+__attribute__((target_clones("default", "arch=x86-64-v3")))
+void supernodal_solve(const cholmod_factor& f, const double* b, double* x, double* y, double* work,
+                      double* dots) {
+  const auto* lx = static_cast<const double*>(f.x);
+  const auto n = static_cast<std::size_t>(f.n);
+  const auto* perm = static_cast<const int*>(f.Perm);
+  const auto* super = static_cast<const int*>(f.super);
+  const auto* pi = static_cast<const int*>(f.pi);
+  const auto* px = static_cast<const int*>(f.px);
+  const auto* ls = static_cast<const int*>(f.s);
+  const auto ns = static_cast<std::size_t>(f.nsuper);
+  for (std::size_t k = 0; k < n; ++k) y[k] = b[perm[k]];
+  // forward: L y = P b
+  for (std::size_t sn = 0; sn < ns; ++sn) {
+    const int k1 = super[sn];
+    const int ncol = super[sn + 1] - k1;
+    const int nrow = pi[sn + 1] - pi[sn];
+    const int nbelow = nrow - ncol;
+    const int* rows = ls + pi[sn] + ncol;
+    const double* blk = lx + px[sn];
+    double* yk = y + k1;
+    // dense triangle
+    for (int j = 0; j < ncol; ++j) {
+      const double* colj = blk + static_cast<std::ptrdiff_t>(j) * nrow;
+      const double yj = yk[j] / colj[j];
+      yk[j] = yj;
+      for (int i = j + 1; i < ncol; ++i) yk[i] -= colj[i] * yj;
+    }
+    if (nbelow == 0) continue;
+    // rows below: work = B yk, four columns per pass over work
+    for (int i = 0; i < nbelow; ++i) work[i] = 0.0;
+    int j = 0;
+    for (; j + 4 <= ncol; j += 4) {
+      const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
+      const double* c1 = c0 + nrow;
+      const double* c2 = c1 + nrow;
+      const double* c3 = c2 + nrow;
+      const double y0 = yk[j], y1 = yk[j + 1], y2 = yk[j + 2], y3 = yk[j + 3];
+#pragma omp simd
+      for (int i = 0; i < nbelow; ++i)
+        work[i] += c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
+    }
+    for (; j < ncol; ++j) {
+      const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
+      const double y0 = yk[j];
+#pragma omp simd
+      for (int i = 0; i < nbelow; ++i) work[i] += c0[i] * y0;
+    }
+    for (int i = 0; i < nbelow; ++i) y[rows[i]] -= work[i];
+  }
+  // backward: L^T z = y
+  for (std::size_t sn = ns; sn-- > 0;) {
+    const int k1 = super[sn];
+    const int ncol = super[sn + 1] - k1;
+    const int nrow = pi[sn + 1] - pi[sn];
+    const int nbelow = nrow - ncol;
+    const int* rows = ls + pi[sn] + ncol;
+    const double* blk = lx + px[sn];
+    double* yk = y + k1;
+    if (nbelow > 0) {
+      for (int i = 0; i < nbelow; ++i) work[i] = y[rows[i]];
+      // dots[j] = column j below the triangle . work, four columns per pass over work
+      int j = 0;
+      for (; j + 4 <= ncol; j += 4) {
+        const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
+        const double* c1 = c0 + nrow;
+        const double* c2 = c1 + nrow;
+        const double* c3 = c2 + nrow;
+        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+#pragma omp simd reduction(+ : s0, s1, s2, s3)
+        for (int i = 0; i < nbelow; ++i) {
+          const double w = work[i];
+          s0 += c0[i] * w;
+          s1 += c1[i] * w;
+          s2 += c2[i] * w;
+          s3 += c3[i] * w;
+        }
+        dots[j] = s0;
+        dots[j + 1] = s1;
+        dots[j + 2] = s2;
+        dots[j + 3] = s3;
+      }
+      for (; j < ncol; ++j) {
+        const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
+        double s0 = 0.0;
+#pragma omp simd reduction(+ : s0)
+        for (int i = 0; i < nbelow; ++i) s0 += c0[i] * work[i];
+        dots[j] = s0;
+      }
+    } else {
+      for (int j = 0; j < ncol; ++j) dots[j] = 0.0;
+    }
+    for (int j = ncol; j-- > 0;) {
+      const double* colj = blk + static_cast<std::ptrdiff_t>(j) * nrow;
+      double s = dots[j];
+      for (int i = j + 1; i < ncol; ++i) s += colj[i] * yk[i];
+      yk[j] = (yk[j] - s) / colj[j];
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) x[perm[k]] = y[k];
+}
+
+}  // namespace
+
+void PressureSolver::Impl::solve_double(const double* b, double* x) {
+  supernodal_solve(*L, b, x, y.data(), gather.data(), dots.data());
 }
 
 void PressureSolver::solve(const std::vector<double>& source, const std::vector<double>& rate,
@@ -248,10 +394,10 @@ void PressureSolver::solve(const std::vector<double>& source, const std::vector<
       const auto c = static_cast<std::size_t>(m.pore_of[i]);
       b[i] = source[c] - rate[c];
     }
-    cholmod_solve2(CHOLMOD_A, m.L, m.B, nullptr, &m.X, nullptr, &m.Y, &m.E, &m.cc);
-    const auto* x = static_cast<const double*>(m.X->x);
-    for (std::size_t i = 0; i < nu; ++i) p[static_cast<std::size_t>(m.pore_of[i])] = x[i];
+    double* x = m.x_last.data();
     m.iterations = 0;
+    m.solve_double(b, x);
+    for (std::size_t i = 0; i < nu; ++i) p[static_cast<std::size_t>(m.pore_of[i])] = x[i];
     return;
   }
   // Jacobi-preconditioned CG from the last solution
