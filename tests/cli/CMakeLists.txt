@@ -1,3 +1,10 @@
 # Command-line behaviour common to every verb: help, version, unknown verbs and options.
 add_test(NAME cli.root COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/root_cli.sh $<TARGET_FILE:fluidize>)
 set_tests_properties(cli.root PROPERTIES LABELS "unit;cli")
+
+# The README's worked example, run as written on the smoke scenarios (DESIGN: literate examples
+# whose sample runs CI executes).
+add_test(NAME cli.readme_example
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.py
+                 $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.readme_example PROPERTIES LABELS "smoke;cli" TIMEOUT 300)
