@@ -30,15 +30,15 @@ PfvFlow::PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, dou
 
 void PfvFlow::remesh(std::span<const Vec3> positions, std::span<const double> radii) {
   // flow.hpp: a ghost band too narrow for the current packing is detected at remesh
-  // (std::runtime_error). Loose, agitated layers (a chimney) need a wider band than the settled
-  // layer: widen it by 1.5x (up to the documented maximum 10) and rebuild, keeping the injection.
+  // (pfv::GhostBandTooNarrow). Loose, agitated layers (a chimney) need a wider band than the
+  // settled layer: widen it by 1.5x (up to the documented maximum 10) and rebuild, keeping the
+  // injection; later remeshes start from the wider band.
   for (;;) {
     try {
       flow_.remesh(positions, radii, box_);
       return;
-    } catch (const std::runtime_error& e) {
-      const bool ghost = std::string(e.what()).find("ghost") != std::string::npos;
-      if (!ghost || params_.ghost_band >= 10.0) throw;
+    } catch (const pfv::GhostBandTooNarrow&) {
+      if (params_.ghost_band >= 10.0) throw;
       params_.ghost_band = std::min(10.0, 1.5 * params_.ghost_band);
       flow_ = pfv::FlowSolver(params_);
       flow_.set_injection(inlet_);

@@ -36,6 +36,7 @@
 #include <cstddef>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -61,7 +62,7 @@ struct FlowParams {
   double viscosity = 0.0183;         ///< mu [Pa s], > 0
   double permeability_factor = 1.0;  ///< multiplies every conductance [-], > 0
   /// Width of the band of periodic ghost copies on each side, in max sphere diameters [-],
-  /// in [1, 10]. Too narrow a band is detected at remesh (std::runtime_error).
+  /// in [1, 10]. Too narrow a band is detected at remesh (GhostBandTooNarrow).
   double ghost_band = 2.5;
   /// Extra gap between the top of the packing (max y + r) and the free-top plane [m], >= 0.
   double top_gap = 0.0;
@@ -104,6 +105,13 @@ struct Injection {
   double z0 = 0.0;     ///< aperture centre z [m] (disc only)
   double width = 0.0;  ///< band width a, or disc diameter d [m]
   double flux = 0.0;   ///< total volume flux Q [m^3/s] (>= 0 upward into the bed)
+};
+
+/// FlowSolver::remesh throws this when the band of periodic ghost copies stays too narrow for the
+/// pores near the period boundaries after its own retries (each 1.6x wider, three times): the
+/// caller may widen FlowParams::ghost_band and remesh again.
+struct GhostBandTooNarrow : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 /// Wall-clock seconds of the phases of the last remesh / last step calls.

@@ -11,17 +11,16 @@
 #include <vector>
 
 #include "core/vec3.hpp"
+#include "pfv/flow.hpp"
 
 namespace fluidize::pfv::detail {
 
 inline constexpr int kBottom = -1;  ///< vertex id of the bottom wall (plane y = 0)
 inline constexpr int kTop = -2;     ///< vertex id of the free-top plane (y = top)
 
-/// Thrown by Triangulator::build when the ghost band is too narrow for the pores near the
-/// period boundaries; FlowSolver::remesh retries with a wider band.
-struct GhostBandTooNarrow : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// Triangulator::build throws pfv::GhostBandTooNarrow (flow.hpp) when the ghost band is too
+/// narrow for the pores near the period boundaries; FlowSolver::remesh retries with a wider band.
+using fluidize::pfv::GhostBandTooNarrow;
 
 /// Base cells of the periodic regular triangulation. A cell is "base" when its lowest-id sphere
 /// vertex is an original sphere (no periodic shift); every other copy of it is identified with it.

@@ -231,6 +231,28 @@ TEST(PfvParams, BadParametersAreInputErrors) {
   EXPECT_THROW(FlowSolver{p}, InputError) << "ghost_band must be in [1, 10]";
 }
 
+TEST(PfvMesh, SparseCloudNeedsAWiderGhostBand) {
+  // 12 spheres of 1 cm scattered in a 0.4 m x 0.4 m period: the pores near the period
+  // boundaries reach far beyond a band of 1 diameter (even after remesh's own 1.6x retries),
+  // which is reported as the typed error the coupling widens on; a 10-diameter band meshes it.
+  Rng rng(11);
+  std::vector<Vec3> c;
+  std::vector<double> r;
+  for (int i = 0; i < 12; ++i) {
+    c.push_back(Vec3{rng.uniform(0.0, 0.4), rng.uniform(0.01, 0.05), rng.uniform(0.0, 0.4)});
+    r.push_back(0.005);
+  }
+  FlowParams narrow;
+  narrow.ghost_band = 1.0;
+  FlowSolver a(narrow);
+  EXPECT_THROW(a.remesh(c, r, {0.4, 0.4, 0.0}), GhostBandTooNarrow)
+      << "a 1-diameter ghost band cannot close the pores of a sparse periodic cloud";
+  FlowParams wide;
+  wide.ghost_band = 10.0;
+  FlowSolver b(wide);
+  EXPECT_NO_THROW(b.remesh(c, r, {0.4, 0.4, 0.0}));
+}
+
 }  // namespace
 }  // namespace fluidize::pfv
 
