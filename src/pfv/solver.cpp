@@ -79,7 +79,8 @@ struct PressureSolver::Impl {
   std::vector<double> x_last;
   // permuted right-hand side / solution and the gathered rows of one supernode
   std::vector<double> y, gather, dots;
-  void solve_double(const double* b, double* x);
+  std::vector<double> inv_diag;  // 1 / L_kk, in the factor's (permuted) order
+  void back_substitute(const double* b, double* x);
   double analyse_cpu_s = 0, flops = 0;
 
   Impl() {
@@ -264,29 +265,38 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
     max_rows = std::max(max_rows, static_cast<std::size_t>(pi[sn + 1] - pi[sn]));
   m.gather.assign(max_rows, 0.0);
   m.dots.assign(max_rows, 0.0);
+  {
+    const auto* su = static_cast<const int*>(m.L->super);
+    const auto* lpx = static_cast<const int*>(m.L->px);
+    const auto* lx = static_cast<const double*>(m.L->x);
+    m.inv_diag.assign(nu, 0.0);
+    for (std::size_t sn = 0; sn < m.L->nsuper; ++sn) {
+      const int nrow = pi[sn + 1] - pi[sn];
+      for (int j = 0; j < su[sn + 1] - su[sn]; ++j)
+        m.inv_diag[static_cast<std::size_t>(su[sn] + j)] =
+            1.0 / lx[static_cast<std::size_t>(lpx[sn]) + static_cast<std::size_t>(j) * static_cast<std::size_t>(nrow + 1)];
+    }
+  }
 }
 
 namespace {
 
-/// x = A^-1 b with CHOLMOD's supernodal factor P A P^T = L L^T: permute, forward substitution
-/// supernode by supernode (the dense diagonal triangle, then the rows below it as one
-/// column-major block), backward substitution in reverse order, permute back. `y` (size n),
-/// `work` and `dots` (the largest supernode's row count) are scratch. Equivalent to
-/// cholmod_solve2(CHOLMOD_A) up to the order of the sums; the block products go four columns
-/// per pass over the rows, in one loop the compiler vectorizes, instead of one BLAS call
-/// (dtrsv + dgemv) per supernode: 1.5x faster on the paper packing (docs/benchmarks.md).
+/// In-place solve L L^T y = y in the factor's (permuted) order with CHOLMOD's supernodal factor
+/// P A P^T = L L^T (values `lx`, reciprocal diagonal `inv_diag`): forward substitution supernode
+/// by supernode (the dense diagonal triangle, then the rows below it as one column-major block),
+/// backward substitution in reverse order. `work` and `dots` are scratch of the largest
+/// supernode's row count. Equivalent to cholmod_solve2(CHOLMOD_A) up to the order of the sums.
+/// Every dense product goes four columns per pass over the rows, in loops the compiler
+/// vectorizes, instead of one BLAS call (dtrsv + dgemv) per supernode: 2x faster on the paper
+/// packing (docs/pfv.md).
 __attribute__((target_clones("default", "arch=x86-64-v3")))
-void supernodal_solve(const cholmod_factor& f, const double* b, double* x, double* y, double* work,
-                      double* dots) {
-  const auto* lx = static_cast<const double*>(f.x);
-  const auto n = static_cast<std::size_t>(f.n);
-  const auto* perm = static_cast<const int*>(f.Perm);
+void supernodal_substitute(const cholmod_factor& f, const double* lx, const double* inv_diag,
+                           double* y, double* work, double* dots) {
   const auto* super = static_cast<const int*>(f.super);
   const auto* pi = static_cast<const int*>(f.pi);
   const auto* px = static_cast<const int*>(f.px);
   const auto* ls = static_cast<const int*>(f.s);
   const auto ns = static_cast<std::size_t>(f.nsuper);
-  for (std::size_t k = 0; k < n; ++k) y[k] = b[perm[k]];
   // forward: L y = P b
   for (std::size_t sn = 0; sn < ns; ++sn) {
     const int k1 = super[sn];
@@ -296,16 +306,34 @@ void supernodal_solve(const cholmod_factor& f, const double* b, double* x, doubl
     const int* rows = ls + pi[sn] + ncol;
     const double* blk = lx + px[sn];
     double* yk = y + k1;
-    // dense triangle
-    for (int j = 0; j < ncol; ++j) {
-      const double* colj = blk + static_cast<std::ptrdiff_t>(j) * nrow;
-      const double yj = yk[j] / colj[j];
-      yk[j] = yj;
-      for (int i = j + 1; i < ncol; ++i) yk[i] -= colj[i] * yj;
+    const double* dk = inv_diag + k1;
+    // dense triangle, four columns at a time: their 4x4 diagonal block in order, then one
+    // pass over the rows of the triangle below it
+    int jt = 0;
+    for (; jt + 4 <= ncol; jt += 4) {
+      const double* c0 = blk + static_cast<std::ptrdiff_t>(jt) * nrow;
+      const double* c1 = c0 + nrow;
+      const double* c2 = c1 + nrow;
+      const double* c3 = c2 + nrow;
+      const double y0 = yk[jt] * dk[jt];
+      const double y1 = (yk[jt + 1] - c0[jt + 1] * y0) * dk[jt + 1];
+      const double y2 = (yk[jt + 2] - c0[jt + 2] * y0 - c1[jt + 2] * y1) * dk[jt + 2];
+      const double y3 = (yk[jt + 3] - c0[jt + 3] * y0 - c1[jt + 3] * y1 - c2[jt + 3] * y2) * dk[jt + 3];
+      yk[jt] = y0;
+      yk[jt + 1] = y1;
+      yk[jt + 2] = y2;
+      yk[jt + 3] = y3;
+#pragma omp simd
+      for (int i = jt + 4; i < ncol; ++i) yk[i] -= c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
+    }
+    for (; jt < ncol; ++jt) {
+      const double* colj = blk + static_cast<std::ptrdiff_t>(jt) * nrow;
+      const double yj = yk[jt] * dk[jt];
+      yk[jt] = yj;
+      for (int i = jt + 1; i < ncol; ++i) yk[i] -= colj[i] * yj;
     }
     if (nbelow == 0) continue;
-    // rows below: work = B yk, four columns per pass over work
-    for (int i = 0; i < nbelow; ++i) work[i] = 0.0;
+    for (int i = 0; i < nbelow; ++i) work[i] = 0.0;  // rows below: work = B yk
     int j = 0;
     for (; j + 4 <= ncol; j += 4) {
       const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
@@ -314,8 +342,7 @@ void supernodal_solve(const cholmod_factor& f, const double* b, double* x, doubl
       const double* c3 = c2 + nrow;
       const double y0 = yk[j], y1 = yk[j + 1], y2 = yk[j + 2], y3 = yk[j + 3];
 #pragma omp simd
-      for (int i = 0; i < nbelow; ++i)
-        work[i] += c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
+      for (int i = 0; i < nbelow; ++i) work[i] += c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
     }
     for (; j < ncol; ++j) {
       const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
@@ -325,7 +352,7 @@ void supernodal_solve(const cholmod_factor& f, const double* b, double* x, doubl
     }
     for (int i = 0; i < nbelow; ++i) y[rows[i]] -= work[i];
   }
-  // backward: L^T z = y
+  // backward: L^double z = y
   for (std::size_t sn = ns; sn-- > 0;) {
     const int k1 = super[sn];
     const int ncol = super[sn + 1] - k1;
@@ -334,53 +361,80 @@ void supernodal_solve(const cholmod_factor& f, const double* b, double* x, doubl
     const int* rows = ls + pi[sn] + ncol;
     const double* blk = lx + px[sn];
     double* yk = y + k1;
-    if (nbelow > 0) {
-      for (int i = 0; i < nbelow; ++i) work[i] = y[rows[i]];
-      // dots[j] = column j below the triangle . work, four columns per pass over work
-      int j = 0;
-      for (; j + 4 <= ncol; j += 4) {
-        const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
-        const double* c1 = c0 + nrow;
-        const double* c2 = c1 + nrow;
-        const double* c3 = c2 + nrow;
-        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    const double* dk = inv_diag + k1;
+    for (int i = 0; i < nbelow; ++i) work[i] = y[rows[i]];
+    int j = 0;  // dots[j] = (column j below the triangle) . work
+    for (; j + 4 <= ncol; j += 4) {
+      const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
+      const double* c1 = c0 + nrow;
+      const double* c2 = c1 + nrow;
+      const double* c3 = c2 + nrow;
+      double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
 #pragma omp simd reduction(+ : s0, s1, s2, s3)
-        for (int i = 0; i < nbelow; ++i) {
-          const double w = work[i];
-          s0 += c0[i] * w;
-          s1 += c1[i] * w;
-          s2 += c2[i] * w;
-          s3 += c3[i] * w;
-        }
-        dots[j] = s0;
-        dots[j + 1] = s1;
-        dots[j + 2] = s2;
-        dots[j + 3] = s3;
+      for (int i = 0; i < nbelow; ++i) {
+        const double w = work[i];
+        s0 += c0[i] * w;
+        s1 += c1[i] * w;
+        s2 += c2[i] * w;
+        s3 += c3[i] * w;
       }
-      for (; j < ncol; ++j) {
-        const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
-        double s0 = 0.0;
-#pragma omp simd reduction(+ : s0)
-        for (int i = 0; i < nbelow; ++i) s0 += c0[i] * work[i];
-        dots[j] = s0;
-      }
-    } else {
-      for (int j = 0; j < ncol; ++j) dots[j] = 0.0;
+      dots[j] = s0;
+      dots[j + 1] = s1;
+      dots[j + 2] = s2;
+      dots[j + 3] = s3;
     }
-    for (int j = ncol; j-- > 0;) {
-      const double* colj = blk + static_cast<std::ptrdiff_t>(j) * nrow;
-      double s = dots[j];
-      for (int i = j + 1; i < ncol; ++i) s += colj[i] * yk[i];
-      yk[j] = (yk[j] - s) / colj[j];
+    for (; j < ncol; ++j) {
+      const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
+      double s0 = 0.0;
+#pragma omp simd reduction(+ : s0)
+      for (int i = 0; i < nbelow; ++i) s0 += c0[i] * work[i];
+      dots[j] = s0;
+    }
+    // dense triangle, transposed: blocks of four columns from the last; the rows below a block
+    // (already solved) in one pass for its four columns, then its 4x4 diagonal block in order
+    int jt = ncol;
+    for (; jt >= 4; jt -= 4) {
+      const int j0 = jt - 4;
+      const double* c0 = blk + static_cast<std::ptrdiff_t>(j0) * nrow;
+      const double* c1 = c0 + nrow;
+      const double* c2 = c1 + nrow;
+      const double* c3 = c2 + nrow;
+      double s0 = dots[j0], s1 = dots[j0 + 1], s2 = dots[j0 + 2], s3 = dots[j0 + 3];
+#pragma omp simd reduction(+ : s0, s1, s2, s3)
+      for (int i = jt; i < ncol; ++i) {
+        const double v = yk[i];
+        s0 += c0[i] * v;
+        s1 += c1[i] * v;
+        s2 += c2[i] * v;
+        s3 += c3[i] * v;
+      }
+      const double y3 = (yk[j0 + 3] - s3) * dk[j0 + 3];
+      const double y2 = (yk[j0 + 2] - s2 - c2[j0 + 3] * y3) * dk[j0 + 2];
+      const double y1 = (yk[j0 + 1] - s1 - c1[j0 + 2] * y2 - c1[j0 + 3] * y3) * dk[j0 + 1];
+      const double y0 = (yk[j0] - s0 - c0[j0 + 1] * y1 - c0[j0 + 2] * y2 - c0[j0 + 3] * y3) * dk[j0];
+      yk[j0] = y0;
+      yk[j0 + 1] = y1;
+      yk[j0 + 2] = y2;
+      yk[j0 + 3] = y3;
+    }
+    for (int jj = jt; jj-- > 0;) {
+      const double* colj = blk + static_cast<std::ptrdiff_t>(jj) * nrow;
+      double s = dots[jj];
+      for (int i = jj + 1; i < ncol; ++i) s += colj[i] * yk[i];
+      yk[jj] = (yk[jj] - s) * dk[jj];
     }
   }
-  for (std::size_t k = 0; k < n; ++k) x[perm[k]] = y[k];
 }
 
 }  // namespace
 
-void PressureSolver::Impl::solve_double(const double* b, double* x) {
-  supernodal_solve(*L, b, x, y.data(), gather.data(), dots.data());
+void PressureSolver::Impl::back_substitute(const double* b, double* x) {
+  const auto* perm = static_cast<const int*>(L->Perm);
+  const std::size_t n = pore_of.size();
+  for (std::size_t k = 0; k < n; ++k) y[k] = b[perm[k]];
+  supernodal_substitute(*L, static_cast<const double*>(L->x), inv_diag.data(), y.data(),
+                        gather.data(), dots.data());
+  for (std::size_t k = 0; k < n; ++k) x[perm[k]] = y[k];
 }
 
 void PressureSolver::solve(const std::vector<double>& source, const std::vector<double>& rate,
@@ -396,7 +450,7 @@ void PressureSolver::solve(const std::vector<double>& source, const std::vector<
     }
     double* x = m.x_last.data();
     m.iterations = 0;
-    m.solve_double(b, x);
+    m.back_substitute(b, x);
     for (std::size_t i = 0; i < nu; ++i) p[static_cast<std::size_t>(m.pore_of[i])] = x[i];
     return;
   }
