@@ -11,7 +11,8 @@ max, standard deviation, capped levels), the decreasing branch against the incre
 same q*, and the porosity above the inlet at the start and the end.
 
 --collapse: relative deviation of p* from REF_DIR's at the same q* and direction, level by level
-(up to the peak, in the plateau, on the decreasing branch below --plateau-from), and of the
+(up to the peak, from the peak to --plateau-from, in the plateau, on the decreasing branch
+below --plateau-from), and of the
 plateau means.
 """
 import argparse
@@ -94,7 +95,8 @@ def collapse(ref, dirs, plateau_from):
     print(f"== collapse against {ref} (its peak at q* = {qpk:.4e})")
     for d in dirs:
         rows, sm = load(d)
-        groups = {"up to ref peak": [], "plateau up": [], "plateau down": [], "down below plateau": []}
+        groups = {"up to ref peak": [], "up, peak to plateau": [], "plateau up": [], "plateau down": [],
+                  "down below plateau": []}
         for r in rows:
             k = (key(r["q_star"]), r["direction"] > 0)
             if k not in rmap or r["q_star"] == 0:
@@ -106,6 +108,8 @@ def collapse(ref, dirs, plateau_from):
                 groups["plateau up" if r["direction"] > 0 else "plateau down"].append(dev)
             elif r["direction"] < 0:
                 groups["down below plateau"].append(dev)
+            else:
+                groups["up, peak to plateau"].append(dev)
         print(f"   {d} (mu = {sm['viscosity_pa_s']:g}):")
         for g, v in groups.items():
             if v:
