@@ -78,7 +78,7 @@ Schema build_schema() {
         bool_param("output.vtk_network", true, "VTK of the pore network too (pressure per pore)"),
         bool_param("output.plots", true, "PNG figures at the end (tools/plot/inject_*.py; skipped without python)")}},
       {"run", "Execution",
-       {int_param("run.threads", 1, 1, 64, "OpenMP threads of the DEM")}},
+       {int_param("run.threads", 1, 1, 64, "OpenMP threads of the DEM and of the pore flow (its back-substitution uses at most 2)")}},
   };
 }
 

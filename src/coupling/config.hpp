@@ -70,7 +70,7 @@ struct InjectConfig {
   bool plots = true;          ///< output.plots PNG figures at the end (tools/plot, needs python)
 
   // [run]
-  long threads = 1;  ///< run.threads OpenMP threads of the DEM
+  long threads = 1;  ///< run.threads OpenMP threads of the DEM and the pore flow
 
   /// Levels in the schedule's unit (the explicit list, or the ramp).
   [[nodiscard]] std::vector<double> level_values() const;

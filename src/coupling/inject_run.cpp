@@ -171,6 +171,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   fp.permeability_factor = c.permeability_factor;
   fp.solver = c.solver == "pcg" ? pfv::LinearSolver::pcg : pfv::LinearSolver::cholmod;
   fp.pcg_tolerance = c.pcg_tolerance;
+  fp.threads = static_cast<int>(c.threads);
   fp.ghost_band = c.ghost_band;
   pfv::Injection inlet;
   inlet.shape = c.shape == "band" ? pfv::Aperture::band : pfv::Aperture::disc;

@@ -30,7 +30,8 @@ void check_params(const FlowParams& p) {
   const ParamSection sec = flow_param_section();
   const double values[] = {p.viscosity,   p.permeability_factor, p.ghost_band,
                            p.top_gap,     p.g_min_ratio,         p.g_max_ratio,
-                           p.pcg_tolerance, static_cast<double>(p.pcg_max_iterations)};
+                           p.pcg_tolerance, static_cast<double>(p.pcg_max_iterations),
+                           static_cast<double>(p.threads)};
   for (std::size_t i = 0; i < sec.params.size(); ++i) {
     if (!sec.params[i].accepts(values[i])) {
       char buf[64];
@@ -110,7 +111,8 @@ ParamSection flow_param_section() {
                   "upper conductance clamp, times the mean conductance", false, true),
        real_param("flow.pcg_tolerance", "-", 1e-10, 0.0, 1.0,
                   "relative residual of the PCG option", true, true),
-       int_param("flow.pcg_max_iterations", 20000, 1, 1e9, "iteration cap of the PCG option")}};
+       int_param("flow.pcg_max_iterations", 20000, 1, 1e9, "iteration cap of the PCG option"),
+       int_param("flow.threads", 0, 0, 256, "OpenMP threads (0: OMP_NUM_THREADS)")}};
 }
 
 FlowSolver::FlowSolver(const FlowParams& params) : impl_(std::make_unique<Impl>()) {

@@ -75,6 +75,10 @@ struct FlowParams {
   FillOrdering ordering = FillOrdering::metis;
   double pcg_tolerance = 1e-10;  ///< relative residual of the PCG option, in (0, 1)
   int pcg_max_iterations = 20000;
+  /// OpenMP threads of the geometry loops and of the back-substitution (which uses at most 2:
+  /// the two halves of the elimination tree); 0 = the OpenMP default (OMP_NUM_THREADS). The
+  /// results do not depend on it.
+  int threads = 0;
 };
 
 /// The documented specs of FlowParams' numeric fields (section "flow": key, unit, default,

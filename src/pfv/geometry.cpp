@@ -4,6 +4,8 @@
 // jump. Written from the papers' definitions; see docs/pfv.md for the formulas.
 #include "pfv/geometry.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -174,6 +176,7 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
                         const FlowParams& params) {
   Geometry g;
   const std::size_t nc = mesh.size();
+  const int nthreads = params.threads > 0 ? params.threads : omp_get_max_threads();
   g.vertex = mesh.vertex;
   g.volume_gradient.assign(nc, {});
   g.center.assign(nc, Vec3{});
@@ -189,7 +192,7 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
   };
 
   // --- pores ---
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(nthreads)
   for (long lc = 0; lc < static_cast<long>(nc); ++lc) {
     const auto c = static_cast<std::size_t>(lc);
     const auto& v = mesh.vertex[c];
@@ -296,7 +299,7 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
   g.length.resize(nt);
   g.throat_periodic.resize(nt);
   const double mu = params.viscosity;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(nthreads)
   for (long lt = 0; lt < static_cast<long>(nt); ++lt) {
     const auto t = static_cast<std::size_t>(lt);
     const auto c = static_cast<std::size_t>(raw[t].c);

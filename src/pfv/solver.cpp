@@ -5,8 +5,10 @@
 
 #include <cholmod.h>
 #include <metis.h>
+#include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <ctime>
@@ -80,6 +82,16 @@ struct PressureSolver::Impl {
   // permuted right-hand side / solution and the gathered rows of one supernode
   std::vector<double> y, gather, dots;
   std::vector<double> inv_diag;  // 1 / L_kk, in the factor's (permuted) order
+  // Two-way split of the supernodal elimination tree (see schedule()): the subtrees of group 0
+  // and of group 1 are independent; the top chain [top_begin, nsuper) depends on both.
+  std::array<std::vector<std::pair<std::size_t, std::size_t>>, 2> group;
+  std::size_t top_begin = 0;
+  int split = 0;                           // first column of the top chain
+  std::array<std::vector<double>, 2> acc;  // group updates of top-chain rows
+  std::array<std::vector<double>, 2> work2, dots2;
+  double parallel_share = 0.0;             // share of the factor's entries in the two groups
+  int threads = 1;                         // threads allowed to the back-substitution
+  void schedule();
   void back_substitute(const double* b, double* x);
   double analyse_cpu_s = 0, flops = 0;
 
@@ -122,6 +134,7 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
   Impl& m = *impl_;
   m.release();
   m.kind = params.solver;
+  m.threads = params.threads > 0 ? params.threads : omp_get_max_threads();
   m.tol = params.pcg_tolerance;
   m.max_iter = params.pcg_max_iterations;
   const std::size_t np = geo.pores();
@@ -277,28 +290,27 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
             1.0 / lx[static_cast<std::size_t>(lpx[sn]) + static_cast<std::size_t>(j) * static_cast<std::size_t>(nrow + 1)];
     }
   }
+  m.schedule();
 }
 
 namespace {
 
-/// In-place solve L L^T y = y in the factor's (permuted) order with CHOLMOD's supernodal factor
-/// P A P^T = L L^T (values `lx`, reciprocal diagonal `inv_diag`): forward substitution supernode
-/// by supernode (the dense diagonal triangle, then the rows below it as one column-major block),
-/// backward substitution in reverse order. `work` and `dots` are scratch of the largest
-/// supernode's row count. Equivalent to cholmod_solve2(CHOLMOD_A) up to the order of the sums.
-/// Every dense product goes four columns per pass over the rows, in loops the compiler
-/// vectorizes, instead of one BLAS call (dtrsv + dgemv) per supernode: 2x faster on the paper
-/// packing (docs/pfv.md).
+/// Forward substitution L y = y over the supernodes [begin, end) of CHOLMOD's supernodal factor
+/// P A P^T = L L^T, in the factor's (permuted) order: per supernode the dense diagonal triangle,
+/// then the rows below it as one column-major block. Updates of rows >= `split` are added to
+/// `acc` (indexed from `split`) instead of y, so that two independent subtrees can run at once.
+/// `work` is scratch of the largest supernode's row count. Every dense product goes four columns
+/// per pass over the rows, in loops the compiler vectorizes, instead of one BLAS call (dtrsv +
+/// dgemv) per supernode as in cholmod_solve2: 2x faster on the paper packing (docs/pfv.md).
 __attribute__((target_clones("default", "arch=x86-64-v3")))
-void supernodal_substitute(const cholmod_factor& f, const double* lx, const double* inv_diag,
-                           double* y, double* work, double* dots) {
+void forward_supernodes(const cholmod_factor& f, const double* inv_diag, std::size_t begin,
+                        std::size_t end, int split, double* y, double* acc, double* work) {
   const auto* super = static_cast<const int*>(f.super);
   const auto* pi = static_cast<const int*>(f.pi);
   const auto* px = static_cast<const int*>(f.px);
   const auto* ls = static_cast<const int*>(f.s);
-  const auto ns = static_cast<std::size_t>(f.nsuper);
-  // forward: L y = P b
-  for (std::size_t sn = 0; sn < ns; ++sn) {
+  const auto* lx = static_cast<const double*>(f.x);
+  for (std::size_t sn = begin; sn < end; ++sn) {
     const int k1 = super[sn];
     const int ncol = super[sn + 1] - k1;
     const int nrow = pi[sn + 1] - pi[sn];
@@ -350,10 +362,24 @@ void supernodal_substitute(const cholmod_factor& f, const double* lx, const doub
 #pragma omp simd
       for (int i = 0; i < nbelow; ++i) work[i] += c0[i] * y0;
     }
-    for (int i = 0; i < nbelow; ++i) y[rows[i]] -= work[i];
+    for (int i = 0; i < nbelow; ++i) {
+      if (rows[i] < split) y[rows[i]] -= work[i];
+      else acc[rows[i] - split] += work[i];
+    }
   }
-  // backward: L^double z = y
-  for (std::size_t sn = ns; sn-- > 0;) {
+}
+
+/// Backward substitution L^T y = y over the supernodes [begin, end), in reverse order; reads the
+/// rows of later supernodes (already solved). `work` and `dots`: scratch as above.
+__attribute__((target_clones("default", "arch=x86-64-v3")))
+void backward_supernodes(const cholmod_factor& f, const double* inv_diag, std::size_t begin,
+                         std::size_t end, double* y, double* work, double* dots) {
+  const auto* super = static_cast<const int*>(f.super);
+  const auto* pi = static_cast<const int*>(f.pi);
+  const auto* px = static_cast<const int*>(f.px);
+  const auto* ls = static_cast<const int*>(f.s);
+  const auto* lx = static_cast<const double*>(f.x);
+  for (std::size_t sn = end; sn-- > begin;) {
     const int k1 = super[sn];
     const int ncol = super[sn + 1] - k1;
     const int nrow = pi[sn + 1] - pi[sn];
@@ -428,12 +454,112 @@ void supernodal_substitute(const cholmod_factor& f, const double* lx, const doub
 
 }  // namespace
 
+// The supernodes come in postorder (CHOLMOD postorders the elimination tree), so every subtree
+// is a contiguous range. From the root, follow single children down to the first supernode with
+// several children: that chain is the top, [top_begin, nsuper); the subtrees of its lowest node's
+// children tile [0, top_begin) and are dealt to two groups of about equal entries (largest
+// first). A forest (several roots) has an empty top and its trees are dealt the same way.
+void PressureSolver::Impl::schedule() {
+  const auto ns = static_cast<std::size_t>(L->nsuper);
+  const auto* super = static_cast<const int*>(L->super);
+  const auto* pi = static_cast<const int*>(L->pi);
+  const auto* ls = static_cast<const int*>(L->s);
+  const std::size_t n = pore_of.size();
+  std::vector<int> col_super(n), parent(ns, -1), nchild(ns, 0), first(ns);
+  std::vector<double> subtree(ns, 0.0);
+  for (std::size_t sn = 0; sn < ns; ++sn)
+    for (int k = super[sn]; k < super[sn + 1]; ++k) col_super[static_cast<std::size_t>(k)] = static_cast<int>(sn);
+  double total = 0.0;
+  for (std::size_t sn = 0; sn < ns; ++sn) {
+    const int ncol = super[sn + 1] - super[sn];
+    const int nrow = pi[sn + 1] - pi[sn];
+    if (nrow > ncol) parent[sn] = col_super[static_cast<std::size_t>(ls[pi[sn] + ncol])];
+    first[sn] = static_cast<int>(sn);
+    subtree[sn] += static_cast<double>(ncol) * nrow;
+    total += static_cast<double>(ncol) * nrow;
+  }
+  for (std::size_t sn = 0; sn < ns; ++sn) {
+    const int p = parent[sn];
+    if (p < 0) continue;
+    const auto up = static_cast<std::size_t>(p);
+    if (up <= sn) throw std::logic_error("pfv: supernodes are not in postorder");
+    ++nchild[up];
+    subtree[up] += subtree[sn];
+    first[up] = std::min(first[up], first[sn]);
+  }
+  std::vector<std::size_t> roots, kids;
+  for (std::size_t sn = 0; sn < ns; ++sn)
+    if (parent[sn] < 0) roots.push_back(sn);
+  if (roots.size() == 1) {
+    std::size_t low = roots[0];
+    while (nchild[low] == 1) --low;  // postorder: a single child sits just before its parent
+    top_begin = low;
+    for (std::size_t sn = 0; sn < low; ++sn)
+      if (parent[sn] == static_cast<int>(low)) kids.push_back(sn);
+  } else {
+    top_begin = ns;
+    kids = roots;
+  }
+  std::sort(kids.begin(), kids.end(), [&](std::size_t a, std::size_t b) { return subtree[a] > subtree[b]; });
+  double load[2] = {0.0, 0.0};
+  group[0].clear();
+  group[1].clear();
+  for (std::size_t c : kids) {
+    const int g = load[0] <= load[1] ? 0 : 1;
+    group[static_cast<std::size_t>(g)].emplace_back(static_cast<std::size_t>(first[c]), c + 1);
+    load[g] += subtree[c];
+  }
+  std::size_t covered = 0;
+  for (auto& gr : group) {
+    std::sort(gr.begin(), gr.end());
+    for (const auto& [b, e] : gr) covered += e - b;
+  }
+  if (covered != top_begin) throw std::logic_error("pfv: subtrees do not tile the elimination tree");
+  split = top_begin < ns ? super[top_begin] : static_cast<int>(n);
+  parallel_share = total > 0 ? (load[0] + load[1]) / total : 0.0;
+  for (int g = 0; g < 2; ++g) {
+    acc[static_cast<std::size_t>(g)].assign(n - static_cast<std::size_t>(split), 0.0);
+    work2[static_cast<std::size_t>(g)].assign(gather.size(), 0.0);
+    dots2[static_cast<std::size_t>(g)].assign(gather.size(), 0.0);
+  }
+}
+
+// Forward: both groups (at once when two threads are allowed; the same arithmetic either way),
+// then their updates of the top rows in a fixed order, then the top chain. Backward: the top
+// chain, then both groups.
 void PressureSolver::Impl::back_substitute(const double* b, double* x) {
   const auto* perm = static_cast<const int*>(L->Perm);
   const std::size_t n = pore_of.size();
+  const auto ns = static_cast<std::size_t>(L->nsuper);
   for (std::size_t k = 0; k < n; ++k) y[k] = b[perm[k]];
-  supernodal_substitute(*L, static_cast<const double*>(L->x), inv_diag.data(), y.data(),
-                        gather.data(), dots.data());
+  const bool two = !group[0].empty() && !group[1].empty() && threads > 1;
+  auto forward_group = [&](std::size_t g) {
+    std::fill(acc[g].begin(), acc[g].end(), 0.0);
+    for (const auto& [lo, hi] : group[g])
+      forward_supernodes(*L, inv_diag.data(), lo, hi, split, y.data(), acc[g].data(), work2[g].data());
+  };
+  auto backward_group = [&](std::size_t g) {
+    for (auto it = group[g].rbegin(); it != group[g].rend(); ++it)
+      backward_supernodes(*L, inv_diag.data(), it->first, it->second, y.data(), work2[g].data(), dots2[g].data());
+  };
+  if (two) {
+#pragma omp parallel num_threads(2)
+    forward_group(static_cast<std::size_t>(omp_get_thread_num()));
+  } else {
+    forward_group(0);
+    forward_group(1);
+  }
+  const auto s0 = static_cast<std::size_t>(split);
+  for (std::size_t k = s0; k < n; ++k) y[k] -= acc[0][k - s0] + acc[1][k - s0];
+  forward_supernodes(*L, inv_diag.data(), top_begin, ns, static_cast<int>(n), y.data(), nullptr, gather.data());
+  backward_supernodes(*L, inv_diag.data(), top_begin, ns, y.data(), gather.data(), dots.data());
+  if (two) {
+#pragma omp parallel num_threads(2)
+    backward_group(static_cast<std::size_t>(omp_get_thread_num()));
+  } else {
+    backward_group(0);
+    backward_group(1);
+  }
   for (std::size_t k = 0; k < n; ++k) x[perm[k]] = y[k];
 }
 

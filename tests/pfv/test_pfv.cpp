@@ -258,7 +258,9 @@ TEST(PfvSolve, SupernodalBackSubstitutionSolvesAHighContrastLattice) {
         }
       }
   detail::PressureSolver solver;
-  solver.setup(g, FlowParams{});
+  FlowParams one;
+  one.threads = 1;
+  solver.setup(g, one);
   std::vector<double> source(g.pores(), 0.0), rate(g.pores()), p(g.pores());
   for (auto& r : rate) r = rng.uniform(-1.0, 1.0);
   solver.solve(source, rate, p);
@@ -277,6 +279,14 @@ TEST(PfvSolve, SupernodalBackSubstitutionSolvesAHighContrastLattice) {
   EXPECT_LT(worst, 1e-11) << "continuity sum_j g_ij (p_i - p_j) = Q_i - dV_i/dt in every pore, to round-off (|rate| <= 1; measured 3.5e-13)";
   RecordProperty("worst_residual", fmt::format("{:.3e}", worst));
   EXPECT_GT(solver.factor_nnz(), 1e5) << "a 3D lattice fills in: large supernodes exercised";
+  // the two halves of the elimination tree on two threads: the same arithmetic, bit for bit
+  FlowParams two;
+  two.threads = 2;
+  detail::PressureSolver parallel;
+  parallel.setup(g, two);
+  std::vector<double> p2(g.pores());
+  parallel.solve(source, rate, p2);
+  EXPECT_TRUE(p2 == p) << "back-substitution on 2 threads equals 1 thread bit for bit";
 }
 
 TEST(PfvMesh, SparseCloudNeedsAWiderGhostBand) {
