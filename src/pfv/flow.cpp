@@ -2,6 +2,8 @@
 // produced by triangulation.cpp. No CGAL here; CHOLMOD is wrapped in solver.cpp.
 #include "pfv/flow.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -58,6 +60,8 @@ struct FlowSolver::Impl {
   std::vector<double> source;    // Q_i per pore
   std::vector<double> pressure;  // per pore
   std::vector<Vec3> force, torque;
+  std::vector<Vec3> force2, torque2;  // second half of the throats (compute_forces)
+  [[nodiscard]] int threads() const { return params.threads > 0 ? params.threads : omp_get_max_threads(); }
   Vec3 wall_force;
   FlowTimings timings;
 
@@ -211,6 +215,7 @@ void FlowSolver::set_velocities(std::span<const Vec3> velocities) {
   const double c0 = cpu_now();
   const auto& g = m.geo;
   const std::size_t n = g.pores();
+#pragma omp parallel for schedule(static) num_threads(m.threads())
   for (std::size_t c = 0; c < n; ++c) {
     double r = 0.0;
     for (std::size_t k = 0; k < 4; ++k) {
@@ -250,20 +255,40 @@ void FlowSolver::compute_forces() {
   Impl& m = *impl_;
   const auto t0 = Clock::now();
   const double c0 = cpu_now();
-  std::fill(m.force.begin(), m.force.end(), Vec3{});
-  std::fill(m.torque.begin(), m.torque.end(), Vec3{});
   const auto& g = m.geo;
   const std::size_t nt = g.throats();
-  for (std::size_t t = 0; t < nt; ++t) {
-    const double dp = m.pressure[static_cast<std::size_t>(g.throat_pore[t][0])] -
-                      m.pressure[static_cast<std::size_t>(g.throat_pore[t][1])];
-    for (std::size_t k = 0; k < 3; ++k) {
-      const int id = g.throat_sphere[t][k];
-      if (id < 0) continue;
-      const auto uid = static_cast<std::size_t>(id);
-      m.force[uid] += dp * g.throat_force[t][k];
-      m.torque[uid] += dp * g.throat_torque[t][k];
+  // The throats in two halves, each into its own arrays (on two threads when allowed), then
+  // added in a fixed order: the same sums whatever the thread count.
+  m.force2.resize(m.nspheres);
+  m.torque2.resize(m.nspheres);
+  auto half = [&](int h) {
+    std::vector<Vec3>& f = h == 0 ? m.force : m.force2;
+    std::vector<Vec3>& tq = h == 0 ? m.torque : m.torque2;
+    std::fill(f.begin(), f.end(), Vec3{});
+    std::fill(tq.begin(), tq.end(), Vec3{});
+    const std::size_t lo = h == 0 ? 0 : nt / 2, hi = h == 0 ? nt / 2 : nt;
+    for (std::size_t t = lo; t < hi; ++t) {
+      const double dp = m.pressure[static_cast<std::size_t>(g.throat_pore[t][0])] -
+                        m.pressure[static_cast<std::size_t>(g.throat_pore[t][1])];
+      for (std::size_t k = 0; k < 3; ++k) {
+        const int id = g.throat_sphere[t][k];
+        if (id < 0) continue;
+        const auto uid = static_cast<std::size_t>(id);
+        f[uid] += dp * g.throat_force[t][k];
+        tq[uid] += dp * g.throat_torque[t][k];
+      }
     }
+  };
+  if (m.threads() > 1) {
+#pragma omp parallel num_threads(2)
+    half(omp_get_thread_num());
+  } else {
+    half(0);
+    half(1);
+  }
+  for (std::size_t i = 0; i < m.nspheres; ++i) {
+    m.force[i] += m.force2[i];
+    m.torque[i] += m.torque2[i];
   }
   // bottom wall: pressure on its faces in the bottom pores, plus the viscous share of the
   // throats along it

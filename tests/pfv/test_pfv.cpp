@@ -147,6 +147,33 @@ TEST(PfvSolve, PcgAgreesWithCholmod) {
       << "PCG and CHOLMOD solve the same system";
 }
 
+TEST(PfvForces, TwoThreadsGiveTheSameRatesPressuresAndForces) {
+  const Packing p = small_packing();
+  FlowParams one, two;
+  one.threads = 1;
+  two.threads = 2;
+  FlowSolver a(one), b(two);
+  Rng rng(8);
+  std::vector<Vec3> v(p.size());
+  for (auto& x : v) x = Vec3{rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)};
+  for (FlowSolver* f : {&a, &b}) {
+    f->remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
+    f->set_injection({Aperture::band, 0.5 * p.period_x, 0.0, 0.2 * p.period_x, 1e-5});
+    f->set_velocities(v);
+    f->solve();
+    f->compute_forces();
+  }
+  EXPECT_TRUE(a.network().pore_pressure == b.network().pore_pressure) << "pressures bit for bit";
+  auto same = [](const std::vector<Vec3>& x, const std::vector<Vec3>& y) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (x[i].x != y[i].x || x[i].y != y[i].y || x[i].z != y[i].z) return false;
+    return true;
+  };
+  EXPECT_TRUE(same(a.forces(), b.forces())) << "fluid forces bit for bit";
+  EXPECT_TRUE(same(a.torques(), b.torques())) << "fluid torques bit for bit";
+}
+
 TEST(PfvForces, MomentumBalanceUnderUniformFlow) {
   const Packing p = small_packing();
   FlowSolver flow(FlowParams{});
