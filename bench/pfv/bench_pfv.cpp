@@ -2,7 +2,9 @@
 // paper packing). Usage: bench_pfv [packing.csv] [google-benchmark flags].
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/rng.hpp"
 #include "io/packing_file.hpp"
@@ -46,6 +48,23 @@ void BM_Step(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Step)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The memory floor of a back-substitution: read a buffer the size of the paper packing's factor
+// (3.36 M doubles = 27 MB; one solve reads it twice) with eight independent sums. Arg: MB.
+void BM_StreamRead(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0)) * 1000000 / sizeof(double);
+  std::vector<double> a(n, 1.0);
+  for (auto _ : state) {
+    double s[8] = {};
+    for (std::size_t i = 0; i + 8 <= n; i += 8)
+      for (std::size_t l = 0; l < 8; ++l) s[l] += a[i + l];
+    double t = 0.0;
+    for (double x : s) t += x;
+    benchmark::DoNotOptimize(t);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(n * sizeof(double)));
+}
+BENCHMARK(BM_StreamRead)->Arg(13)->Arg(27)->Arg(200)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
