@@ -67,7 +67,7 @@ void PfvFlow::forces(std::vector<Vec3>& force, std::vector<Vec3>& torque) {
 }
 
 double PfvFlow::mass_residual() const {
-  const auto mb = flow_.mass_balance();
+  const auto mb = flow_.global_balance();
   const double scale = std::max({std::abs(mb.injected), std::abs(mb.outflow_top), std::abs(mb.volume_rate)});
   if (!(scale > 1e-300)) return 0.0;
   return std::abs(mb.injected - mb.outflow_top - mb.volume_rate) / scale;

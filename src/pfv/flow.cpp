@@ -71,6 +71,7 @@ struct FlowSolver::Impl {
   Injection share_of;
   bool share_valid = false;
   std::vector<std::size_t> wall_throats;  // throats with a viscous share on the bottom wall
+  std::vector<std::size_t> top_throats;   // throats between a free pore and a p = 0 pore
 
   void distribute_injection() {
     source.assign(geo.pores(), 0.0);
@@ -183,8 +184,13 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   m.timings.factor_flops = m.solver.factor_flops();
 
   m.wall_throats.clear();
-  for (std::size_t t = 0; t < m.geo.throats(); ++t)
+  m.top_throats.clear();
+  for (std::size_t t = 0; t < m.geo.throats(); ++t) {
     if (norm(m.geo.throat_wall_force[t]) > 0.0) m.wall_throats.push_back(t);
+    const bool ti = m.geo.kind[static_cast<std::size_t>(m.geo.throat_pore[t][0])] == detail::PoreKind::top;
+    const bool tj = m.geo.kind[static_cast<std::size_t>(m.geo.throat_pore[t][1])] == detail::PoreKind::top;
+    if (ti != tj) m.top_throats.push_back(t);
+  }
   m.nspheres = centers.size();
   m.meshed = true;
   m.share_valid = false;
@@ -329,6 +335,24 @@ MassBalance FlowSolver::mass_balance() const {
     b.injected += m.source[c];
     b.volume_rate += m.rate[c];
     b.max_residual = std::max(b.max_residual, std::abs(out[c] + m.rate[c] - m.source[c]));
+  }
+  return b;
+}
+
+MassBalance FlowSolver::global_balance() const {
+  const Impl& m = *impl_;
+  const auto& g = m.geo;
+  MassBalance b;
+  for (const std::size_t t : m.top_throats) {
+    const auto i = static_cast<std::size_t>(g.throat_pore[t][0]);
+    const auto j = static_cast<std::size_t>(g.throat_pore[t][1]);
+    const double q = g.conductance[t] * (m.pressure[i] - m.pressure[j]);
+    b.outflow_top += g.kind[j] == detail::PoreKind::top ? q : -q;
+  }
+  for (std::size_t c = 0; c < g.pores(); ++c) {
+    if (g.kind[c] == detail::PoreKind::top) continue;
+    b.injected += m.source[c];
+    b.volume_rate += m.rate[c];
   }
   return b;
 }

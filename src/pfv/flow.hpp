@@ -194,7 +194,12 @@ class FlowSolver {
   [[nodiscard]] const std::vector<Vec3>& torques() const;  ///< [N m], per sphere
   [[nodiscard]] Vec3 bottom_wall_force() const;            ///< [N], pressure on the bottom
 
+  /// Mass balance of the last solve, with the largest per-pore continuity residual (one pass
+  /// over every throat).
   [[nodiscard]] MassBalance mass_balance() const;
+  /// The same without the per-pore residual (max_residual = 0): only the throats into the p = 0
+  /// pores are visited, cheap enough to check every solve.
+  [[nodiscard]] MassBalance global_balance() const;
   [[nodiscard]] PoreNetwork network() const;
   [[nodiscard]] const FlowTimings& timings() const;
 
