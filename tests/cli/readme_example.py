@@ -3,8 +3,8 @@
 
 Each `build/fluidize ...` line of the example's shell block is run from the source tree with
 three substitutions so that CI stays short: the binary under test for `build/fluidize`, the smoke
-scenarios for the paper-size ones (studies/deposit/smoke.toml, studies/inject/smoke.toml with its
-figures switched on), and a temporary folder for `runs/`. Then:
+scenarios for the paper-size ones (studies/deposit/smoke.toml for studies/deposit/paper.toml,
+studies/inject/smoke.toml with its figures switched on for studies/inject/paper_phi5.toml), and a temporary folder for `runs/`. Then:
   - every command exits with status 0;
   - every `key value` pair promised in a `# ->` comment after a `--json` command equals the JSON
     it printed (to the digits written);
@@ -62,7 +62,7 @@ def main():
         open(smoke_inject, "w", encoding="utf-8").write(inject)
         subst = [("build/fluidize", binary),
                  ("studies/deposit/paper.toml", os.path.join(src, "studies/deposit/smoke.toml")),
-                 ("studies/inject/paper.toml", smoke_inject),
+                 ("studies/inject/paper_phi5.toml", smoke_inject),
                  ("runs/", runs + "/")]
         env = dict(os.environ, FLUIDIZE_PYTHON="/usr/bin/python3")
         for command, promises in steps(shell):
