@@ -287,7 +287,14 @@ void FlowSolver::compute_forces() {
   };
   if (m.threads() > 1) {
 #pragma omp parallel num_threads(2)
-    half(omp_get_thread_num());
+    {
+      if (omp_get_num_threads() == 2) {
+        half(omp_get_thread_num());
+      } else {  // the runtime may grant fewer threads than asked (OMP_THREAD_LIMIT, nesting)
+        half(0);
+        half(1);
+      }
+    }
   } else {
     half(0);
     half(1);

@@ -89,7 +89,6 @@ struct PressureSolver::Impl {
   int split = 0;                           // first column of the top chain
   std::array<std::vector<double>, 2> acc;  // group updates of top-chain rows
   std::array<std::vector<double>, 2> work2, dots2;
-  double parallel_share = 0.0;             // share of the factor's entries in the two groups
   int threads = 1;                         // threads allowed to the back-substitution
   void schedule();
   void back_substitute(const double* b, double* x);
@@ -99,8 +98,8 @@ struct PressureSolver::Impl {
     cholmod_start(&cc);
     started = true;
     cc.supernodal = CHOLMOD_SUPERNODAL;
-    // nested dissection (METIS, see setup) only: on these 3D pore graphs it fills about half as
-    // much as AMD, and skipping CHOLMOD's default AMD trial saves analysis time
+    // setup() hands CHOLMOD a nested-dissection ordering (METIS or geometric): on these 3D pore
+    // graphs it fills about half as much as AMD, and no AMD trial is spent
     cc.nmethods = 1;
     cc.method[0].ordering = CHOLMOD_GIVEN;
   }
@@ -516,7 +515,6 @@ void PressureSolver::Impl::schedule() {
   }
   if (covered != top_begin) throw std::logic_error("pfv: subtrees do not tile the elimination tree");
   split = top_begin < ns ? super[top_begin] : static_cast<int>(n);
-  parallel_share = total > 0 ? (load[0] + load[1]) / total : 0.0;
   for (int g = 0; g < 2; ++g) {
     acc[static_cast<std::size_t>(g)].assign(n - static_cast<std::size_t>(split), 0.0);
     work2[static_cast<std::size_t>(g)].assign(gather.size(), 0.0);
@@ -544,7 +542,14 @@ void PressureSolver::Impl::back_substitute(const double* b, double* x) {
   };
   if (two) {
 #pragma omp parallel num_threads(2)
-    forward_group(static_cast<std::size_t>(omp_get_thread_num()));
+    {
+      if (omp_get_num_threads() == 2) {
+        forward_group(static_cast<std::size_t>(omp_get_thread_num()));
+      } else {  // fewer threads granted than asked
+        forward_group(0);
+        forward_group(1);
+      }
+    }
   } else {
     forward_group(0);
     forward_group(1);
@@ -555,7 +560,14 @@ void PressureSolver::Impl::back_substitute(const double* b, double* x) {
   backward_supernodes(*L, inv_diag.data(), top_begin, ns, y.data(), gather.data(), dots.data());
   if (two) {
 #pragma omp parallel num_threads(2)
-    backward_group(static_cast<std::size_t>(omp_get_thread_num()));
+    {
+      if (omp_get_num_threads() == 2) {
+        backward_group(static_cast<std::size_t>(omp_get_thread_num()));
+      } else {  // fewer threads granted than asked
+        backward_group(0);
+        backward_group(1);
+      }
+    }
   } else {
     backward_group(0);
     backward_group(1);
