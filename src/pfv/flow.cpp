@@ -18,6 +18,7 @@
 #include "pfv/geometry.hpp"
 #include "pfv/mesh.hpp"
 #include "pfv/solver.hpp"
+#include "pfv/two_way.hpp"
 
 namespace fluidize::pfv {
 namespace {
@@ -285,20 +286,7 @@ void FlowSolver::compute_forces() {
       }
     }
   };
-  if (m.threads() > 1) {
-#pragma omp parallel num_threads(2)
-    {
-      if (omp_get_num_threads() == 2) {
-        half(omp_get_thread_num());
-      } else {  // the runtime may grant fewer threads than asked (OMP_THREAD_LIMIT, nesting)
-        half(0);
-        half(1);
-      }
-    }
-  } else {
-    half(0);
-    half(1);
-  }
+  detail::two_way(m.threads() > 1, half);
   for (std::size_t i = 0; i < m.nspheres; ++i) {
     m.force[i] += m.force2[i];
     m.torque[i] += m.torque2[i];

@@ -15,6 +15,8 @@
 #include <utility>
 #include <stdexcept>
 
+#include "pfv/two_way.hpp"
+
 namespace fluidize::pfv::detail {
 
 namespace {
@@ -540,38 +542,12 @@ void PressureSolver::Impl::back_substitute(const double* b, double* x) {
     for (auto it = group[g].rbegin(); it != group[g].rend(); ++it)
       backward_supernodes(*L, inv_diag.data(), it->first, it->second, y.data(), work2[g].data(), dots2[g].data());
   };
-  if (two) {
-#pragma omp parallel num_threads(2)
-    {
-      if (omp_get_num_threads() == 2) {
-        forward_group(static_cast<std::size_t>(omp_get_thread_num()));
-      } else {  // fewer threads granted than asked
-        forward_group(0);
-        forward_group(1);
-      }
-    }
-  } else {
-    forward_group(0);
-    forward_group(1);
-  }
+  two_way(two, [&](int g) { forward_group(static_cast<std::size_t>(g)); });
   const auto s0 = static_cast<std::size_t>(split);
   for (std::size_t k = s0; k < n; ++k) y[k] -= acc[0][k - s0] + acc[1][k - s0];
   forward_supernodes(*L, inv_diag.data(), top_begin, ns, static_cast<int>(n), y.data(), nullptr, gather.data());
   backward_supernodes(*L, inv_diag.data(), top_begin, ns, y.data(), gather.data(), dots.data());
-  if (two) {
-#pragma omp parallel num_threads(2)
-    {
-      if (omp_get_num_threads() == 2) {
-        backward_group(static_cast<std::size_t>(omp_get_thread_num()));
-      } else {  // fewer threads granted than asked
-        backward_group(0);
-        backward_group(1);
-      }
-    }
-  } else {
-    backward_group(0);
-    backward_group(1);
-  }
+  two_way(two, [&](int g) { backward_group(static_cast<std::size_t>(g)); });
   for (std::size_t k = 0; k < n; ++k) x[perm[k]] = y[k];
 }
 
