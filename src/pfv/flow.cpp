@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -61,7 +62,15 @@ struct FlowSolver::Impl {
   std::vector<double> source;    // Q_i per pore
   std::vector<double> pressure;  // per pore
   std::vector<Vec3> force, torque;
-  std::vector<Vec3> force2, torque2;  // second half of the throats (compute_forces)
+  // Fluid force and torque as one sparse operator, sphere by sphere (built at remesh from the
+  // per-throat coefficients): sphere s gets sum over its pores c of (p_c - p_ref) * coef, with
+  // coef = {force per Pa, torque per Pa} summed over the throats of s that bound c (+ on the
+  // throat's first pore, - on its second) and p_ref the pressure of the first pore of s. Each
+  // pore appears once per sphere, so the operator is smaller than the throat list (about 24
+  // entries of 6 doubles per sphere against 36 throat slots) and the pass only gathers.
+  std::vector<int> fop_ptr, fop_pore;
+  std::vector<std::array<double, 6>> fop_coef;
+  void build_force_operator();
   [[nodiscard]] int threads() const { return params.threads > 0 ? params.threads : omp_get_max_threads(); }
   Vec3 wall_force;
   FlowTimings timings;
@@ -129,6 +138,53 @@ FlowSolver::~FlowSolver() = default;
 FlowSolver::FlowSolver(FlowSolver&&) noexcept = default;
 FlowSolver& FlowSolver::operator=(FlowSolver&&) noexcept = default;
 
+void FlowSolver::Impl::build_force_operator() {
+  const auto& g = geo;
+  const std::size_t nt = g.throats();
+  std::vector<int> count(nspheres + 1, 0);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (std::size_t k = 0; k < 3; ++k)
+      if (g.throat_sphere[t][k] >= 0) count[static_cast<std::size_t>(g.throat_sphere[t][k]) + 1] += 2;
+  for (std::size_t s = 0; s < nspheres; ++s) count[s + 1] += count[s];
+  // every throat slot, twice (both pores), grouped by sphere in throat order
+  struct Raw {
+    int pore;
+    std::array<double, 6> c;
+  };
+  std::vector<Raw> raw(static_cast<std::size_t>(count[nspheres]));
+  std::vector<int> fill(count.begin(), count.end() - 1);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const int id = g.throat_sphere[t][k];
+      if (id < 0) continue;
+      const Vec3& f = g.throat_force[t][k];
+      const Vec3& q = g.throat_torque[t][k];
+      for (int side = 0; side < 2; ++side) {
+        const double sg = side == 0 ? 1.0 : -1.0;
+        raw[static_cast<std::size_t>(fill[static_cast<std::size_t>(id)]++)] =
+            Raw{g.throat_pore[t][static_cast<std::size_t>(side)], {sg * f.x, sg * f.y, sg * f.z, sg * q.x, sg * q.y, sg * q.z}};
+      }
+    }
+  fop_ptr.assign(nspheres + 1, 0);
+  fop_pore.clear();
+  fop_coef.clear();
+  fop_pore.reserve(raw.size() / 2);
+  fop_coef.reserve(raw.size() / 2);
+  for (std::size_t s = 0; s < nspheres; ++s) {
+    const auto b = raw.begin() + count[s], e = raw.begin() + count[s + 1];
+    std::stable_sort(b, e, [](const Raw& x, const Raw& y) { return x.pore < y.pore; });
+    for (auto it = b; it != e; ++it) {
+      if (it != b && it->pore == (it - 1)->pore) {
+        for (std::size_t k = 0; k < 6; ++k) fop_coef.back()[k] += it->c[k];
+      } else {
+        fop_pore.push_back(it->pore);
+        fop_coef.push_back(it->c);
+      }
+    }
+    fop_ptr[s + 1] = static_cast<int>(fop_pore.size());
+  }
+}
+
 void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> radii,
                         const FlowBox& box) {
   Impl& m = *impl_;
@@ -172,6 +228,8 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   const auto t1 = Clock::now();
   const double c1 = cpu_now();
   m.geo = detail::build_geometry(mesh, wrapped, radii, m.lx, m.lz, m.top, m.params);
+  m.nspheres = centers.size();
+  m.build_force_operator();
   m.timings.geometry_s = seconds_since(t1);
   m.timings.geometry_cpu_s = cpu_now() - c1;
 
@@ -192,7 +250,6 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
     const bool tj = m.geo.kind[static_cast<std::size_t>(m.geo.throat_pore[t][1])] == detail::PoreKind::top;
     if (ti != tj) m.top_throats.push_back(t);
   }
-  m.nspheres = centers.size();
   m.meshed = true;
   m.share_valid = false;
   m.rate.assign(m.geo.pores(), 0.0);
@@ -263,34 +320,28 @@ void FlowSolver::compute_forces() {
   const auto t0 = Clock::now();
   const double c0 = cpu_now();
   const auto& g = m.geo;
-  const std::size_t nt = g.throats();
-  // The throats in two halves, each into its own arrays (on two threads when allowed), then
-  // added in a fixed order: the same sums whatever the thread count.
-  m.force2.resize(m.nspheres);
-  m.torque2.resize(m.nspheres);
+  // Spheres in two halves (on two threads when allowed); each sphere's sum runs in the same
+  // order whatever the thread count.
+  const std::size_t ns = m.nspheres;
   auto half = [&](int h) {
-    std::vector<Vec3>& f = h == 0 ? m.force : m.force2;
-    std::vector<Vec3>& tq = h == 0 ? m.torque : m.torque2;
-    std::fill(f.begin(), f.end(), Vec3{});
-    std::fill(tq.begin(), tq.end(), Vec3{});
-    const std::size_t lo = h == 0 ? 0 : nt / 2, hi = h == 0 ? nt / 2 : nt;
-    for (std::size_t t = lo; t < hi; ++t) {
-      const double dp = m.pressure[static_cast<std::size_t>(g.throat_pore[t][0])] -
-                        m.pressure[static_cast<std::size_t>(g.throat_pore[t][1])];
-      for (std::size_t k = 0; k < 3; ++k) {
-        const int id = g.throat_sphere[t][k];
-        if (id < 0) continue;
-        const auto uid = static_cast<std::size_t>(id);
-        f[uid] += dp * g.throat_force[t][k];
-        tq[uid] += dp * g.throat_torque[t][k];
+    const std::size_t lo = h == 0 ? 0 : ns / 2, hi = h == 0 ? ns / 2 : ns;
+    const double* p = m.pressure.data();
+    for (std::size_t s = lo; s < hi; ++s) {
+      const auto b = static_cast<std::size_t>(m.fop_ptr[s]), e = static_cast<std::size_t>(m.fop_ptr[s + 1]);
+      double a[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+      if (b < e) {
+        const double ref = p[m.fop_pore[b]];
+        for (std::size_t q = b; q < e; ++q) {
+          const double d = p[m.fop_pore[q]] - ref;
+          const auto& c = m.fop_coef[q];
+          for (int k = 0; k < 6; ++k) a[k] += d * c[static_cast<std::size_t>(k)];
+        }
       }
+      m.force[s] = Vec3{a[0], a[1], a[2]};
+      m.torque[s] = Vec3{a[3], a[4], a[5]};
     }
   };
   detail::two_way(m.threads() > 1, half);
-  for (std::size_t i = 0; i < m.nspheres; ++i) {
-    m.force[i] += m.force2[i];
-    m.torque[i] += m.torque2[i];
-  }
   // bottom wall: pressure on its faces in the bottom pores, plus the viscous share of the
   // throats along it
   double wall = 0.0;
