@@ -4,6 +4,7 @@
 #include "pfv/solver.hpp"
 
 #include <cholmod.h>
+#include <dlfcn.h>
 #include <metis.h>
 #include <omp.h>
 
@@ -64,6 +65,22 @@ void dissect(std::vector<int>& set, const std::vector<Vec3>& pos, const std::vec
   order.insert(order.end(), best_sep.begin(), best_sep.end());
 }
 
+/// One BLAS thread for CHOLMOD's factorization. OpenBLAS (Debian's default libblas) starts a
+/// worker per core, and after every threaded call its workers keep polling with sched_yield for
+/// a while; in the coupled loop that takes a core from the solve and the DEM after each remesh
+/// (coupled step 2.46 -> 2.09 ms on 2 threads, docs/benchmarks.md), while the factorization is no
+/// faster with two BLAS threads here (0.33-0.35 s either way). The call is looked up at run time,
+/// so another BLAS without it is left as it is.
+void single_threaded_blas() {
+  static const bool done = [] {
+    using SetThreads = void (*)(int);
+    if (void* f = dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))
+      reinterpret_cast<SetThreads>(f)(1);
+    return true;
+  }();
+  (void)done;
+}
+
 }  // namespace
 
 struct PressureSolver::Impl {
@@ -97,6 +114,7 @@ struct PressureSolver::Impl {
   double analyse_cpu_s = 0, flops = 0;
 
   Impl() {
+    single_threaded_blas();
     cholmod_start(&cc);
     started = true;
     cc.supernodal = CHOLMOD_SUPERNODAL;
