@@ -141,47 +141,72 @@ FlowSolver& FlowSolver::operator=(FlowSolver&&) noexcept = default;
 void FlowSolver::Impl::build_force_operator() {
   const auto& g = geo;
   const std::size_t nt = g.throats();
-  std::vector<int> count(nspheres + 1, 0);
+  // throat slots of every sphere (CSR, throat order): 3 t + k
+  std::vector<int> sptr(nspheres + 1, 0);
   for (std::size_t t = 0; t < nt; ++t)
     for (std::size_t k = 0; k < 3; ++k)
-      if (g.throat_sphere[t][k] >= 0) count[static_cast<std::size_t>(g.throat_sphere[t][k]) + 1] += 2;
-  for (std::size_t s = 0; s < nspheres; ++s) count[s + 1] += count[s];
-  // every throat slot, twice (both pores), grouped by sphere in throat order
-  struct Raw {
-    int pore;
-    std::array<double, 6> c;
-  };
-  std::vector<Raw> raw(static_cast<std::size_t>(count[nspheres]));
-  std::vector<int> fill(count.begin(), count.end() - 1);
-  for (std::size_t t = 0; t < nt; ++t)
-    for (std::size_t k = 0; k < 3; ++k) {
-      const int id = g.throat_sphere[t][k];
-      if (id < 0) continue;
-      const Vec3& f = g.throat_force[t][k];
-      const Vec3& q = g.throat_torque[t][k];
-      for (int side = 0; side < 2; ++side) {
-        const double sg = side == 0 ? 1.0 : -1.0;
-        raw[static_cast<std::size_t>(fill[static_cast<std::size_t>(id)]++)] =
-            Raw{g.throat_pore[t][static_cast<std::size_t>(side)], {sg * f.x, sg * f.y, sg * f.z, sg * q.x, sg * q.y, sg * q.z}};
+      if (g.throat_sphere[t][k] >= 0) ++sptr[static_cast<std::size_t>(g.throat_sphere[t][k]) + 1];
+  for (std::size_t s = 0; s < nspheres; ++s) sptr[s + 1] += sptr[s];
+  std::vector<int> slot(static_cast<std::size_t>(sptr[nspheres]));
+  {
+    std::vector<int> fill(sptr.begin(), sptr.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (std::size_t k = 0; k < 3; ++k)
+        if (const int id = g.throat_sphere[t][k]; id >= 0)
+          slot[static_cast<std::size_t>(fill[static_cast<std::size_t>(id)]++)] = static_cast<int>(3 * t + k);
+  }
+  // per sphere: the pores of its slots, each once (ascending), with the summed coefficients;
+  // written to a region of twice the slot count, then packed
+  std::vector<int> cnt(nspheres, 0), pore_tmp(2 * slot.size());
+  std::vector<std::array<double, 6>> coef_tmp(2 * slot.size());
+  const auto nsph = static_cast<std::ptrdiff_t>(nspheres);
+#pragma omp parallel num_threads(threads())
+  {
+    std::vector<std::pair<int, int>> key;  // (pore, 2 * slot index + side)
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t si = 0; si < nsph; ++si) {
+      const auto s = static_cast<std::size_t>(si);
+      const auto b = static_cast<std::size_t>(sptr[s]), e = static_cast<std::size_t>(sptr[s + 1]);
+      key.clear();
+      for (std::size_t q = b; q < e; ++q) {
+        const auto t = static_cast<std::size_t>(slot[q] / 3);
+        key.emplace_back(g.throat_pore[t][0], static_cast<int>(2 * (q - b)));
+        key.emplace_back(g.throat_pore[t][1], static_cast<int>(2 * (q - b) + 1));
       }
+      std::sort(key.begin(), key.end());  // by pore, then throat order: a fixed summation order
+      int* out_p = pore_tmp.data() + 2 * b;
+      std::array<double, 6>* out_c = coef_tmp.data() + 2 * b;
+      int m = -1;
+      for (std::size_t r = 0; r < key.size(); ++r) {
+        const auto [pore, code] = key[r];
+        const auto q = b + static_cast<std::size_t>(code / 2);
+        const auto t = static_cast<std::size_t>(slot[q] / 3), k = static_cast<std::size_t>(slot[q] % 3);
+        const double sg = code % 2 == 0 ? 1.0 : -1.0;
+        const Vec3& f = g.throat_force[t][k];
+        const Vec3& tq = g.throat_torque[t][k];
+        if (m < 0 || out_p[m] != pore) {
+          out_p[++m] = pore;
+          out_c[m] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+        }
+        auto& c = out_c[m];
+        c[0] += sg * f.x;
+        c[1] += sg * f.y;
+        c[2] += sg * f.z;
+        c[3] += sg * tq.x;
+        c[4] += sg * tq.y;
+        c[5] += sg * tq.z;
+      }
+      cnt[s] = m + 1;
     }
+  }
   fop_ptr.assign(nspheres + 1, 0);
-  fop_pore.clear();
-  fop_coef.clear();
-  fop_pore.reserve(raw.size() / 2);
-  fop_coef.reserve(raw.size() / 2);
+  for (std::size_t s = 0; s < nspheres; ++s) fop_ptr[s + 1] = fop_ptr[s] + cnt[s];
+  fop_pore.resize(static_cast<std::size_t>(fop_ptr[nspheres]));
+  fop_coef.resize(fop_pore.size());
   for (std::size_t s = 0; s < nspheres; ++s) {
-    const auto b = raw.begin() + count[s], e = raw.begin() + count[s + 1];
-    std::stable_sort(b, e, [](const Raw& x, const Raw& y) { return x.pore < y.pore; });
-    for (auto it = b; it != e; ++it) {
-      if (it != b && it->pore == (it - 1)->pore) {
-        for (std::size_t k = 0; k < 6; ++k) fop_coef.back()[k] += it->c[k];
-      } else {
-        fop_pore.push_back(it->pore);
-        fop_coef.push_back(it->c);
-      }
-    }
-    fop_ptr[s + 1] = static_cast<int>(fop_pore.size());
+    const auto from = 2 * static_cast<std::size_t>(sptr[s]), to = static_cast<std::size_t>(fop_ptr[s]);
+    std::copy_n(pore_tmp.begin() + static_cast<std::ptrdiff_t>(from), cnt[s], fop_pore.begin() + static_cast<std::ptrdiff_t>(to));
+    std::copy_n(coef_tmp.begin() + static_cast<std::ptrdiff_t>(from), cnt[s], fop_coef.begin() + static_cast<std::ptrdiff_t>(to));
   }
 }
 
