@@ -364,8 +364,24 @@ void forward_supernodes(const cholmod_factor& f, const double* inv_diag, std::si
       for (int i = jt + 1; i < ncol; ++i) yk[i] -= colj[i] * yj;
     }
     if (nbelow == 0) continue;
-    for (int i = 0; i < nbelow; ++i) work[i] = 0.0;  // rows below: work = B yk
+    // rows below: work = B yk, the first columns assigned (no separate zeroing pass)
     int j = 0;
+    if (ncol >= 4) {
+      const double* c0 = blk + ncol;
+      const double* c1 = c0 + nrow;
+      const double* c2 = c1 + nrow;
+      const double* c3 = c2 + nrow;
+      const double y0 = yk[0], y1 = yk[1], y2 = yk[2], y3 = yk[3];
+#pragma omp simd
+      for (int i = 0; i < nbelow; ++i) work[i] = c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
+      j = 4;
+    } else {
+      const double* c0 = blk + ncol;
+      const double y0 = yk[0];
+#pragma omp simd
+      for (int i = 0; i < nbelow; ++i) work[i] = c0[i] * y0;
+      j = 1;
+    }
     for (; j + 4 <= ncol; j += 4) {
       const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
       const double* c1 = c0 + nrow;
