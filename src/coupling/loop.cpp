@@ -98,10 +98,10 @@ void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_in
       vel = mean_vel_;
     }
     p_inlet = f_.solve(pos, vel);
-    t_.solve_s += seconds_since(t0);
     if (!std::isfinite(p_inlet))
       throw std::runtime_error(fmt::format("inject: non-finite inlet pressure at t = {:g} s (level {})", sim_time_, level));
     max_residual_ = std::max(max_residual_, f_.mass_residual());
+    t_.solve_s += seconds_since(t0);  // the mass check counts as part of the solve
     t0 = Clock::now();
     f_.forces(force_, torque_);
     double check = 0.0;

@@ -82,9 +82,11 @@ struct FlowSolver::Impl {
   bool share_valid = false;
   std::vector<std::size_t> wall_throats;  // throats with a viscous share on the bottom wall
   std::vector<std::size_t> top_throats;   // throats between a free pore and a p = 0 pore
+  std::vector<std::size_t> inlet_pores;   // pores with a share of the injection, ascending
 
   void distribute_injection() {
     source.assign(geo.pores(), 0.0);
+    inlet_pores.clear();
     if (!meshed || injection.shape == Aperture::none) return;
     const bool same = share_valid && share_of.shape == injection.shape &&
                       share_of.x0 == injection.x0 && share_of.z0 == injection.z0 &&
@@ -104,7 +106,11 @@ struct FlowSolver::Impl {
       share_of = injection;
       share_valid = true;
     }
-    for (std::size_t c = 0; c < source.size(); ++c) source[c] = share[c] * injection.flux;
+    inlet_pores.clear();
+    for (std::size_t c = 0; c < source.size(); ++c) {
+      source[c] = share[c] * injection.flux;
+      if (share[c] > 0.0) inlet_pores.push_back(c);
+    }
   }
 };
 
@@ -333,7 +339,7 @@ const std::vector<double>& FlowSolver::solve() {
 double FlowSolver::inlet_pressure() const {
   const Impl& m = *impl_;
   double qp = 0.0, q = 0.0;
-  for (std::size_t c = 0; c < m.source.size(); ++c) {
+  for (const std::size_t c : m.inlet_pores) {  // the other pores have no source
     qp += m.source[c] * m.pressure[c];
     q += m.source[c];
   }

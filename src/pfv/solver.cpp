@@ -86,7 +86,6 @@ void single_threaded_blas() {
 struct PressureSolver::Impl {
   cholmod_common cc{};
   cholmod_factor* L = nullptr;
-  cholmod_dense* B = nullptr;
   bool started = false;
   LinearSolver kind = LinearSolver::cholmod;
   double tol = 1e-10;
@@ -109,8 +108,10 @@ struct PressureSolver::Impl {
   std::array<std::vector<double>, 2> acc;  // group updates of top-chain rows
   std::array<std::vector<double>, 2> work2, dots2;
   int threads = 1;                         // threads allowed to the back-substitution
+  std::vector<int> pore_perm;     // factor order -> pore (pore_of[Perm[k]])
+  std::vector<int> top_pores;     // pores held at p = 0
   void schedule();
-  void back_substitute(const double* b, double* x);
+  void back_substitute();         // y := A^-1 y, y in the factor's order
   double analyse_cpu_s = 0, flops = 0;
 
   Impl() {
@@ -129,7 +130,6 @@ struct PressureSolver::Impl {
   }
   void release() {
     if (L) cholmod_free_factor(&L, &cc);
-    if (B) cholmod_free_dense(&B, &cc);
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
@@ -203,6 +203,9 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
     m.val[fj] = -g;
   }
   m.x_last.assign(nu, 0.0);
+  m.top_pores.clear();
+  for (std::size_t c = 0; c < np; ++c)
+    if (m.unknown[c] < 0) m.top_pores.push_back(static_cast<int>(c));
   for (std::size_t i = 0; i < nu; ++i)
     if (!(m.diag[i] > 0)) throw std::runtime_error("pfv: isolated pore (no throat)");
   if (m.kind != LinearSolver::cholmod) return;
@@ -287,7 +290,11 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
   cholmod_free_sparse(&A, &m.cc);
   if (m.cc.status != CHOLMOD_OK)
     throw std::runtime_error("pfv: CHOLMOD factorization failed (matrix not positive definite)");
-  m.B = cholmod_zeros(nu, 1, CHOLMOD_REAL, &m.cc);
+  {
+    const auto* perm = static_cast<const int*>(m.L->Perm);
+    m.pore_perm.resize(nu);
+    for (std::size_t k = 0; k < nu; ++k) m.pore_perm[k] = m.pore_of[static_cast<std::size_t>(perm[k])];
+  }
   if (!m.L->is_super)
     throw std::runtime_error("pfv: CHOLMOD returned a simplicial factor (supernodal expected)");
   m.y.assign(nu, 0.0);
@@ -561,11 +568,9 @@ void PressureSolver::Impl::schedule() {
 // Forward: both groups (at once when two threads are allowed; the same arithmetic either way),
 // then their updates of the top rows in a fixed order, then the top chain. Backward: the top
 // chain, then both groups.
-void PressureSolver::Impl::back_substitute(const double* b, double* x) {
-  const auto* perm = static_cast<const int*>(L->Perm);
+void PressureSolver::Impl::back_substitute() {
   const std::size_t n = pore_of.size();
   const auto ns = static_cast<std::size_t>(L->nsuper);
-  for (std::size_t k = 0; k < n; ++k) y[k] = b[perm[k]];
   const bool two = !group[0].empty() && !group[1].empty() && threads > 1;
   auto forward_group = [&](std::size_t g) {
     std::fill(acc[g].begin(), acc[g].end(), 0.0);
@@ -582,26 +587,29 @@ void PressureSolver::Impl::back_substitute(const double* b, double* x) {
   forward_supernodes(*L, inv_diag.data(), top_begin, ns, static_cast<int>(n), y.data(), nullptr, gather.data());
   backward_supernodes(*L, inv_diag.data(), top_begin, ns, y.data(), gather.data(), dots.data());
   two_way(two, [&](int g) { backward_group(static_cast<std::size_t>(g)); });
-  for (std::size_t k = 0; k < n; ++k) x[perm[k]] = y[k];
 }
 
 void PressureSolver::solve(const std::vector<double>& source, const std::vector<double>& rate,
                            std::vector<double>& p) {
   Impl& m = *impl_;
   const std::size_t nu = m.pore_of.size();
-  std::fill(p.begin(), p.end(), 0.0);
+  if (p.size() != m.unknown.size()) p.assign(m.unknown.size(), 0.0);
   if (m.kind == LinearSolver::cholmod) {
-    auto* b = static_cast<double*>(m.B->x);
-    for (std::size_t i = 0; i < nu; ++i) {
-      const auto c = static_cast<std::size_t>(m.pore_of[i]);
-      b[i] = source[c] - rate[c];
+    // right-hand side gathered straight into the factor's order, solved in place, scattered
+    // back to the pores; the p = 0 pores are set apart
+    const int* pp = m.pore_perm.data();
+    double* y = m.y.data();
+    for (std::size_t k = 0; k < nu; ++k) {
+      const auto c = static_cast<std::size_t>(pp[k]);
+      y[k] = source[c] - rate[c];
     }
-    double* x = m.x_last.data();
     m.iterations = 0;
-    m.back_substitute(b, x);
-    for (std::size_t i = 0; i < nu; ++i) p[static_cast<std::size_t>(m.pore_of[i])] = x[i];
+    m.back_substitute();
+    for (std::size_t k = 0; k < nu; ++k) p[static_cast<std::size_t>(pp[k])] = y[k];
+    for (const int c : m.top_pores) p[static_cast<std::size_t>(c)] = 0.0;
     return;
   }
+  std::fill(p.begin(), p.end(), 0.0);
   // Jacobi-preconditioned CG from the last solution
   std::vector<double> b(nu), r(nu), z(nu), d(nu), q(nu);
   std::vector<double>& x = m.x_last;
