@@ -111,7 +111,7 @@ struct PressureSolver::Impl {
   std::vector<int> pore_perm;     // factor order -> pore (pore_of[Perm[k]])
   std::vector<int> top_pores;     // pores held at p = 0
   void schedule();
-  void back_substitute();         // y := A^-1 y, y in the factor's order
+  void back_substitute(double* p);  // y := A^-1 y in the factor's order, and p[pore] from it
   double analyse_cpu_s = 0, flops = 0;
 
   Impl() {
@@ -412,10 +412,12 @@ void forward_supernodes(const cholmod_factor& f, const double* inv_diag, std::si
 }
 
 /// Backward substitution L^T y = y over the supernodes [begin, end), in reverse order; reads the
-/// rows of later supernodes (already solved). `work` and `dots`: scratch as above.
+/// rows of later supernodes (already solved). `work` and `dots`: scratch as above. Each solved
+/// unknown k is also written to p[pore_of_k[k]].
 __attribute__((target_clones("default", "arch=x86-64-v3")))
 void backward_supernodes(const cholmod_factor& f, const double* inv_diag, std::size_t begin,
-                         std::size_t end, double* y, double* work, double* dots) {
+                         std::size_t end, double* y, double* work, double* dots,
+                         const int* pore_of_k, double* p) {
   const auto* super = static_cast<const int*>(f.super);
   const auto* pi = static_cast<const int*>(f.pi);
   const auto* px = static_cast<const int*>(f.px);
@@ -491,6 +493,8 @@ void backward_supernodes(const cholmod_factor& f, const double* inv_diag, std::s
       for (int i = jj + 1; i < ncol; ++i) s += colj[i] * yk[i];
       yk[jj] = (yk[jj] - s) * dk[jj];
     }
+    // this supernode's unknowns are final: hand them to their pores while they are in cache
+    for (int c = 0; c < ncol; ++c) p[pore_of_k[k1 + c]] = yk[c];
   }
 }
 
@@ -568,7 +572,7 @@ void PressureSolver::Impl::schedule() {
 // Forward: both groups (at once when two threads are allowed; the same arithmetic either way),
 // then their updates of the top rows in a fixed order, then the top chain. Backward: the top
 // chain, then both groups.
-void PressureSolver::Impl::back_substitute() {
+void PressureSolver::Impl::back_substitute(double* p) {
   const std::size_t n = pore_of.size();
   const auto ns = static_cast<std::size_t>(L->nsuper);
   const bool two = !group[0].empty() && !group[1].empty() && threads > 1;
@@ -579,13 +583,14 @@ void PressureSolver::Impl::back_substitute() {
   };
   auto backward_group = [&](std::size_t g) {
     for (auto it = group[g].rbegin(); it != group[g].rend(); ++it)
-      backward_supernodes(*L, inv_diag.data(), it->first, it->second, y.data(), work2[g].data(), dots2[g].data());
+      backward_supernodes(*L, inv_diag.data(), it->first, it->second, y.data(), work2[g].data(), dots2[g].data(),
+                          pore_perm.data(), p);
   };
   two_way(two, [&](int g) { forward_group(static_cast<std::size_t>(g)); });
   const auto s0 = static_cast<std::size_t>(split);
   for (std::size_t k = s0; k < n; ++k) y[k] -= acc[0][k - s0] + acc[1][k - s0];
   forward_supernodes(*L, inv_diag.data(), top_begin, ns, static_cast<int>(n), y.data(), nullptr, gather.data());
-  backward_supernodes(*L, inv_diag.data(), top_begin, ns, y.data(), gather.data(), dots.data());
+  backward_supernodes(*L, inv_diag.data(), top_begin, ns, y.data(), gather.data(), dots.data(), pore_perm.data(), p);
   two_way(two, [&](int g) { backward_group(static_cast<std::size_t>(g)); });
 }
 
@@ -599,13 +604,16 @@ void PressureSolver::solve(const std::vector<double>& source, const std::vector<
     // back to the pores; the p = 0 pores are set apart
     const int* pp = m.pore_perm.data();
     double* y = m.y.data();
-    for (std::size_t k = 0; k < nu; ++k) {
-      const auto c = static_cast<std::size_t>(pp[k]);
-      y[k] = source[c] - rate[c];
-    }
+    const bool two = m.threads > 1;
+    two_way(two, [&](int h) {
+      const std::size_t lo = h == 0 ? 0 : nu / 2, hi = h == 0 ? nu / 2 : nu;
+      for (std::size_t k = lo; k < hi; ++k) {
+        const auto c = static_cast<std::size_t>(pp[k]);
+        y[k] = source[c] - rate[c];
+      }
+    });
     m.iterations = 0;
-    m.back_substitute();
-    for (std::size_t k = 0; k < nu; ++k) p[static_cast<std::size_t>(pp[k])] = y[k];
+    m.back_substitute(p.data());
     for (const int c : m.top_pores) p[static_cast<std::size_t>(c)] = 0.0;
     return;
   }
