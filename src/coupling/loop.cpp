@@ -168,6 +168,11 @@ RunSummary InjectionLoop::run(LoopObserver& obs) {
 
   const int nlev = static_cast<int>(s_.levels_Q.size());
   double previous = 0.0;
+  // Progress in simulated time: a level held "until steady" often ends before its cap, so the
+  // remaining levels are expected to last the mean share of the cap the finished ones used (the
+  // full cap before any has finished).
+  double sim_done = 0.0, share_used = 0.0;
+  const double cap = s_.hold.mode == HoldSpec::Mode::Duration ? s_.hold.duration : s_.hold.max_duration;
   for (int lev = 0; lev < nlev; ++lev) {
     const double Q = s_.levels_Q[static_cast<std::size_t>(lev)];
     f_.set_injection(Q);
@@ -185,8 +190,11 @@ RunSummary InjectionLoop::run(LoopObserver& obs) {
         ProgressInfo pi;
         pi.level = lev;
         pi.levels = nlev;
-        const double tl = clock.time(), rem = clock.remaining_max();
-        pi.fraction = lev + (tl + rem > 0 ? tl / (tl + rem) : 0.0);
+        const double tl = clock.time(), rem = std::max(0.0, cap - tl);
+        const double expect = lev > 0 ? cap * share_used / lev : cap;
+        const double left = std::max(0.0, std::min(rem, expect - tl)) + (nlev - lev - 1) * expect;
+        const double done = sim_done + tl;
+        pi.fraction = done + left > 0 ? nlev * done / (done + left) : lev;
         pi.q_star = s_.scales.q_star(Q);
         pi.p_star = s_.scales.p_star(p_inlet);
         const double w = seconds_since(wall0);
@@ -194,6 +202,11 @@ RunSummary InjectionLoop::run(LoopObserver& obs) {
         pi.sim_time_s = sim_time_;
         obs.on_progress(pi);
       }
+    }
+    {
+      const double tl = static_cast<double>(k) * dt;
+      sim_done += tl;
+      share_used += cap > 0 ? std::min(1.0, tl / cap) : 1.0;
     }
     const auto t0 = Clock::now();
     const BedState bed = measure_bed(s_, g_);

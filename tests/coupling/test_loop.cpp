@@ -187,3 +187,38 @@ TEST(InjectionLoop, SteadyModeWaitsForRelaxation) {
   EXPECT_NEAR(obs.levels[0].p_star, p_inf, 2e-3 * p_inf) << "relaxed to R Q within the tolerance";
   EXPECT_GT(obs.levels[0].sim_time_s, 5 * tau) << "not ended before the relaxation";
 }
+
+TEST(InjectionLoop, ProgressFollowsLevelsThatEndBeforeTheirCap) {
+  // Six levels of a constant resistor held "until steady": each ends after min_duration +
+  // about a window (0.02 s = 200 steps), a tenth of its 0.2 s cap. The reported fraction (in
+  // levels, what the ETA extrapolates) must follow the steps actually done, not assume full caps.
+  const double dt = 1e-4;
+  Ballistic g({0, 0, 0}, dt);
+  Resistor f(1e5, 0.0);
+  auto s = settings({1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3});
+  s.hold.mode = HoldSpec::Mode::Steady;
+  s.hold.window = 0.005;
+  s.hold.tolerance = 1e-4;
+  s.hold.min_duration = 0.015;
+  s.hold.max_duration = 0.2;
+  struct Watch final : LoopObserver {
+    std::vector<ProgressInfo> reports;
+    void on_progress(const ProgressInfo& p) override { reports.push_back(p); }
+  } obs;
+  InjectionLoop loop(s, g, f);
+  const auto sum = loop.run(obs);
+  ASSERT_GT(obs.reports.size(), 6u);
+  const double total = static_cast<double>(sum.timings.steps);
+  ASSERT_LT(sum.sim_time_s, 0.25 * 6 * s.hold.max_duration) << "levels ended well before their cap";
+  for (std::size_t i = 0; i < obs.reports.size(); ++i) {
+    const ProgressInfo& p = obs.reports[i];
+    if (p.level == 0) continue;  // before any level has ended, the cap is all there is
+    const double steps_done = 100.0 * static_cast<double>(i + 1);  // a report every 100 steps
+    const double actual = 6.0 * steps_done / total;
+    EXPECT_NEAR(p.fraction, actual, 0.5)
+        << "fraction in levels = 6 x steps done / all steps, within half a level (report " << i << ")";
+    if (i > 0) {
+      EXPECT_GE(p.fraction, obs.reports[i - 1].fraction - 0.25) << "no large step back";
+    }
+  }
+}
