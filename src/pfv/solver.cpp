@@ -423,6 +423,13 @@ void backward_supernodes(const cholmod_factor& f, const double* inv_diag, std::s
   const auto* px = static_cast<const int*>(f.px);
   const auto* ls = static_cast<const int*>(f.s);
   const auto* lx = static_cast<const double*>(f.x);
+  // The supernodes are visited from the last to the first, but each is read upwards, a pattern
+  // the hardware prefetcher does not follow from one small supernode to the next: keep the
+  // 16 KB below the current block prefetched (paper packing, bench pfv: 2.23 -> 2.09 ms on one
+  // thread, 0.95 -> 0.90 ms on two).
+  constexpr std::ptrdiff_t kAhead = 16384;
+  const char* const first = reinterpret_cast<const char*>(lx + px[begin]);
+  const char* fetched = reinterpret_cast<const char*>(lx + px[end]);  // lowest address fetched
   for (std::size_t sn = end; sn-- > begin;) {
     const int k1 = super[sn];
     const int ncol = super[sn + 1] - k1;
@@ -430,6 +437,12 @@ void backward_supernodes(const cholmod_factor& f, const double* inv_diag, std::s
     const int nbelow = nrow - ncol;
     const int* rows = ls + pi[sn] + ncol;
     const double* blk = lx + px[sn];
+    {
+      const char* here = reinterpret_cast<const char*>(blk);
+      const char* target = here - first > kAhead ? here - kAhead : first;
+      if (fetched > here) fetched = here;
+      for (; fetched > target; fetched -= 64) __builtin_prefetch(fetched - 64, 0, 2);
+    }
     double* yk = y + k1;
     const double* dk = inv_diag + k1;
     for (int i = 0; i < nbelow; ++i) work[i] = y[rows[i]];
