@@ -1,4 +1,4 @@
-// `fluidize bench pfv PACKING [--repeat N] [--steps M] [--solver cholmod|pcg] [--json]`: times
+// `fluidize bench pfv PACKING [--repeat N] [--steps M] [--solver cholmod|pcg] [--cold MB] [--json]`: times
 // the PFV phases on a packing: one remesh (triangulation, geometry + conductances,
 // factorization) and one coupled step (volume rates from velocities, one solve, forces), with a
 // band injection a* = 0.1 at the box centre. Minimum over the repeats.
@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "app/cli.hpp"
@@ -26,6 +27,7 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
     std::string solver = "cholmod";
     std::string ordering = "metis";
     bool json = false;
+    double cold_mb = 0.0;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = bench.add_subcommand(
@@ -40,6 +42,10 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
       ->check(CLI::IsMember({"cholmod", "pcg"}))->capture_default_str();
   cmd->add_option("--ordering", o->ordering, "CHOLMOD fill-reducing ordering")
       ->check(CLI::IsMember({"metis", "geometric"}))->capture_default_str();
+  cmd->add_option("--cold", o->cold_mb,
+                  "MB of other data read after every step, as the DEM and the forces do between two "
+                  "solves of a coupled run (0: the factor stays warm in the caches)")
+      ->check(CLI::Range(0.0, 4096.0))->capture_default_str();
   cmd->add_flag("--json", o->json, "print a JSON summary on stdout");
   cmd->callback([o, &action] {
     action = [o] {
@@ -54,6 +60,9 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
       double tri_c = inf, geo_c = inf, fac_c = inf, remesh_c = inf, step_c = inf;
       Rng rng(1);
       std::vector<Vec3> v(p.size());
+      // --cold: a buffer read (and touched, so the reads are not optimized away) between steps
+      std::vector<double> other(static_cast<std::size_t>(o->cold_mb * 131072.0), 0.0);
+      double sink = 0.0;
       for (int r = 0; r < o->repeat; ++r) {
         flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
         const auto& t = flow.timings();
@@ -71,6 +80,7 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
           flow.set_velocities(v);
           flow.solve();
           flow.compute_forces();
+          for (std::size_t q = 0; q < other.size(); q += 8) sink += (other[q] += 1.0);
           rates = std::min(rates, t.rates_s);
           solve = std::min(solve, t.solve_s);
           forces = std::min(forces, t.forces_s);
@@ -78,6 +88,7 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
           step_c = std::min(step_c, t.rates_cpu_s + t.solve_cpu_s + t.forces_cpu_s);
         }
       }
+      if (!(sink >= 0.0)) throw std::logic_error("bench pfv: the --cold buffer was not read");
       if (o->json) {
         nlohmann::json j;
         j["spheres"] = p.size();
@@ -87,6 +98,7 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
         j["ordering"] = o->ordering;
         j["repeat"] = o->repeat;
         j["steps"] = o->steps;
+        j["cold_mb"] = o->cold_mb;
         j["triangulate_s"] = tri;
         j["geometry_s"] = geo;
         j["factorize_s"] = fac;
