@@ -110,6 +110,9 @@ struct PressureSolver::Impl {
   int threads = 1;                         // threads allowed to the back-substitution
   std::vector<int> pore_perm;     // factor order -> pore (pore_of[Perm[k]])
   std::vector<int> top_pores;     // pores held at p = 0
+  bool dense_root = false;                 // the top chain is one dense root (see root_solve)
+  std::array<std::vector<double>, 2> root_part;  // backward partial sums of the two row halves
+  void root_solve(bool two, double* p);
   void schedule();
   void back_substitute(double* p);  // y := A^-1 y in the factor's order, and p[pore] from it
   double analyse_cpu_s = 0, flops = 0;
@@ -511,6 +514,133 @@ void backward_supernodes(const cholmod_factor& f, const double* inv_diag, std::s
   }
 }
 
+// The dense root (the top separator when it is one supernode with no rows below it): its lower
+// triangle, column-major with leading dimension `ld`, in column blocks so that two threads can
+// share the rows below each block. `y` and `dk` start at the root's first unknown.
+
+/// Forward, diagonal block [j0, j1): the same four-column steps as forward_supernodes, restricted
+/// to the block's rows (the rows below get the same updates, in the same order, from
+/// root_update_rows).
+__attribute__((target_clones("default", "arch=x86-64-v3")))
+void root_diag_forward(const double* blk, int ld, const double* dk, double* y, int j0, int j1) {
+  int jt = j0;
+  for (; jt + 4 <= j1; jt += 4) {
+    const double* c0 = blk + static_cast<std::ptrdiff_t>(jt) * ld;
+    const double* c1 = c0 + ld;
+    const double* c2 = c1 + ld;
+    const double* c3 = c2 + ld;
+    const double y0 = y[jt] * dk[jt];
+    const double y1 = (y[jt + 1] - c0[jt + 1] * y0) * dk[jt + 1];
+    const double y2 = (y[jt + 2] - c0[jt + 2] * y0 - c1[jt + 2] * y1) * dk[jt + 2];
+    const double y3 = (y[jt + 3] - c0[jt + 3] * y0 - c1[jt + 3] * y1 - c2[jt + 3] * y2) * dk[jt + 3];
+    y[jt] = y0;
+    y[jt + 1] = y1;
+    y[jt + 2] = y2;
+    y[jt + 3] = y3;
+#pragma omp simd
+    for (int i = jt + 4; i < j1; ++i) y[i] -= c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
+  }
+  for (; jt < j1; ++jt) {
+    const double* colj = blk + static_cast<std::ptrdiff_t>(jt) * ld;
+    const double yj = y[jt] * dk[jt];
+    y[jt] = yj;
+    for (int i = jt + 1; i < j1; ++i) y[i] -= colj[i] * yj;
+  }
+}
+
+/// Forward: rows [lo, hi) (below the block) minus the block's columns [j0, j1) times their solved
+/// unknowns, four columns per pass.
+__attribute__((target_clones("default", "arch=x86-64-v3")))
+void root_update_rows(const double* blk, int ld, double* y, int j0, int j1, int lo, int hi) {
+  int jt = j0;
+  for (; jt + 4 <= j1; jt += 4) {
+    const double* c0 = blk + static_cast<std::ptrdiff_t>(jt) * ld;
+    const double* c1 = c0 + ld;
+    const double* c2 = c1 + ld;
+    const double* c3 = c2 + ld;
+    const double y0 = y[jt], y1 = y[jt + 1], y2 = y[jt + 2], y3 = y[jt + 3];
+#pragma omp simd
+    for (int i = lo; i < hi; ++i) y[i] -= c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
+  }
+  for (; jt < j1; ++jt) {
+    const double* c0 = blk + static_cast<std::ptrdiff_t>(jt) * ld;
+    const double y0 = y[jt];
+#pragma omp simd
+    for (int i = lo; i < hi; ++i) y[i] -= c0[i] * y0;
+  }
+}
+
+/// Backward: s[j] = sum over rows [lo, hi) of L(i, j) y(i), for the block's columns [j0, j1).
+__attribute__((target_clones("default", "arch=x86-64-v3")))
+void root_partial_dots(const double* blk, int ld, const double* y, int j0, int j1, int lo, int hi,
+                       double* s) {
+  int j = j0;
+  for (; j + 4 <= j1; j += 4) {
+    const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * ld;
+    const double* c1 = c0 + ld;
+    const double* c2 = c1 + ld;
+    const double* c3 = c2 + ld;
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+#pragma omp simd reduction(+ : s0, s1, s2, s3)
+    for (int i = lo; i < hi; ++i) {
+      const double w = y[i];
+      s0 += c0[i] * w;
+      s1 += c1[i] * w;
+      s2 += c2[i] * w;
+      s3 += c3[i] * w;
+    }
+    s[j] = s0;
+    s[j + 1] = s1;
+    s[j + 2] = s2;
+    s[j + 3] = s3;
+  }
+  for (; j < j1; ++j) {
+    const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * ld;
+    double s0 = 0.0;
+#pragma omp simd reduction(+ : s0)
+    for (int i = lo; i < hi; ++i) s0 += c0[i] * y[i];
+    s[j] = s0;
+  }
+}
+
+/// Backward, diagonal block [j0, j1): transposed triangle solve with the rows below the block
+/// given as the two partial sums sa + sb (added in this order).
+__attribute__((target_clones("default", "arch=x86-64-v3")))
+void root_diag_backward(const double* blk, int ld, const double* dk, double* y, int j0, int j1,
+                        const double* sa, const double* sb) {
+  int jt = j1;
+  for (; jt - 4 >= j0; jt -= 4) {
+    const int b = jt - 4;
+    const double* c0 = blk + static_cast<std::ptrdiff_t>(b) * ld;
+    const double* c1 = c0 + ld;
+    const double* c2 = c1 + ld;
+    const double* c3 = c2 + ld;
+    double s0 = sa[b] + sb[b], s1 = sa[b + 1] + sb[b + 1], s2 = sa[b + 2] + sb[b + 2], s3 = sa[b + 3] + sb[b + 3];
+#pragma omp simd reduction(+ : s0, s1, s2, s3)
+    for (int i = jt; i < j1; ++i) {
+      const double v = y[i];
+      s0 += c0[i] * v;
+      s1 += c1[i] * v;
+      s2 += c2[i] * v;
+      s3 += c3[i] * v;
+    }
+    const double y3 = (y[b + 3] - s3) * dk[b + 3];
+    const double y2 = (y[b + 2] - s2 - c2[b + 3] * y3) * dk[b + 2];
+    const double y1 = (y[b + 1] - s1 - c1[b + 2] * y2 - c1[b + 3] * y3) * dk[b + 1];
+    const double y0 = (y[b] - s0 - c0[b + 1] * y1 - c0[b + 2] * y2 - c0[b + 3] * y3) * dk[b];
+    y[b] = y0;
+    y[b + 1] = y1;
+    y[b + 2] = y2;
+    y[b + 3] = y3;
+  }
+  for (int jj = jt; jj-- > j0;) {
+    const double* colj = blk + static_cast<std::ptrdiff_t>(jj) * ld;
+    double sum = sa[jj] + sb[jj];
+    for (int i = jj + 1; i < j1; ++i) sum += colj[i] * y[i];
+    y[jj] = (y[jj] - sum) * dk[jj];
+  }
+}
+
 }  // namespace
 
 // The supernodes come in postorder (CHOLMOD postorders the elimination tree), so every subtree
@@ -575,6 +705,11 @@ void PressureSolver::Impl::schedule() {
   }
   if (covered != top_begin) throw std::logic_error("pfv: subtrees do not tile the elimination tree");
   split = top_begin < ns ? super[top_begin] : static_cast<int>(n);
+  // A top chain that is one supernode without rows below (the root separator; 692 columns on
+  // the paper packing) is solved by column blocks on two threads (root_solve).
+  dense_root = top_begin + 1 == ns && pi[ns] - pi[ns - 1] == super[ns] - super[ns - 1] &&
+               super[ns] - super[ns - 1] >= 128;
+  for (auto& part : root_part) part.assign(dense_root ? n - static_cast<std::size_t>(split) : 0, 0.0);
   for (int g = 0; g < 2; ++g) {
     acc[static_cast<std::size_t>(g)].assign(n - static_cast<std::size_t>(split), 0.0);
     work2[static_cast<std::size_t>(g)].assign(gather.size(), 0.0);
@@ -602,9 +737,72 @@ void PressureSolver::Impl::back_substitute(double* p) {
   two_way(two, [&](int g) { forward_group(static_cast<std::size_t>(g)); });
   const auto s0 = static_cast<std::size_t>(split);
   for (std::size_t k = s0; k < n; ++k) y[k] -= acc[0][k - s0] + acc[1][k - s0];
-  forward_supernodes(*L, inv_diag.data(), top_begin, ns, static_cast<int>(n), y.data(), nullptr, gather.data());
-  backward_supernodes(*L, inv_diag.data(), top_begin, ns, y.data(), gather.data(), dots.data(), pore_perm.data(), p);
+  if (dense_root) {
+    root_solve(threads > 1, p);
+  } else {
+    forward_supernodes(*L, inv_diag.data(), top_begin, ns, static_cast<int>(n), y.data(), nullptr, gather.data());
+    backward_supernodes(*L, inv_diag.data(), top_begin, ns, y.data(), gather.data(), dots.data(), pore_perm.data(), p);
+  }
   two_way(two, [&](int g) { backward_group(static_cast<std::size_t>(g)); });
+}
+
+// The dense root, forward then backward, in column blocks of 64. Forward per block: its diagonal
+// triangle (one thread), then the rows below it in two halves. Backward per block, from the last:
+// the dot products of its columns with the rows below in the same two halves, then its diagonal
+// triangle (one thread). One thread runs the same halves one after the other, so the arithmetic
+// does not depend on the thread count.
+void PressureSolver::Impl::root_solve(bool two, double* p) {
+  constexpr int kBlock = 64;
+  const auto ns = static_cast<std::size_t>(L->nsuper);
+  const int nt = static_cast<int>(pore_of.size()) - split;
+  const double* blk = static_cast<const double*>(L->x) + static_cast<const int*>(L->px)[ns - 1];
+  const double* dk = inv_diag.data() + split;
+  double* yr = y.data() + split;
+  double* sa = root_part[0].data();
+  double* sb = root_part[1].data();
+  auto rows_of = [&](int j1, int h, int& lo, int& hi) {
+    const int mid = j1 + (nt - j1) / 2;
+    lo = h == 0 ? j1 : mid;
+    hi = h == 0 ? mid : nt;
+  };
+  auto run = [&](int me, int nth) {
+    auto both = [&](auto&& half) {  // this thread's half, or both halves in order
+      if (nth == 2) half(me);
+      else {
+        half(0);
+        half(1);
+      }
+    };
+    for (int j0 = 0; j0 < nt; j0 += kBlock) {
+      const int j1 = std::min(nt, j0 + kBlock);
+      if (me == 0) root_diag_forward(blk, nt, dk, yr, j0, j1);
+#pragma omp barrier
+      both([&](int h) {
+        int lo = 0, hi = 0;
+        rows_of(j1, h, lo, hi);
+        root_update_rows(blk, nt, yr, j0, j1, lo, hi);
+      });
+#pragma omp barrier
+    }
+    for (int j0 = (nt - 1) / kBlock * kBlock; j0 >= 0; j0 -= kBlock) {
+      const int j1 = std::min(nt, j0 + kBlock);
+      both([&](int h) {
+        int lo = 0, hi = 0;
+        rows_of(j1, h, lo, hi);
+        root_partial_dots(blk, nt, yr, j0, j1, lo, hi, h == 0 ? sa : sb);
+      });
+#pragma omp barrier
+      if (me == 0) root_diag_backward(blk, nt, dk, yr, j0, j1, sa, sb);
+#pragma omp barrier
+    }
+  };
+  if (two) {
+#pragma omp parallel num_threads(2)
+    run(omp_get_thread_num(), omp_get_num_threads());
+  } else {
+    run(0, 1);
+  }
+  for (int k = 0; k < nt; ++k) p[pore_perm[static_cast<std::size_t>(split + k)]] = yr[k];
 }
 
 void PressureSolver::solve(const std::vector<double>& source, const std::vector<double>& rate,
