@@ -83,10 +83,13 @@ struct FlowSolver::Impl {
   std::vector<std::size_t> wall_throats;  // throats with a viscous share on the bottom wall
   std::vector<std::size_t> top_throats;   // throats between a free pore and a p = 0 pore
   std::vector<std::size_t> inlet_pores;   // pores with a share of the injection, ascending
+  double free_source_sum = 0.0;           // sum of Q_i over the free pores (distribute_injection)
+  double free_rate_sum = 0.0;             // sum of dV_i/dt over the free pores (set_velocities)
 
   void distribute_injection() {
     source.assign(geo.pores(), 0.0);
     inlet_pores.clear();
+    free_source_sum = 0.0;
     if (!meshed || injection.shape == Aperture::none) return;
     const bool same = share_valid && share_of.shape == injection.shape &&
                       share_of.x0 == injection.x0 && share_of.z0 == injection.z0 &&
@@ -111,6 +114,9 @@ struct FlowSolver::Impl {
       source[c] = share[c] * injection.flux;
       if (share[c] > 0.0) inlet_pores.push_back(c);
     }
+    free_source_sum = 0.0;
+    for (std::size_t c = 0; c < source.size(); ++c)
+      if (geo.kind[c] != detail::PoreKind::top) free_source_sum += source[c];
   }
 };
 
@@ -284,6 +290,7 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   m.meshed = true;
   m.share_valid = false;
   m.rate.assign(m.geo.pores(), 0.0);
+  m.free_rate_sum = 0.0;
   m.pressure.assign(m.geo.pores(), 0.0);
   m.force.assign(m.nspheres, Vec3{});
   m.torque.assign(m.nspheres, Vec3{});
@@ -310,20 +317,32 @@ void FlowSolver::set_velocities(std::span<const Vec3> velocities) {
   const double c0 = cpu_now();
   const auto& g = m.geo;
   const std::size_t n = g.pores();
-#pragma omp parallel for schedule(static) num_threads(m.threads())
-  for (std::size_t c = 0; c < n; ++c) {
-    double r = 0.0;
-    for (std::size_t k = 0; k < 4; ++k) {
-      const int id = g.vertex[c][k];
-      if (id >= 0) r += dot(velocities[static_cast<std::size_t>(id)], g.volume_gradient[c][k]);
+  // two fixed halves of the pores (on two threads when allowed); each half also sums its free
+  // pores' rates for global_balance(), the halves added in a fixed order
+  double half_sum[2] = {0.0, 0.0};
+  detail::two_way(m.threads() > 1, [&](int h) {
+    const std::size_t lo = h == 0 ? 0 : n / 2, hi = h == 0 ? n / 2 : n;
+    double sum = 0.0;
+    for (std::size_t c = lo; c < hi; ++c) {
+      double r = 0.0;
+      for (std::size_t k = 0; k < 4; ++k) {
+        const int id = g.vertex[c][k];
+        if (id >= 0) r += dot(velocities[static_cast<std::size_t>(id)], g.volume_gradient[c][k]);
+      }
+      m.rate[c] = r;
+      if (g.kind[c] != detail::PoreKind::top) sum += r;
     }
-    m.rate[c] = r;
-  }
+    half_sum[h] = sum;
+  });
+  m.free_rate_sum = half_sum[0] + half_sum[1];
   m.timings.rates_s = seconds_since(t0);
   m.timings.rates_cpu_s = cpu_now() - c0;
 }
 
-void FlowSolver::clear_volume_rates() { std::fill(impl_->rate.begin(), impl_->rate.end(), 0.0); }
+void FlowSolver::clear_volume_rates() {
+  std::fill(impl_->rate.begin(), impl_->rate.end(), 0.0);
+  impl_->free_rate_sum = 0.0;
+}
 
 const std::vector<double>& FlowSolver::solve() {
   Impl& m = *impl_;
@@ -426,11 +445,8 @@ MassBalance FlowSolver::global_balance() const {
     const double q = g.conductance[t] * (m.pressure[i] - m.pressure[j]);
     b.outflow_top += g.kind[j] == detail::PoreKind::top ? q : -q;
   }
-  for (std::size_t c = 0; c < g.pores(); ++c) {
-    if (g.kind[c] == detail::PoreKind::top) continue;
-    b.injected += m.source[c];
-    b.volume_rate += m.rate[c];
-  }
+  b.injected = m.free_source_sum;
+  b.volume_rate = m.free_rate_sum;
   return b;
 }
 

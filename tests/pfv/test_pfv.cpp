@@ -122,8 +122,9 @@ TEST(PfvSolve, MassBalanceWithMovingSpheres) {
   EXPECT_LT(b.max_residual, 1e-10 * 2e-5) << "continuity residual of every pore";
   const MassBalance gb = flow.global_balance();
   EXPECT_NEAR(gb.outflow_top, b.outflow_top, 1e-12 * 2e-5) << "global balance: same top outflow";
-  EXPECT_EQ(gb.injected, b.injected);
-  EXPECT_EQ(gb.volume_rate, b.volume_rate);
+  EXPECT_EQ(gb.injected, b.injected) << "global balance: sum Q_i over the free pores, same order";
+  EXPECT_NEAR(gb.volume_rate, b.volume_rate, 1e-12 * b.injected)
+      << "global balance: the same sum of dV/dt, kept by set_velocities (additions in two halves)";
   // a flux schedule on the same aperture rescales the sources
   flow.set_injection({Aperture::band, 0.3 * p.period_x, 0.0, 0.2 * p.period_x, 4e-5});
   flow.solve();
