@@ -20,11 +20,43 @@
 # (not exactly 1 once grains move: the pore volume changes) and the inlet pressure
 # p_inlet = mean of getPorePressure over the injection points, p* = p_inlet / sigma'0.
 # Timings: remesh step (+ the step after), per coupled step (mean over the level).
+#
+# Optional flags (anywhere after the script name; without them the behaviour and the JSON keys
+# are unchanged), added for studies/inject/yade_compare:
+#   --frozen             keep the spheres blocked for every level (pure Darcy problem); JSON
+#                        gains "frozen_all_levels": true
+#   --probes FILE.json   at the end of every level, write getPorePressure at extra points (y
+#                        measured from the bottom): the injection points, the same (x, z) grid at
+#                        0.25 D and 0.5 D (bottom cells under the band), the band axis x = l/2
+#                        (mean over a z grid) from 0.1 D to the layer top, and rows across x at
+#                        0.25 D and 1 D (mean over z), and every cell's centre and pressure
+#                        (getCellCenter, getCellPressure)
+#   --dump-packing FILE  write the settled spheres (after the 1500 settle steps, y from the
+#                        bottom) in the fluidize v1 packing format, so fluidize can be run on the
+#                        very same spheres
 import sys, os, json, time, math
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 import peerlib as pl
 
 args = sys.argv[1:]
+opt_frozen, opt_probes, opt_dump = False, None, None
+_rest = []
+_i = 0
+while _i < len(args):
+    if args[_i] == "--frozen":
+        opt_frozen = True
+    elif args[_i] in ("--probes", "--dump-packing"):
+        if _i + 1 >= len(args):
+            print("yade_inject.py: %s needs a file name" % args[_i]); sys.exit(2)
+        if args[_i] == "--probes":
+            opt_probes = args[_i + 1]
+        else:
+            opt_dump = args[_i + 1]
+        _i += 1
+    else:
+        _rest.append(args[_i])
+    _i += 1
+args = _rest
 if len(args) < 1:
     print("usage: yade -n -j1 -x yade_inject.py PACKING.csv [ASTAR [QSTAR_LIST [STEPS [OUT.json|- [YINJ_D]]]]]")
     sys.exit(2)
@@ -91,6 +123,28 @@ def set_flux(Q):
 def inlet_pressure():
     return sum(flow.getPorePressure(p) for p in pts) / len(pts)
 
+probe_levels = []
+
+def probe(qs, Q):
+    zs = [(k + 0.5) * lz / nz for k in range(nz)]
+    def zmean(x, y):
+        return sum(flow.getPorePressure((x, yoff + y, z)) for z in zs) / len(zs)
+    ys = [0.1 * D + 0.25 * D * j for j in range(int((H - 0.1 * D) / (0.25 * D)) + 1)]
+    xs = [(i + 0.5) * lx / 128 for i in range(128)]
+    rec = {"q_star": qs, "Q": Q, "sigma0_pa": sigma0, "flux_lid_over_Q": flow.getBoundaryFlux(lid) / Q,
+           "injection_points": [[p[0], p[1] - yoff, p[2], flow.getPorePressure(p)] for p in pts],
+           "bottom_grid": {}, "axis": [[y, zmean(x0, y)] for y in ys], "rows": {}}
+    for hd in (0.25, 0.5):
+        rec["bottom_grid"]["%g" % hd] = [[p[0], hd * D, p[2], flow.getPorePressure((p[0], yoff + hd * D, p[2]))] for p in pts]
+    for hd in (0.25, 1.0):
+        rec["rows"]["%g" % hd] = [[x, zmean(x, hd * D)] for x in xs]
+    cells = []
+    for c in range(flow.nCells()):
+        cc = flow.getCellCenter(c)
+        cells.append([round(cc[0], 7), round(cc[1] - yoff, 7), round(cc[2], 7), flow.getCellPressure(c)])
+    rec["cells"] = cells
+    probe_levels.append(rec)
+
 levels = []
 frozen = None
 t_all = time.time()
@@ -99,9 +153,21 @@ t0 = time.time(); O.run(1500, True); settle_s = time.time() - t0
 newton.damping = 0.0
 flow.dead = False
 fallen = sum(1 for i in sph if O.bodies[i].state.pos[1] - O.bodies[i].shape.radius < yoff - 0.1 * rmean)
+if opt_dump:
+    with open(opt_dump, "w") as f:
+        f.write("# fluidize packing v1 period_x=%.17g period_z=%.17g\n" % (lx, lz))
+        f.write("# spheres of %s after yade_inject.py's lift and 1500 settle steps (YADE 2023.02a), y from the bottom box\n" % os.path.basename(path))
+        f.write("x,y,z,radius\n")
+        for i in sph:
+            b = O.bodies[i]
+            px, pz = b.state.pos[0] % lx, b.state.pos[2] % lz
+            f.write("%.17g,%.17g,%.17g,%.17g\n" % (px, b.state.pos[1] - yoff, pz, b.shape.radius))
 # the solver exists only after a first step: imposeFlux before it crashes YADE 2023.02a (segfault)
 for i in sph:
     O.bodies[i].state.blockedDOFs = 'xyzXYZ'
+    if opt_frozen:
+        O.bodies[i].state.vel = Vector3(0, 0, 0)
+        O.bodies[i].state.angVel = Vector3(0, 0, 0)
 t0 = time.time(); O.run(1, True); first_mesh = time.time() - t0
 for li, qs in enumerate(qstars):
     Q = qs * D * D * sigma0 / pl.MU * lz
@@ -113,8 +179,9 @@ for li, qs in enumerate(qstars):
                   "flux_bottom_over_Q": flow.getBoundaryFlux(bot) / Q,
                   "p_inlet_pa": inlet_pressure(), "p_star": inlet_pressure() / sigma0,
                   "first_step_s": first_mesh, "remesh_step_s": first, "step_after_remesh_s": second}
-        for i in sph:
-            O.bodies[i].state.blockedDOFs = ''
+        if not opt_frozen:
+            for i in sph:
+                O.bodies[i].state.blockedDOFs = ''
         set_flux(Q)
     t0 = time.time(); O.run(1, True); rem = time.time() - t0
     t0 = time.time(); O.run(1, True); rem2 = time.time() - t0
@@ -128,6 +195,8 @@ for li, qs in enumerate(qstars):
     # the measurement calls cost time too: time a second run without them
     t0 = time.time(); O.run(nsteps, True); wall2 = time.time() - t0
     pm = sum(ps[nsteps // 2:]) / (nsteps - nsteps // 2)
+    if opt_probes:
+        probe(qs, Q)
     # YADE counts some imposeFlux points 0 or 2 times (see docs/peers.md): the frozen ratio
     # flux(lid)/Q is a whole number of points over their count; p* rescaled to the flux that
     # really entered is reported beside the raw one
@@ -149,4 +218,9 @@ res = {"points_counted": fz * len(pts),
        "fallen_through_bottom_end": sum(1 for i in sph if O.bodies[i].state.pos[1] - O.bodies[i].shape.radius < yoff - 0.1 * rmean),
        "step_ms_min": min(l["step_ms"] for l in levels), "wall_s": time.time() - t_all,
        "machine": pl.machine(), "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+if opt_frozen:
+    res["frozen_all_levels"] = True
+if opt_probes:
+    with open(opt_probes, "w") as f:
+        json.dump({"D": D, "H": H, "period_x": lx, "period_z": lz, "a_star": astar, "levels": probe_levels}, f)
 pl.write_result(res, out)
