@@ -109,7 +109,6 @@ struct FlowSolver::Impl {
       share_of = injection;
       share_valid = true;
     }
-    inlet_pores.clear();
     for (std::size_t c = 0; c < source.size(); ++c) {
       source[c] = share[c] * injection.flux;
       if (share[c] > 0.0) inlet_pores.push_back(c);
@@ -167,40 +166,55 @@ void FlowSolver::Impl::build_force_operator() {
         if (const int id = g.throat_sphere[t][k]; id >= 0)
           slot[static_cast<std::size_t>(fill[static_cast<std::size_t>(id)]++)] = static_cast<int>(3 * t + k);
   }
-  // per sphere: the pores of its slots, each once (ascending), with the summed coefficients;
-  // written to a region of twice the slot count, then packed
-  std::vector<int> cnt(nspheres, 0), pore_tmp(2 * slot.size());
-  std::vector<std::array<double, 6>> coef_tmp(2 * slot.size());
+  // per sphere: the pores of its slots, each once (ascending), with the summed coefficients.
+  // Two passes on the OpenMP threads: count each sphere's pores, then fill the operator in place.
+  auto sorted_keys = [&](std::size_t s, std::vector<std::pair<int, int>>& key) {
+    const auto b = static_cast<std::size_t>(sptr[s]), e = static_cast<std::size_t>(sptr[s + 1]);
+    key.clear();
+    for (std::size_t q = b; q < e; ++q) {  // (pore, 2 * slot index + side)
+      const auto t = static_cast<std::size_t>(slot[q] / 3);
+      key.emplace_back(g.throat_pore[t][0], static_cast<int>(2 * (q - b)));
+      key.emplace_back(g.throat_pore[t][1], static_cast<int>(2 * (q - b) + 1));
+    }
+    std::sort(key.begin(), key.end());  // by pore, then throat order: a fixed summation order
+  };
+  fop_ptr.assign(nspheres + 1, 0);
   const auto nsph = static_cast<std::ptrdiff_t>(nspheres);
 #pragma omp parallel num_threads(threads())
   {
-    std::vector<std::pair<int, int>> key;  // (pore, 2 * slot index + side)
+    std::vector<std::pair<int, int>> key;
 #pragma omp for schedule(static)
     for (std::ptrdiff_t si = 0; si < nsph; ++si) {
       const auto s = static_cast<std::size_t>(si);
-      const auto b = static_cast<std::size_t>(sptr[s]), e = static_cast<std::size_t>(sptr[s + 1]);
-      key.clear();
-      for (std::size_t q = b; q < e; ++q) {
-        const auto t = static_cast<std::size_t>(slot[q] / 3);
-        key.emplace_back(g.throat_pore[t][0], static_cast<int>(2 * (q - b)));
-        key.emplace_back(g.throat_pore[t][1], static_cast<int>(2 * (q - b) + 1));
-      }
-      std::sort(key.begin(), key.end());  // by pore, then throat order: a fixed summation order
-      int* out_p = pore_tmp.data() + 2 * b;
-      std::array<double, 6>* out_c = coef_tmp.data() + 2 * b;
-      int m = -1;
+      sorted_keys(s, key);
+      int m = 0;
+      for (std::size_t r = 0; r < key.size(); ++r)
+        if (r == 0 || key[r].first != key[r - 1].first) ++m;
+      fop_ptr[s + 1] = m;
+    }
+  }
+  for (std::size_t s = 0; s < nspheres; ++s) fop_ptr[s + 1] += fop_ptr[s];
+  fop_pore.assign(static_cast<std::size_t>(fop_ptr[nspheres]), 0);
+  fop_coef.assign(fop_pore.size(), std::array<double, 6>{});
+#pragma omp parallel num_threads(threads())
+  {
+    std::vector<std::pair<int, int>> key;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t si = 0; si < nsph; ++si) {
+      const auto s = static_cast<std::size_t>(si);
+      sorted_keys(s, key);
+      const auto b = static_cast<std::size_t>(sptr[s]);
+      std::size_t out = static_cast<std::size_t>(fop_ptr[s]);
       for (std::size_t r = 0; r < key.size(); ++r) {
         const auto [pore, code] = key[r];
+        if (r > 0 && pore != key[r - 1].first) ++out;
+        fop_pore[out] = pore;
         const auto q = b + static_cast<std::size_t>(code / 2);
         const auto t = static_cast<std::size_t>(slot[q] / 3), k = static_cast<std::size_t>(slot[q] % 3);
         const double sg = code % 2 == 0 ? 1.0 : -1.0;
         const Vec3& f = g.throat_force[t][k];
         const Vec3& tq = g.throat_torque[t][k];
-        if (m < 0 || out_p[m] != pore) {
-          out_p[++m] = pore;
-          out_c[m] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-        }
-        auto& c = out_c[m];
+        auto& c = fop_coef[out];
         c[0] += sg * f.x;
         c[1] += sg * f.y;
         c[2] += sg * f.z;
@@ -208,17 +222,7 @@ void FlowSolver::Impl::build_force_operator() {
         c[4] += sg * tq.y;
         c[5] += sg * tq.z;
       }
-      cnt[s] = m + 1;
     }
-  }
-  fop_ptr.assign(nspheres + 1, 0);
-  for (std::size_t s = 0; s < nspheres; ++s) fop_ptr[s + 1] = fop_ptr[s] + cnt[s];
-  fop_pore.resize(static_cast<std::size_t>(fop_ptr[nspheres]));
-  fop_coef.resize(fop_pore.size());
-  for (std::size_t s = 0; s < nspheres; ++s) {
-    const auto from = 2 * static_cast<std::size_t>(sptr[s]), to = static_cast<std::size_t>(fop_ptr[s]);
-    std::copy_n(pore_tmp.begin() + static_cast<std::ptrdiff_t>(from), cnt[s], fop_pore.begin() + static_cast<std::ptrdiff_t>(to));
-    std::copy_n(coef_tmp.begin() + static_cast<std::ptrdiff_t>(from), cnt[s], fop_coef.begin() + static_cast<std::ptrdiff_t>(to));
   }
 }
 
