@@ -178,52 +178,51 @@ void FlowSolver::Impl::build_force_operator() {
     }
     std::sort(key.begin(), key.end());  // by pore, then throat order: a fixed summation order
   };
-  fop_ptr.assign(nspheres + 1, 0);
+  // body(s, keys) for every sphere, on the OpenMP threads
   const auto nsph = static_cast<std::ptrdiff_t>(nspheres);
+  auto each_sphere = [&](auto&& body) {
 #pragma omp parallel num_threads(threads())
-  {
-    std::vector<std::pair<int, int>> key;
+    {
+      std::vector<std::pair<int, int>> key;
 #pragma omp for schedule(static)
-    for (std::ptrdiff_t si = 0; si < nsph; ++si) {
-      const auto s = static_cast<std::size_t>(si);
-      sorted_keys(s, key);
-      int m = 0;
-      for (std::size_t r = 0; r < key.size(); ++r)
-        if (r == 0 || key[r].first != key[r - 1].first) ++m;
-      fop_ptr[s + 1] = m;
+      for (std::ptrdiff_t si = 0; si < nsph; ++si) {
+        const auto s = static_cast<std::size_t>(si);
+        sorted_keys(s, key);
+        body(s, key);
+      }
     }
-  }
+  };
+  fop_ptr.assign(nspheres + 1, 0);
+  each_sphere([&](std::size_t s, const std::vector<std::pair<int, int>>& key) {
+    int m = 0;
+    for (std::size_t r = 0; r < key.size(); ++r)
+      if (r == 0 || key[r].first != key[r - 1].first) ++m;
+    fop_ptr[s + 1] = m;
+  });
   for (std::size_t s = 0; s < nspheres; ++s) fop_ptr[s + 1] += fop_ptr[s];
   fop_pore.assign(static_cast<std::size_t>(fop_ptr[nspheres]), 0);
   fop_coef.assign(fop_pore.size(), std::array<double, 6>{});
-#pragma omp parallel num_threads(threads())
-  {
-    std::vector<std::pair<int, int>> key;
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t si = 0; si < nsph; ++si) {
-      const auto s = static_cast<std::size_t>(si);
-      sorted_keys(s, key);
-      const auto b = static_cast<std::size_t>(sptr[s]);
-      std::size_t out = static_cast<std::size_t>(fop_ptr[s]);
-      for (std::size_t r = 0; r < key.size(); ++r) {
-        const auto [pore, code] = key[r];
-        if (r > 0 && pore != key[r - 1].first) ++out;
-        fop_pore[out] = pore;
-        const auto q = b + static_cast<std::size_t>(code / 2);
-        const auto t = static_cast<std::size_t>(slot[q] / 3), k = static_cast<std::size_t>(slot[q] % 3);
-        const double sg = code % 2 == 0 ? 1.0 : -1.0;
-        const Vec3& f = g.throat_force[t][k];
-        const Vec3& tq = g.throat_torque[t][k];
-        auto& c = fop_coef[out];
-        c[0] += sg * f.x;
-        c[1] += sg * f.y;
-        c[2] += sg * f.z;
-        c[3] += sg * tq.x;
-        c[4] += sg * tq.y;
-        c[5] += sg * tq.z;
-      }
+  each_sphere([&](std::size_t s, const std::vector<std::pair<int, int>>& key) {
+    const auto b = static_cast<std::size_t>(sptr[s]);
+    std::size_t out = static_cast<std::size_t>(fop_ptr[s]);
+    for (std::size_t r = 0; r < key.size(); ++r) {
+      const auto [pore, code] = key[r];
+      if (r > 0 && pore != key[r - 1].first) ++out;
+      fop_pore[out] = pore;
+      const auto q = b + static_cast<std::size_t>(code / 2);
+      const auto t = static_cast<std::size_t>(slot[q] / 3), k = static_cast<std::size_t>(slot[q] % 3);
+      const double sg = code % 2 == 0 ? 1.0 : -1.0;
+      const Vec3& f = g.throat_force[t][k];
+      const Vec3& tq = g.throat_torque[t][k];
+      auto& c = fop_coef[out];
+      c[0] += sg * f.x;
+      c[1] += sg * f.y;
+      c[2] += sg * f.z;
+      c[3] += sg * tq.x;
+      c[4] += sg * tq.y;
+      c[5] += sg * tq.z;
     }
-  }
+  });
 }
 
 void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> radii,

@@ -324,6 +324,100 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
 
 namespace {
 
+/// Forward solve with the dense lower triangle of columns [j0, j1) (column-major, leading
+/// dimension `ld`; `y` and `dk` indexed like the columns), four columns at a time: their 4x4
+/// diagonal block in order, then one pass over the triangle's rows below it, up to row j1.
+[[gnu::always_inline]] inline void triangle_forward(const double* blk, int ld, const double* dk, double* y,
+                                                    int j0, int j1) {
+  int jt = j0;
+  for (; jt + 4 <= j1; jt += 4) {
+    const double* c0 = blk + static_cast<std::ptrdiff_t>(jt) * ld;
+    const double* c1 = c0 + ld;
+    const double* c2 = c1 + ld;
+    const double* c3 = c2 + ld;
+    const double y0 = y[jt] * dk[jt];
+    const double y1 = (y[jt + 1] - c0[jt + 1] * y0) * dk[jt + 1];
+    const double y2 = (y[jt + 2] - c0[jt + 2] * y0 - c1[jt + 2] * y1) * dk[jt + 2];
+    const double y3 = (y[jt + 3] - c0[jt + 3] * y0 - c1[jt + 3] * y1 - c2[jt + 3] * y2) * dk[jt + 3];
+    y[jt] = y0;
+    y[jt + 1] = y1;
+    y[jt + 2] = y2;
+    y[jt + 3] = y3;
+#pragma omp simd
+    for (int i = jt + 4; i < j1; ++i) y[i] -= c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
+  }
+  for (; jt < j1; ++jt) {
+    const double* colj = blk + static_cast<std::ptrdiff_t>(jt) * ld;
+    const double yj = y[jt] * dk[jt];
+    y[jt] = yj;
+    for (int i = jt + 1; i < j1; ++i) y[i] -= colj[i] * yj;
+  }
+}
+
+/// s[j] = sum over i in [lo, hi) of base[j ld + i] v[i], for j in [j0, j1), four columns per pass.
+[[gnu::always_inline]] inline void column_dots(const double* base, int ld, const double* v, int j0, int j1,
+                                               int lo, int hi, double* s) {
+  int j = j0;
+  for (; j + 4 <= j1; j += 4) {
+    const double* c0 = base + static_cast<std::ptrdiff_t>(j) * ld;
+    const double* c1 = c0 + ld;
+    const double* c2 = c1 + ld;
+    const double* c3 = c2 + ld;
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+#pragma omp simd reduction(+ : s0, s1, s2, s3)
+    for (int i = lo; i < hi; ++i) {
+      const double w = v[i];
+      s0 += c0[i] * w;
+      s1 += c1[i] * w;
+      s2 += c2[i] * w;
+      s3 += c3[i] * w;
+    }
+    s[j] = s0;
+    s[j + 1] = s1;
+    s[j + 2] = s2;
+    s[j + 3] = s3;
+  }
+  for (; j < j1; ++j) {
+    const double* c0 = base + static_cast<std::ptrdiff_t>(j) * ld;
+    double s0 = 0.0;
+#pragma omp simd reduction(+ : s0)
+    for (int i = lo; i < hi; ++i) s0 += c0[i] * v[i];
+    s[j] = s0;
+  }
+}
+
+/// Backward (transposed) solve with the same triangle, blocks of four columns from the last; the
+/// rows below j1 enter as s(j) = sa[j], or sa[j] + sb[j] when `sb` is given (two partial sums).
+[[gnu::always_inline]] inline void triangle_backward(const double* blk, int ld, const double* dk, double* y,
+                                                     int j0, int j1, const double* sa, const double* sb) {
+  auto below = [&](int j) { return sb != nullptr ? sa[j] + sb[j] : sa[j]; };
+  int jt = j1;
+  for (; jt - 4 >= j0; jt -= 4) {
+    const int b = jt - 4;
+    const double* c0 = blk + static_cast<std::ptrdiff_t>(b) * ld;
+    const double* c1 = c0 + ld;
+    const double* c2 = c1 + ld;
+    double in[4];  // the block's rows below these four columns, already solved
+    column_dots(c0, ld, y, 0, 4, jt, j1, in);
+    const double s0 = in[0] + below(b), s1 = in[1] + below(b + 1), s2 = in[2] + below(b + 2),
+                 s3 = in[3] + below(b + 3);
+    const double y3 = (y[b + 3] - s3) * dk[b + 3];
+    const double y2 = (y[b + 2] - s2 - c2[b + 3] * y3) * dk[b + 2];
+    const double y1 = (y[b + 1] - s1 - c1[b + 2] * y2 - c1[b + 3] * y3) * dk[b + 1];
+    const double y0 = (y[b] - s0 - c0[b + 1] * y1 - c0[b + 2] * y2 - c0[b + 3] * y3) * dk[b];
+    y[b] = y0;
+    y[b + 1] = y1;
+    y[b + 2] = y2;
+    y[b + 3] = y3;
+  }
+  for (int jj = jt; jj-- > j0;) {
+    const double* colj = blk + static_cast<std::ptrdiff_t>(jj) * ld;
+    double sum = below(jj);
+    for (int i = jj + 1; i < j1; ++i) sum += colj[i] * y[i];
+    y[jj] = (y[jj] - sum) * dk[jj];
+  }
+}
+
 /// Forward substitution L y = y over the supernodes [begin, end) of CHOLMOD's supernodal factor
 /// P A P^T = L L^T, in the factor's (permuted) order: per supernode the dense diagonal triangle,
 /// then the rows below it as one column-major block. Updates of rows >= `split` are added to
@@ -348,31 +442,7 @@ void forward_supernodes(const cholmod_factor& f, const double* inv_diag, std::si
     const double* blk = lx + px[sn];
     double* yk = y + k1;
     const double* dk = inv_diag + k1;
-    // dense triangle, four columns at a time: their 4x4 diagonal block in order, then one
-    // pass over the rows of the triangle below it
-    int jt = 0;
-    for (; jt + 4 <= ncol; jt += 4) {
-      const double* c0 = blk + static_cast<std::ptrdiff_t>(jt) * nrow;
-      const double* c1 = c0 + nrow;
-      const double* c2 = c1 + nrow;
-      const double* c3 = c2 + nrow;
-      const double y0 = yk[jt] * dk[jt];
-      const double y1 = (yk[jt + 1] - c0[jt + 1] * y0) * dk[jt + 1];
-      const double y2 = (yk[jt + 2] - c0[jt + 2] * y0 - c1[jt + 2] * y1) * dk[jt + 2];
-      const double y3 = (yk[jt + 3] - c0[jt + 3] * y0 - c1[jt + 3] * y1 - c2[jt + 3] * y2) * dk[jt + 3];
-      yk[jt] = y0;
-      yk[jt + 1] = y1;
-      yk[jt + 2] = y2;
-      yk[jt + 3] = y3;
-#pragma omp simd
-      for (int i = jt + 4; i < ncol; ++i) yk[i] -= c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
-    }
-    for (; jt < ncol; ++jt) {
-      const double* colj = blk + static_cast<std::ptrdiff_t>(jt) * nrow;
-      const double yj = yk[jt] * dk[jt];
-      yk[jt] = yj;
-      for (int i = jt + 1; i < ncol; ++i) yk[i] -= colj[i] * yj;
-    }
+    triangle_forward(blk, nrow, dk, yk, 0, ncol);
     if (nbelow == 0) continue;
     // rows below: work = B yk, the first columns assigned (no separate zeroing pass)
     int j = 0;
@@ -449,66 +519,8 @@ void backward_supernodes(const cholmod_factor& f, const double* inv_diag, std::s
     double* yk = y + k1;
     const double* dk = inv_diag + k1;
     for (int i = 0; i < nbelow; ++i) work[i] = y[rows[i]];
-    int j = 0;  // dots[j] = (column j below the triangle) . work
-    for (; j + 4 <= ncol; j += 4) {
-      const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
-      const double* c1 = c0 + nrow;
-      const double* c2 = c1 + nrow;
-      const double* c3 = c2 + nrow;
-      double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-#pragma omp simd reduction(+ : s0, s1, s2, s3)
-      for (int i = 0; i < nbelow; ++i) {
-        const double w = work[i];
-        s0 += c0[i] * w;
-        s1 += c1[i] * w;
-        s2 += c2[i] * w;
-        s3 += c3[i] * w;
-      }
-      dots[j] = s0;
-      dots[j + 1] = s1;
-      dots[j + 2] = s2;
-      dots[j + 3] = s3;
-    }
-    for (; j < ncol; ++j) {
-      const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
-      double s0 = 0.0;
-#pragma omp simd reduction(+ : s0)
-      for (int i = 0; i < nbelow; ++i) s0 += c0[i] * work[i];
-      dots[j] = s0;
-    }
-    // dense triangle, transposed: blocks of four columns from the last; the rows below a block
-    // (already solved) in one pass for its four columns, then its 4x4 diagonal block in order
-    int jt = ncol;
-    for (; jt >= 4; jt -= 4) {
-      const int j0 = jt - 4;
-      const double* c0 = blk + static_cast<std::ptrdiff_t>(j0) * nrow;
-      const double* c1 = c0 + nrow;
-      const double* c2 = c1 + nrow;
-      const double* c3 = c2 + nrow;
-      double s0 = dots[j0], s1 = dots[j0 + 1], s2 = dots[j0 + 2], s3 = dots[j0 + 3];
-#pragma omp simd reduction(+ : s0, s1, s2, s3)
-      for (int i = jt; i < ncol; ++i) {
-        const double v = yk[i];
-        s0 += c0[i] * v;
-        s1 += c1[i] * v;
-        s2 += c2[i] * v;
-        s3 += c3[i] * v;
-      }
-      const double y3 = (yk[j0 + 3] - s3) * dk[j0 + 3];
-      const double y2 = (yk[j0 + 2] - s2 - c2[j0 + 3] * y3) * dk[j0 + 2];
-      const double y1 = (yk[j0 + 1] - s1 - c1[j0 + 2] * y2 - c1[j0 + 3] * y3) * dk[j0 + 1];
-      const double y0 = (yk[j0] - s0 - c0[j0 + 1] * y1 - c0[j0 + 2] * y2 - c0[j0 + 3] * y3) * dk[j0];
-      yk[j0] = y0;
-      yk[j0 + 1] = y1;
-      yk[j0 + 2] = y2;
-      yk[j0 + 3] = y3;
-    }
-    for (int jj = jt; jj-- > 0;) {
-      const double* colj = blk + static_cast<std::ptrdiff_t>(jj) * nrow;
-      double s = dots[jj];
-      for (int i = jj + 1; i < ncol; ++i) s += colj[i] * yk[i];
-      yk[jj] = (yk[jj] - s) * dk[jj];
-    }
+    column_dots(blk + ncol, nrow, work, 0, ncol, 0, nbelow, dots);  // the rows below, solved
+    triangle_backward(blk, nrow, dk, yk, 0, ncol, dots, nullptr);
     // this supernode's unknowns are final: hand them to their pores while they are in cache
     for (int c = 0; c < ncol; ++c) p[pore_of_k[k1 + c]] = yk[c];
   }
@@ -518,34 +530,11 @@ void backward_supernodes(const cholmod_factor& f, const double* inv_diag, std::s
 // triangle, column-major with leading dimension `ld`, in column blocks so that two threads can
 // share the rows below each block. `y` and `dk` start at the root's first unknown.
 
-/// Forward, diagonal block [j0, j1): the same four-column steps as forward_supernodes, restricted
-/// to the block's rows (the rows below get the same updates, in the same order, from
-/// root_update_rows).
+/// Forward, diagonal block [j0, j1) (the rows below it get the same updates, in the same order,
+/// from root_update_rows).
 __attribute__((target_clones("default", "arch=x86-64-v3")))
 void root_diag_forward(const double* blk, int ld, const double* dk, double* y, int j0, int j1) {
-  int jt = j0;
-  for (; jt + 4 <= j1; jt += 4) {
-    const double* c0 = blk + static_cast<std::ptrdiff_t>(jt) * ld;
-    const double* c1 = c0 + ld;
-    const double* c2 = c1 + ld;
-    const double* c3 = c2 + ld;
-    const double y0 = y[jt] * dk[jt];
-    const double y1 = (y[jt + 1] - c0[jt + 1] * y0) * dk[jt + 1];
-    const double y2 = (y[jt + 2] - c0[jt + 2] * y0 - c1[jt + 2] * y1) * dk[jt + 2];
-    const double y3 = (y[jt + 3] - c0[jt + 3] * y0 - c1[jt + 3] * y1 - c2[jt + 3] * y2) * dk[jt + 3];
-    y[jt] = y0;
-    y[jt + 1] = y1;
-    y[jt + 2] = y2;
-    y[jt + 3] = y3;
-#pragma omp simd
-    for (int i = jt + 4; i < j1; ++i) y[i] -= c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
-  }
-  for (; jt < j1; ++jt) {
-    const double* colj = blk + static_cast<std::ptrdiff_t>(jt) * ld;
-    const double yj = y[jt] * dk[jt];
-    y[jt] = yj;
-    for (int i = jt + 1; i < j1; ++i) y[i] -= colj[i] * yj;
-  }
+  triangle_forward(blk, ld, dk, y, j0, j1);
 }
 
 /// Forward: rows [lo, hi) (below the block) minus the block's columns [j0, j1) times their solved
@@ -574,71 +563,14 @@ void root_update_rows(const double* blk, int ld, double* y, int j0, int j1, int 
 __attribute__((target_clones("default", "arch=x86-64-v3")))
 void root_partial_dots(const double* blk, int ld, const double* y, int j0, int j1, int lo, int hi,
                        double* s) {
-  int j = j0;
-  for (; j + 4 <= j1; j += 4) {
-    const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * ld;
-    const double* c1 = c0 + ld;
-    const double* c2 = c1 + ld;
-    const double* c3 = c2 + ld;
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-#pragma omp simd reduction(+ : s0, s1, s2, s3)
-    for (int i = lo; i < hi; ++i) {
-      const double w = y[i];
-      s0 += c0[i] * w;
-      s1 += c1[i] * w;
-      s2 += c2[i] * w;
-      s3 += c3[i] * w;
-    }
-    s[j] = s0;
-    s[j + 1] = s1;
-    s[j + 2] = s2;
-    s[j + 3] = s3;
-  }
-  for (; j < j1; ++j) {
-    const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * ld;
-    double s0 = 0.0;
-#pragma omp simd reduction(+ : s0)
-    for (int i = lo; i < hi; ++i) s0 += c0[i] * y[i];
-    s[j] = s0;
-  }
+  column_dots(blk, ld, y, j0, j1, lo, hi, s);
 }
 
-/// Backward, diagonal block [j0, j1): transposed triangle solve with the rows below the block
-/// given as the two partial sums sa + sb (added in this order).
+/// Backward, diagonal block [j0, j1), with the rows below it as the two partial sums sa + sb.
 __attribute__((target_clones("default", "arch=x86-64-v3")))
 void root_diag_backward(const double* blk, int ld, const double* dk, double* y, int j0, int j1,
                         const double* sa, const double* sb) {
-  int jt = j1;
-  for (; jt - 4 >= j0; jt -= 4) {
-    const int b = jt - 4;
-    const double* c0 = blk + static_cast<std::ptrdiff_t>(b) * ld;
-    const double* c1 = c0 + ld;
-    const double* c2 = c1 + ld;
-    const double* c3 = c2 + ld;
-    double s0 = sa[b] + sb[b], s1 = sa[b + 1] + sb[b + 1], s2 = sa[b + 2] + sb[b + 2], s3 = sa[b + 3] + sb[b + 3];
-#pragma omp simd reduction(+ : s0, s1, s2, s3)
-    for (int i = jt; i < j1; ++i) {
-      const double v = y[i];
-      s0 += c0[i] * v;
-      s1 += c1[i] * v;
-      s2 += c2[i] * v;
-      s3 += c3[i] * v;
-    }
-    const double y3 = (y[b + 3] - s3) * dk[b + 3];
-    const double y2 = (y[b + 2] - s2 - c2[b + 3] * y3) * dk[b + 2];
-    const double y1 = (y[b + 1] - s1 - c1[b + 2] * y2 - c1[b + 3] * y3) * dk[b + 1];
-    const double y0 = (y[b] - s0 - c0[b + 1] * y1 - c0[b + 2] * y2 - c0[b + 3] * y3) * dk[b];
-    y[b] = y0;
-    y[b + 1] = y1;
-    y[b + 2] = y2;
-    y[b + 3] = y3;
-  }
-  for (int jj = jt; jj-- > j0;) {
-    const double* colj = blk + static_cast<std::ptrdiff_t>(jj) * ld;
-    double sum = sa[jj] + sb[jj];
-    for (int i = jj + 1; i < j1; ++i) sum += colj[i] * y[i];
-    y[jj] = (y[jj] - sum) * dk[jj];
-  }
+  triangle_backward(blk, ld, dk, y, j0, j1, sa, sb);
 }
 
 }  // namespace
