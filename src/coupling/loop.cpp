@@ -203,6 +203,15 @@ RunSummary InjectionLoop::run(LoopObserver& obs) {
         obs.on_progress(pi);
       }
     }
+    if (since_solve_ == 0) {
+      // A remesh at the level's last step leaves the new mesh without pressures: solve it now so
+      // that the level's outputs (pore network VTK) hold them. The next step solves the same
+      // positions and velocities again, so the run itself is unchanged.
+      const auto ts = Clock::now();
+      if (!std::isfinite(f_.solve(g_.positions(), g_.velocities())))
+        throw std::runtime_error(fmt::format("inject: non-finite inlet pressure at t = {:g} s (level {})", sim_time_, lev));
+      t_.solve_s += seconds_since(ts);  // timed with the solves, not counted as a step's solve
+    }
     {
       const double tl = static_cast<double>(k) * dt;
       sim_done += tl;

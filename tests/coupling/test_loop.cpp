@@ -51,7 +51,10 @@ class Ballistic final : public GranularModel {
 class Resistor final : public FlowModel {
  public:
   Resistor(double R, double tau) : R_(R), tau_(tau) {}
-  void remesh(std::span<const Vec3>, std::span<const double>) override { ++remeshes; }
+  void remesh(std::span<const Vec3>, std::span<const double>) override {
+    ++remeshes;
+    solves_at_remesh_ = solves;
+  }
   void set_injection(double Q) override { Q_ = Q; }
   double solve(std::span<const Vec3>, std::span<const Vec3> vel) override {
     ++solves;
@@ -67,12 +70,14 @@ class Resistor final : public FlowModel {
   double mass_residual() const override { return 1e-14; }
   std::size_t cells() const override { return 1; }
   void write_network_vtk(const std::filesystem::path&) const override {}
+  [[nodiscard]] bool solved_since_remesh() const { return solves_at_remesh_ < solves; }
   int remeshes = 0, solves = 0;
   Vec3 seen_velocity;
   double dt_solve = 0.0;
 
  private:
   double R_, tau_, Q_ = 0.0, p_ = 0.0;
+  int solves_at_remesh_ = 0;
 };
 
 struct Collect final : LoopObserver {
@@ -221,4 +226,26 @@ TEST(InjectionLoop, ProgressFollowsLevelsThatEndBeforeTheirCap) {
       EXPECT_GE(p.fraction, obs.reports[i - 1].fraction - 0.25) << "no large step back";
     }
   }
+}
+
+TEST(InjectionLoop, LevelOutputsFollowASolveEvenAfterARemeshAtTheLevelEnd) {
+  // 100 steps per level and a remesh every 100 steps: every level ends on a remesh. The level's
+  // outputs (the pore network VTK of the flow model) must not come from an unsolved mesh.
+  const double dt = 1e-4;
+  Ballistic g({0, 0, 0}, dt);
+  Resistor f(1e5, 0.0);
+  auto s = settings({1e-3, 2e-3, 3e-3});
+  s.remesh_interval = 100;
+  struct Watch final : LoopObserver {
+    std::vector<bool> solved;
+    void on_level(const LevelRecord&, const GranularModel&, const FlowModel& fm, std::span<const Vec3>) override {
+      solved.push_back(dynamic_cast<const Resistor&>(fm).solved_since_remesh());
+    }
+  } obs;
+  InjectionLoop loop(s, g, f);
+  const auto sum = loop.run(obs);
+  ASSERT_EQ(obs.solved.size(), 3u);
+  EXPECT_EQ(sum.timings.remeshes, 1 + sum.timings.steps / 100) << "a remesh at every level end";
+  for (std::size_t i = 0; i < obs.solved.size(); ++i)
+    EXPECT_TRUE(obs.solved[i]) << "level " << i << ": the flow was solved on the mesh its outputs show";
 }
