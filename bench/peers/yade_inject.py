@@ -30,7 +30,8 @@
 #                        0.25 D and 0.5 D (bottom cells under the band), the band axis x = l/2
 #                        (mean over a z grid) from 0.1 D to the layer top, and rows across x at
 #                        0.25 D and 1 D (mean over z), and every cell's centre and pressure
-#                        (getCellCenter, getCellPressure)
+#                        (getCellCenter, getCellPressure); also the spheres' speed at the end of
+#                        the settle ("settle_motion")
 #   --dump-packing FILE  write the settled spheres (after the 1500 settle steps, y from the
 #                        bottom) in the fluidize v1 packing format, so fluidize can be run on the
 #                        very same spheres
@@ -153,6 +154,12 @@ t0 = time.time(); O.run(1500, True); settle_s = time.time() - t0
 newton.damping = 0.0
 flow.dead = False
 fallen = sum(1 for i in sph if O.bodies[i].state.pos[1] - O.bodies[i].shape.radius < yoff - 0.1 * rmean)
+settle_motion = None
+if opt_probes:
+    # the bed's motion left at the end of the settle (blocked spheres keep their velocity in YADE)
+    vy = [O.bodies[i].state.vel[1] for i in sph]
+    sp = [O.bodies[i].state.vel.norm() for i in sph]
+    settle_motion = {"mean_speed": sum(sp) / N, "max_speed": max(sp), "mean_vy": sum(vy) / N}
 if opt_dump:
     with open(opt_dump, "w") as f:
         f.write("# fluidize packing v1 period_x=%.17g period_z=%.17g\n" % (lx, lz))
@@ -222,5 +229,5 @@ if opt_frozen:
     res["frozen_all_levels"] = True
 if opt_probes:
     with open(opt_probes, "w") as f:
-        json.dump({"D": D, "H": H, "period_x": lx, "period_z": lz, "a_star": astar, "levels": probe_levels}, f)
+        json.dump({"settle_motion": settle_motion, "D": D, "H": H, "period_x": lx, "period_z": lz, "a_star": astar, "levels": probe_levels}, f)
 pl.write_result(res, out)
