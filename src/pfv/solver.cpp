@@ -68,8 +68,8 @@ void dissect(std::vector<int>& set, const std::vector<Vec3>& pos, const std::vec
 /// One BLAS thread for CHOLMOD's factorization. OpenBLAS (Debian's default libblas) starts a
 /// worker per core, and after every threaded call its workers keep polling with sched_yield for
 /// a while; in the coupled loop that takes a core from the solve and the DEM after each remesh
-/// (coupled step 2.46 -> 2.09 ms on 2 threads, docs/benchmarks.md), while the factorization is no
-/// faster with two BLAS threads here (0.33-0.35 s either way). The call is looked up at run time,
+/// (coupled step 2.57 -> 2.04 ms on 2 threads, docs/benchmarks.md), while the factorization is no
+/// faster with two BLAS threads here (0.32-0.37 s either way). The call is looked up at run time,
 /// so another BLAS without it is left as it is.
 void single_threaded_blas() {
   static const bool done = [] {
