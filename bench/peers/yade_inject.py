@@ -15,7 +15,8 @@
 # wall-adjacent cells and lose part of the flux), then updateTriangulation = True (the imposed
 # fluxes are attached to cells when the mesh is built) -> one remesh per level.
 # YADE 2023.02a segfaults on imposeFlux before the solver exists: one step is run first.
-# Verification printed per level: the frozen check (first level, spheres blocked, one step):
+# Verification printed per level: the frozen check (first level, spheres blocked with zero
+# velocity, one step; their velocities are given back for the free levels):
 # flux out of the lid / Q must be 1; then for every level the mean over the level of flux(lid) / Q
 # (not exactly 1 once grains move: the pore volume changes) and the inlet pressure
 # p_inlet = mean of getPorePressure over the injection points, p* = p_inlet / sigma'0.
@@ -170,11 +171,15 @@ if opt_dump:
             px, pz = b.state.pos[0] % lx, b.state.pos[2] % lz
             f.write("%.17g,%.17g,%.17g,%.17g\n" % (px, b.state.pos[1] - yoff, pz, b.shape.radius))
 # the solver exists only after a first step: imposeFlux before it crashes YADE 2023.02a (segfault)
+# YADE keeps a blocked body's velocity (and moves it with it): the spheres still rise at a few
+# mm/s after the settle (studies/inject/yade_compare), which draws fluid in during the frozen
+# check. Zero the velocities while blocked and give them back when the free levels start.
+kept_vel = {}
 for i in sph:
     O.bodies[i].state.blockedDOFs = 'xyzXYZ'
-    if opt_frozen:
-        O.bodies[i].state.vel = Vector3(0, 0, 0)
-        O.bodies[i].state.angVel = Vector3(0, 0, 0)
+    kept_vel[i] = (Vector3(O.bodies[i].state.vel), Vector3(O.bodies[i].state.angVel))
+    O.bodies[i].state.vel = Vector3(0, 0, 0)
+    O.bodies[i].state.angVel = Vector3(0, 0, 0)
 t0 = time.time(); O.run(1, True); first_mesh = time.time() - t0
 for li, qs in enumerate(qstars):
     Q = qs * D * D * sigma0 / pl.MU * lz
@@ -189,6 +194,7 @@ for li, qs in enumerate(qstars):
         if not opt_frozen:
             for i in sph:
                 O.bodies[i].state.blockedDOFs = ''
+                O.bodies[i].state.vel, O.bodies[i].state.angVel = kept_vel[i]
         set_flux(Q)
     t0 = time.time(); O.run(1, True); rem = time.time() - t0
     t0 = time.time(); O.run(1, True); rem2 = time.time() - t0
