@@ -166,62 +166,56 @@ void FlowSolver::Impl::build_force_operator() {
         if (const int id = g.throat_sphere[t][k]; id >= 0)
           slot[static_cast<std::size_t>(fill[static_cast<std::size_t>(id)]++)] = static_cast<int>(3 * t + k);
   }
-  // per sphere: the pores of its slots, each once (ascending), with the summed coefficients.
-  // Two passes on the OpenMP threads: count each sphere's pores, then fill the operator in place.
-  auto sorted_keys = [&](std::size_t s, std::vector<std::pair<int, int>>& key) {
-    const auto b = static_cast<std::size_t>(sptr[s]), e = static_cast<std::size_t>(sptr[s + 1]);
-    key.clear();
-    for (std::size_t q = b; q < e; ++q) {  // (pore, 2 * slot index + side)
-      const auto t = static_cast<std::size_t>(slot[q] / 3);
-      key.emplace_back(g.throat_pore[t][0], static_cast<int>(2 * (q - b)));
-      key.emplace_back(g.throat_pore[t][1], static_cast<int>(2 * (q - b) + 1));
-    }
-    std::sort(key.begin(), key.end());  // by pore, then throat order: a fixed summation order
-  };
-  // body(s, keys) for every sphere, on the OpenMP threads
+  // per sphere: the pores of its slots, each once (in the order they first appear), with the
+  // coefficients summed in throat order. Two passes on the OpenMP threads, each thread marking
+  // the pores it has seen for the current sphere: count each sphere's pores, then fill the
+  // operator in place. No sort and no staging: a few ms per remesh on one thread.
+  const std::size_t np = g.pores();
   const auto nsph = static_cast<std::ptrdiff_t>(nspheres);
+  // body(s, pore, q, side) for every slot q of sphere s and both pores of its throat, in order
   auto each_sphere = [&](auto&& body) {
 #pragma omp parallel num_threads(threads())
     {
-      std::vector<std::pair<int, int>> key;
+      std::vector<int> seen(np, -1), where(np, 0);
 #pragma omp for schedule(static)
       for (std::ptrdiff_t si = 0; si < nsph; ++si) {
         const auto s = static_cast<std::size_t>(si);
-        sorted_keys(s, key);
-        body(s, key);
+        for (auto q = static_cast<std::size_t>(sptr[s]); q < static_cast<std::size_t>(sptr[s + 1]); ++q)
+          for (std::size_t side = 0; side < 2; ++side)
+            body(s, static_cast<std::size_t>(g.throat_pore[static_cast<std::size_t>(slot[q] / 3)][side]), q, side,
+                 seen, where);
       }
     }
   };
   fop_ptr.assign(nspheres + 1, 0);
-  each_sphere([&](std::size_t s, const std::vector<std::pair<int, int>>& key) {
-    int m = 0;
-    for (std::size_t r = 0; r < key.size(); ++r)
-      if (r == 0 || key[r].first != key[r - 1].first) ++m;
-    fop_ptr[s + 1] = m;
+  each_sphere([&](std::size_t s, std::size_t pore, std::size_t, std::size_t, std::vector<int>& seen,
+                  std::vector<int>&) {
+    if (seen[pore] == static_cast<int>(s)) return;
+    seen[pore] = static_cast<int>(s);
+    ++fop_ptr[s + 1];
   });
   for (std::size_t s = 0; s < nspheres; ++s) fop_ptr[s + 1] += fop_ptr[s];
   fop_pore.assign(static_cast<std::size_t>(fop_ptr[nspheres]), 0);
   fop_coef.assign(fop_pore.size(), std::array<double, 6>{});
-  each_sphere([&](std::size_t s, const std::vector<std::pair<int, int>>& key) {
-    const auto b = static_cast<std::size_t>(sptr[s]);
-    std::size_t out = static_cast<std::size_t>(fop_ptr[s]);
-    for (std::size_t r = 0; r < key.size(); ++r) {
-      const auto [pore, code] = key[r];
-      if (r > 0 && pore != key[r - 1].first) ++out;
-      fop_pore[out] = pore;
-      const auto q = b + static_cast<std::size_t>(code / 2);
-      const auto t = static_cast<std::size_t>(slot[q] / 3), k = static_cast<std::size_t>(slot[q] % 3);
-      const double sg = code % 2 == 0 ? 1.0 : -1.0;
-      const Vec3& f = g.throat_force[t][k];
-      const Vec3& tq = g.throat_torque[t][k];
-      auto& c = fop_coef[out];
-      c[0] += sg * f.x;
-      c[1] += sg * f.y;
-      c[2] += sg * f.z;
-      c[3] += sg * tq.x;
-      c[4] += sg * tq.y;
-      c[5] += sg * tq.z;
+  std::vector<int> next(fop_ptr.begin(), fop_ptr.end() - 1);  // next free entry of each sphere
+  each_sphere([&](std::size_t s, std::size_t pore, std::size_t q, std::size_t side, std::vector<int>& seen,
+                  std::vector<int>& where) {
+    if (seen[pore] != static_cast<int>(s)) {
+      seen[pore] = static_cast<int>(s);
+      where[pore] = next[s]++;
+      fop_pore[static_cast<std::size_t>(where[pore])] = static_cast<int>(pore);
     }
+    const auto t = static_cast<std::size_t>(slot[q] / 3), k = static_cast<std::size_t>(slot[q] % 3);
+    const double sg = side == 0 ? 1.0 : -1.0;
+    const Vec3& f = g.throat_force[t][k];
+    const Vec3& tq = g.throat_torque[t][k];
+    auto& c = fop_coef[static_cast<std::size_t>(where[pore])];
+    c[0] += sg * f.x;
+    c[1] += sg * f.y;
+    c[2] += sg * f.z;
+    c[3] += sg * tq.x;
+    c[4] += sg * tq.y;
+    c[5] += sg * tq.z;
   });
 }
 
