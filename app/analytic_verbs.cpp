@@ -17,6 +17,7 @@
 #include "analytic/disc.hpp"
 #include "analytic/regime.hpp"
 #include "app/cli.hpp"
+#include "app/plot.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "io/atomic_file.hpp"
@@ -30,39 +31,11 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 namespace an = fluidize::analytic;
 
-// Plot script: searched upwards from the executable (build trees live inside the checkout) and
-// in $FLUIDIZE_ROOT. Empty when not found.
-fs::path find_plot_script() {
-  const std::string name = "tools/plot/analytic_plot.py";
-  if (const char* root = std::getenv("FLUIDIZE_ROOT")) {
-    const fs::path p = fs::path(root) / name;
-    if (fs::exists(p)) return p;
-  }
-  std::error_code ec;
-  fs::path dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
-  for (int up = 0; !ec && up < 4 && !dir.empty(); ++up) {
-    if (fs::exists(dir / name)) return dir / name;
-    dir = dir.parent_path();
-  }
-  return {};
-}
-
-// Runs the plot script; returns the PNG path or "" (with a warning) when plotting is unavailable.
+// Draws `png` in `dir` with tools/plot/analytic_plot.py; returns its path, or "" when the figure
+// could not be made (run_plot has said why on stderr).
 std::string plot(const std::string& kind, const fs::path& dir, const std::string& png, bool quiet) {
-  const fs::path script = find_plot_script();
-  const char* py_env = std::getenv("FLUIDIZE_PYTHON");
-  const std::string python = py_env ? py_env : "/usr/bin/python3";
-  if (script.empty()) {
-    fmt::print(stderr, "fluidize: warning: tools/plot/analytic_plot.py not found, no PNG written\n");
-    return {};
-  }
   const fs::path out = dir / png;
-  const std::string cmd = fmt::format("'{}' '{}' {} --dir '{}' --out '{}'{}", python, script.string(), kind,
-                                      dir.string(), out.string(), quiet ? " >/dev/null 2>&1" : " >&2");
-  if (std::system(cmd.c_str()) != 0) {
-    fmt::print(stderr, "fluidize: warning: plotting failed ({}), no PNG written\n", cmd);
-    return {};
-  }
+  if (!run_plot("analytic_plot.py", {kind, "--dir", dir.string(), "--out", out.string()}, quiet)) return {};
   return out.string();
 }
 
@@ -285,9 +258,9 @@ void register_cavity(CLI::App& parent, Action& action) {
   c->add_option("--height", disc->H, "disc: layer height [m], > 0; default 0.12")->check(positive("m"));
   c->add_option("--orifice", disc->d, "disc: orifice diameter [m], in (0, min(L, S)); default 0.014")->check(positive("m"));
   c->add_option("--bead", disc->D, "disc: bead diameter [m], > 0; default 0.005")->check(positive("m"));
-  c->add_option("--rho-s", disc->rho_s, "disc: solid density [kg/m^3], > 0; default 2230")->check(positive("kg/m^3"));
-  c->add_option("--rho-f", disc->rho_f, "disc: fluid density [kg/m^3], > 0, < rho_s; default 850")->check(positive("kg/m^3"));
-  c->add_option("--mu", disc->mu, "disc: viscosity [Pa s], > 0; default 0.0183")->check(positive("Pa s"));
+  c->add_option("--rho-s", disc->rho_s, "disc: solid density [kg/m^3], > 0")->check(positive("kg/m^3"))->capture_default_str();
+  c->add_option("--rho-f", disc->rho_f, "disc: fluid density [kg/m^3], > 0, < rho_s")->check(positive("kg/m^3"))->capture_default_str();
+  c->add_option("--mu", disc->mu, "disc: viscosity [Pa s], > 0")->check(positive("Pa s"))->capture_default_str();
   c->add_option("--points", *points, "flux values [-], in [2, 10000]; default 60")->check(CLI::Range(2, 10000));
   c->add_option("--span", *span, "largest flux / chimney flux [-], in (0, 100]; default 1.3")->check(in_range(0.0, 100.0, true));
   c->add_option("--out", *out, "output folder (created)")->required();

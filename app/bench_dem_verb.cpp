@@ -13,6 +13,7 @@
 
 #include "app/cli.hpp"
 #include "core/error.hpp"
+#include "dem/params.hpp"
 #include "dem/system.hpp"
 #include "io/packing_file.hpp"
 
@@ -25,13 +26,7 @@ void register_bench_dem(CLI::App& bench, Action& action) {
     long warmup = 200;
     int repeat = 3;
     int threads = 1;
-    double friction = 30.0;
-    double damping = 0.0;
-    double young = 1e7;
-    double density = 2230.0;
-    double fluid_density = 850.0;
-    double dt_factor = 0.3;
-    double skin = 0.1;
+    double friction = 0, damping = 0, young = 0, density = 0, fluid_density = 0, dt_factor = 0, skin = 0;
     bool sort = true;
     bool json = false;
   };
@@ -48,27 +43,21 @@ void register_bench_dem(CLI::App& bench, Action& action) {
       ->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, 256))
       ->capture_default_str();
-  cmd->add_option("--friction", o->friction, "contact friction angle [deg]")
-      ->check(in_range(0, 90, false, true, "deg"))->capture_default_str();
-  cmd->add_option("--damping", o->damping, "local damping [-]")
-      ->check(in_range(0, 1, false, true))->capture_default_str();
-  cmd->add_option("--young", o->young, "Young modulus E [Pa]")->check(positive("Pa"))
-      ->capture_default_str();
-  cmd->add_option("--density", o->density, "solid density [kg/m^3]")->check(positive("kg/m^3"))
-      ->capture_default_str();
-  cmd->add_option("--fluid-density", o->fluid_density, "fluid density for the buoyant weight [kg/m^3]")
-      ->check(non_negative("kg/m^3"))->capture_default_str();
-  cmd->add_option("--dt-factor", o->dt_factor, "c in dt = c min sqrt(m/(E r))")
-      ->check(in_range(0, 1, true, false))->capture_default_str();
-  cmd->add_option("--skin", o->skin, "Verlet skin / mean diameter")
-      ->check(in_range(0, 2, true, false))->capture_default_str();
+  // the material options take the meaning, default and range of the scenario keys
+  add_param_option(cmd, "--friction", dem::contact_table(), "contact.friction_deg", o->friction);
+  add_param_option(cmd, "--damping", dem::damping_table(), "contact.local_damping", o->damping);
+  add_param_option(cmd, "--young", dem::contact_table(), "contact.young", o->young);
+  add_param_option(cmd, "--density", dem::particles_table(), "particles.density", o->density);
+  add_param_option(cmd, "--fluid-density", dem::buoyancy_table(), "fluid.density", o->fluid_density);
+  add_param_option(cmd, "--dt-factor", dem::time_table(), "time.dt_factor", o->dt_factor);
+  add_param_option(cmd, "--skin", dem::neighbour_table(), "neighbour.skin", o->skin);
   cmd->add_flag("!--no-sort", o->sort, "keep the file's particle order (default: sort by cells)");
   cmd->add_flag("--json", o->json, "print a JSON summary on stdout");
   cmd->callback([o, &action] {
     action = [o] {
       if (!(o->fluid_density < o->density))
-        throw bad_input("option", "--fluid-density", fmt::format("{:g}", o->fluid_density),
-                        fmt::format("must be below --density = {:g}", o->density));
+        throw bad_input("option", "--fluid-density", format_number(o->fluid_density),
+                        fmt::format("must be below --density = {}", format_number(o->density)));
       Packing p = io::read_packing(o->packing);
       double rmax = 0.0;
       for (double r : p.radii) rmax = std::max(rmax, r);

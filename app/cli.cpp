@@ -2,14 +2,16 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace fluidize::app {
 
 CLI::Validator in_range(double lo, double hi, bool open_lo, bool open_hi, const std::string& unit) {
   auto fmtnum = [](double v) {
-    return std::isinf(v) ? std::string(v > 0 ? "inf" : "-inf") : fmt::format("{:g}", v);
+    return std::isinf(v) ? std::string(v > 0 ? "inf" : "-inf") : format_number(v);
   };
   const std::string range = fmt::format("{}{}, {}{}{}", open_lo ? "(" : "[", fmtnum(lo), fmtnum(hi),
                                         open_hi ? ")" : "]", unit.empty() ? "" : " " + unit);
@@ -36,6 +38,29 @@ CLI::Validator positive(const std::string& unit) {
 
 CLI::Validator non_negative(const std::string& unit) {
   return in_range(0.0, std::numeric_limits<double>::infinity(), false, true, unit);
+}
+
+void add_scenario_options(CLI::App* cmd, ScenarioOptions& o) {
+  cmd->add_option("scenario", o.file, "scenario TOML file (keys: --help-scenario; may `extends` another)");
+  cmd->add_option("--set", o.sets,
+                  "override a scenario key, section.key=value (a TOML value; text that is not one is a "
+                  "string); repeatable, applied after the files")
+      ->allow_extra_args(false);
+  cmd->add_flag("--help-scenario", o.help, "print the scenario keys (unit, default, range) and exit");
+}
+
+CLI::Option* add_param_option(CLI::App* cmd, const std::string& flag, const ParamSection& table,
+                              const std::string& key, double& value) {
+  const auto& ps = table.params();
+  const auto it = std::find_if(ps.begin(), ps.end(), [&](const ParamSpec& p) { return p.key == key; });
+  if (it == ps.end()) throw std::logic_error("add_param_option: no key " + key);
+  value = it->def;
+  const std::string unit = it->unit == "-" ? std::string() : it->unit;
+  return cmd
+      ->add_option(flag, value,
+                   fmt::format("{}{} (scenario key {})", it->doc, unit.empty() ? "" : " [" + unit + "]", key))
+      ->check(in_range(it->lo, it->hi, it->lo_open, it->hi_open, unit))
+      ->capture_default_str();
 }
 
 }  // namespace fluidize::app

@@ -5,6 +5,9 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
+#include <vector>
+
+#include "core/params.hpp"
 
 namespace fluidize::app {
 
@@ -30,5 +33,19 @@ CLI::Validator in_range(double lo, double hi, bool open_lo = false, bool open_hi
 CLI::Validator positive(const std::string& unit = "");
 /// x >= 0 (finite).
 CLI::Validator non_negative(const std::string& unit = "");
+
+/// The options of a verb that reads a scenario: the file, `--set section.key=value`
+/// (repeatable) and `--help-scenario`.
+struct ScenarioOptions {
+  std::string file;
+  std::vector<std::string> sets;
+  bool help = false;
+};
+void add_scenario_options(CLI::App* cmd, ScenarioOptions& o);
+
+/// A numeric option whose meaning, unit, default and accepted range are those of a scenario
+/// key's spec (the key of `table` named `key`); `value` starts at the spec's default.
+CLI::Option* add_param_option(CLI::App* cmd, const std::string& flag, const ParamSection& table,
+                              const std::string& key, double& value);
 
 }  // namespace fluidize::app

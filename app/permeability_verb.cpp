@@ -22,28 +22,6 @@
 namespace fluidize::app {
 namespace {
 
-void write_network_vtk(const std::filesystem::path& dir, const pfv::FlowSolver& flow) {
-  io::ensure_output_dir(dir, "--vtk");
-  const pfv::PoreNetwork net = flow.network();
-  io::VtkPolyData d;
-  d.points = net.pore_center;
-  io::VtkArray pressure{"pressure_Pa", 1, net.pore_pressure};
-  io::VtkArray volume{"volume_m3", 1, net.pore_volume};
-  io::VtkArray fluid{"fluid_volume_m3", 1, net.pore_fluid_volume};
-  io::VtkArray kind{"kind", 1, {}};
-  for (int k : net.pore_kind) kind.values.push_back(k);
-  d.point_data = {pressure, volume, fluid, kind};
-  io::VtkArray g{"conductance_m3_per_Pa_s", 1, {}}, q{"flux_m3_per_s", 1, {}};
-  for (std::size_t t = 0; t < net.throat_pores.size(); ++t) {
-    if (net.throat_periodic[t]) continue;  // drawn across the box otherwise
-    d.lines.push_back({net.throat_pores[t][0], net.throat_pores[t][1]});
-    g.values.push_back(net.throat_conductance[t]);
-    q.values.push_back(net.throat_flux[t]);
-  }
-  d.line_data = {g, q};
-  io::write_vtp(dir / "pore_network.vtp", d);
-}
-
 /// Band-injection check (paper figs. 13-14): the same frozen packing with a band a* at the box
 /// centre, compared with the analytic field p = (q/K) p*(x*, y*) using the packing's own K.
 /// Bin averages (pore-volume weighted) on an nbx x nby grid of (x*, y*); writes them to `csv`
@@ -53,10 +31,8 @@ struct BandCheck {
   double max_rel_error = 0, p_inlet_pfv = 0, p_inlet_analytic = 0;
   int bins = 0;
 };
-BandCheck band_check(const Packing& p, const pfv::FlowParams& params, double k, double h_eq,
-                     double a_star, const std::string& csv) {
-  pfv::FlowSolver flow(params);
-  flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
+BandCheck band_check(pfv::FlowSolver& flow, const Packing& p, double k, double h_eq, double a_star,
+                     const std::string& csv) {
   const double x0 = 0.5 * p.period_x, flux = 1e-5;
   flow.set_injection({pfv::Aperture::band, x0, 0.0, a_star * p.period_x, flux});
   flow.solve();
@@ -91,13 +67,47 @@ BandCheck band_check(const Packing& p, const pfv::FlowParams& params, double k, 
   return out;
 }
 
+
+void print_text(const Packing& p, const pfv::PermeabilityResult& r) {
+  fmt::print("spheres {}  pores {}  throats {}  porosity {:.4f}  H {:.4g} m  D {:.4g} m\n", p.size(), r.cells,
+             r.throats, r.porosity, r.height, r.diameter);
+  fmt::print("K = {:.5g} m^2/(Pa s)  kappa0 = K mu/D^2 = {:.5g}  (Kozeny-Carman K = {:.5g})\n", r.K, r.kappa0,
+             r.K_kozeny_carman);
+  const auto& t = r.timings;
+  fmt::print("timings: triangulate {:.4f} s  geometry {:.4f} s  factorize {:.4f} s  solve {:.3f} ms\n",
+             t.triangulate_s, t.geometry_s, t.factorize_s, 1e3 * t.solve_s);
+}
+
+nlohmann::json summary_json(const Packing& p, const pfv::PermeabilityResult& r, double viscosity) {
+  nlohmann::json j;
+  j["K"] = r.K;
+  j["kappa0"] = r.kappa0;
+  j["porosity"] = r.porosity;
+  j["cells"] = r.cells;
+  j["throats"] = r.throats;
+  j["spheres"] = p.size();
+  j["free_cells"] = r.free_cells;
+  j["height_m"] = r.height;
+  j["mean_diameter_m"] = r.diameter;
+  j["viscosity_Pa_s"] = viscosity;
+  j["inlet_pressure_Pa"] = r.inlet_pressure;
+  j["K_kozeny_carman"] = r.K_kozeny_carman;
+  j["K_bulk"] = r.K_bulk;
+  j["height_equivalent_m"] = r.height_equivalent;
+  j["mass_balance_residual"] = r.mass_residual;
+  j["triangulate_s"] = r.timings.triangulate_s;
+  j["geometry_s"] = r.timings.geometry_s;
+  j["factorize_s"] = r.timings.factorize_s;
+  j["solve_ms"] = 1e3 * r.timings.solve_s;
+  return j;
+}
+
 }  // namespace
 
 void register_permeability(CLI::App& parent, Action& action) {
   struct Opts {
     std::string packing;
-    double viscosity = 0.0183;
-    double factor = 1.0;
+    pfv::FlowParams params;
     bool json = false;
     std::string vtk;
     bool xyzr = false;
@@ -115,10 +125,9 @@ void register_permeability(CLI::App& parent, Action& action) {
   cmd->add_option("packing", o->packing,
                   "packing file (fluidize packing v1; with --xyzr a YADE `x y z r` export)")
       ->required();
-  cmd->add_option("--viscosity", o->viscosity, "fluid viscosity mu [Pa s]")
-      ->check(positive("Pa s"))->capture_default_str();
-  cmd->add_option("--permeability-factor", o->factor, "factor on every throat conductance [-]")
-      ->check(positive())->capture_default_str();
+  add_param_option(cmd, "--viscosity", pfv::fluid_table(), "fluid.viscosity", o->params.viscosity);
+  add_param_option(cmd, "--permeability-factor", pfv::fluid_table(), "fluid.permeability_factor",
+                   o->params.permeability_factor);
   cmd->add_flag("--json", o->json, "print a JSON summary on stdout");
   cmd->add_option("--vtk", o->vtk, "write the pore network DIR/pore_network.vtp for ParaView");
   cmd->add_option("--band-check", o->band_csv,
@@ -146,53 +155,14 @@ void register_permeability(CLI::App& parent, Action& action) {
                                 : io::read_packing(o->packing);
       if (p.size() < 4)
         throw bad_input(o->packing, "spheres", std::to_string(p.size()), "must be >= 4");
-      pfv::FlowParams params;
-      params.viscosity = o->viscosity;
-      params.permeability_factor = o->factor;
-      pfv::FlowSolver flow(params);
-      flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
-      const double area = p.period_x * p.period_z;
-      const double q = 1e-3;  // superficial velocity [m/s]; linear problem
-      flow.set_injection({pfv::Aperture::uniform, 0, 0, 0, q * area});
-      flow.solve();
-      const double dp = flow.inlet_pressure();
-      const double h = flow.top();
-      double rsum = 0;
-      for (double r : p.radii) rsum += r;
-      const double d = 2 * rsum / static_cast<double>(p.size());
-      const double k = q * h / dp;
-      const double kappa0 = k * o->viscosity / (d * d);
-      const double n = flow.porosity();
-      const double kkc = d * d * n * n * n / (180.0 * o->viscosity * (1 - n) * (1 - n));
-      const auto mb = flow.mass_balance();
-      const auto& t = flow.timings();
-      if (!o->vtk.empty()) write_network_vtk(o->vtk, flow);
+      pfv::FlowSolver flow(o->params);
+      flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});  // the one triangulation
+      const pfv::PermeabilityResult r = pfv::measure_permeability(flow, p.radii, p.period_x, p.period_z);
+      if (!o->vtk.empty()) io::write_network_vtp(std::filesystem::path(o->vtk) / "pore_network.vtp", flow.network());
       BandCheck bc;
-      const pfv::PermeabilityResult pr =
-          pfv::measure_permeability(p.centers, p.radii, p.period_x, p.period_z, params);
-      if (!o->band_csv.empty())
-        bc = band_check(p, params, pr.K_bulk, pr.height_equivalent, o->band, o->band_csv);
+      if (!o->band_csv.empty()) bc = band_check(flow, p, r.K_bulk, r.height_equivalent, o->band, o->band_csv);
       if (o->json) {
-        nlohmann::json j;
-        j["K"] = k;
-        j["kappa0"] = kappa0;
-        j["porosity"] = n;
-        j["cells"] = flow.pores();
-        j["throats"] = flow.throats();
-        j["spheres"] = p.size();
-        j["free_cells"] = flow.free_pores();
-        j["height_m"] = h;
-        j["mean_diameter_m"] = d;
-        j["viscosity_Pa_s"] = o->viscosity;
-        j["inlet_pressure_Pa"] = dp;
-        j["K_kozeny_carman"] = kkc;
-        j["K_bulk"] = pr.K_bulk;
-        j["height_equivalent_m"] = pr.height_equivalent;
-        j["mass_balance_residual"] = mb.max_residual / (q * area);
-        j["triangulate_s"] = t.triangulate_s;
-        j["geometry_s"] = t.geometry_s;
-        j["factorize_s"] = t.factorize_s;
-        j["solve_ms"] = 1e3 * t.solve_s;
+        nlohmann::json j = summary_json(p, r, o->params.viscosity);
         if (!o->band_csv.empty()) {
           j["band_a_star"] = o->band;
           j["band_max_rel_error_away"] = bc.max_rel_error;
@@ -206,13 +176,7 @@ void register_permeability(CLI::App& parent, Action& action) {
           fmt::print("band a* = {:g}: max relative error away from the inlet {:.3f} over {} bins; "
                      "inlet pressure PFV {:.4g} Pa, analytic {:.4g} Pa\n",
                      o->band, bc.max_rel_error, bc.bins, bc.p_inlet_pfv, bc.p_inlet_analytic);
-        fmt::print("spheres {}  pores {}  throats {}  porosity {:.4f}  H {:.4g} m  D {:.4g} m\n",
-                   p.size(), flow.pores(), flow.throats(), n, h, d);
-        fmt::print("K = {:.5g} m^2/(Pa s)  kappa0 = K mu/D^2 = {:.5g}  (Kozeny-Carman K = {:.5g})\n",
-                   k, kappa0, kkc);
-        fmt::print("timings: triangulate {:.4f} s  geometry {:.4f} s  factorize {:.4f} s  "
-                   "solve {:.3f} ms\n",
-                   t.triangulate_s, t.geometry_s, t.factorize_s, 1e3 * t.solve_s);
+        print_text(p, r);
       }
       return 0;
     };

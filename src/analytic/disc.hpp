@@ -14,6 +14,8 @@
 
 #include <vector>
 
+#include "core/constants.hpp"
+
 namespace fluidize::analytic {
 
 /// Box, orifice and materials; `make_disc_setup` validates and derives K and sigma'_0.
@@ -24,9 +26,9 @@ struct DiscSetup {
   double d = 0.014;         ///< orifice diameter [m], in (0, min(L, S))
   double D = 0.005;         ///< bead diameter [m], > 0
   double porosity = 0.365;  ///< n [-], in (0, 1)
-  double rho_s = 2230.0;    ///< solid density [kg/m^3]
-  double rho_f = 850.0;     ///< fluid density [kg/m^3], < rho_s
-  double mu = 0.0183;       ///< dynamic viscosity [Pa s], > 0
+  double rho_s = kPaperGrainDensity;  ///< solid density [kg/m^3]
+  double rho_f = kPaperFluidDensity;  ///< fluid density [kg/m^3], < rho_s
+  double mu = kPaperViscosity;        ///< dynamic viscosity [Pa s], > 0
   double kappa0 = -1.0;     ///< K mu / D^2 [-]; < 0 means Kozeny-Carman n^3/(180 (1-n)^2)
   // Derived by make_disc_setup:
   double K = 0.0;       ///< hydraulic conductivity kappa0 D^2 / mu [m^2/(Pa s)]

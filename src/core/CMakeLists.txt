@@ -1,6 +1,7 @@
 add_library(fluidize_core
   error.cpp
   params.cpp
+  run.cpp
   progress.cpp
 )
 target_include_directories(fluidize_core PUBLIC ${PROJECT_SOURCE_DIR}/src)

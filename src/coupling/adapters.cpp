@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
 #include "io/vtk.hpp"
 
@@ -21,7 +19,7 @@ void DemGranular::set_external(std::span<const Vec3> force, std::span<const Vec3
 
 PfvFlow::PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, double period_x,
                  double period_z)
-    : params_(params), flow_(params), inlet_(inlet) {
+    : flow_(params), inlet_(inlet) {
   box_.period_x = period_x;
   box_.period_z = period_z;
   box_.top = 0.0;  // follows the top of the packing at each remesh
@@ -29,22 +27,7 @@ PfvFlow::PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, dou
 }
 
 void PfvFlow::remesh(std::span<const Vec3> positions, std::span<const double> radii) {
-  // flow.hpp: a ghost band too narrow for the current packing is detected at remesh
-  // (pfv::GhostBandTooNarrow). Loose, agitated layers (a chimney) need a wider band than the
-  // settled layer: widen it by 1.5x (up to the documented maximum 10) and rebuild, keeping the
-  // injection; later remeshes start from the wider band.
-  for (;;) {
-    try {
-      flow_.remesh(positions, radii, box_);
-      return;
-    } catch (const pfv::GhostBandTooNarrow&) {
-      if (params_.ghost_band >= 10.0) throw;
-      params_.ghost_band = std::min(10.0, 1.5 * params_.ghost_band);
-      flow_ = pfv::FlowSolver(params_);
-      flow_.set_injection(inlet_);
-      ++ghost_widenings_;
-    }
-  }
+  flow_.remesh(positions, radii, box_);  // widens the ghost band itself when needed
 }
 
 void PfvFlow::set_injection(double Q) {
@@ -74,24 +57,7 @@ double PfvFlow::mass_residual() const {
 }
 
 void PfvFlow::write_network_vtk(const std::filesystem::path& file) const {
-  const auto net = flow_.network();
-  io::VtkPolyData d;
-  d.points = net.pore_center;
-  io::VtkArray p{"pressure", 1, net.pore_pressure};
-  io::VtkArray v{"volume", 1, net.pore_volume};
-  io::VtkArray k{"kind", 1, {}};
-  for (int x : net.pore_kind) k.values.push_back(x);
-  d.point_data = {p, v, k};
-  io::VtkArray g{"conductance", 1, {}}, q{"flux", 1, {}};
-  for (std::size_t i = 0; i < net.throat_pores.size(); ++i) {
-    if (i < net.throat_periodic.size() && net.throat_periodic[i]) continue;  // drawn across the box
-    d.lines.push_back({net.throat_pores[i][0], net.throat_pores[i][1]});
-    g.values.push_back(net.throat_conductance[i]);
-    q.values.push_back(net.throat_flux[i]);
-  }
-  d.line_data = {g, q};
-  d.field_data.emplace_back("top", flow_.top());
-  io::write_vtp(file, d);
+  io::write_network_vtp(file, flow_.network());
 }
 
 }  // namespace fluidize::coupling

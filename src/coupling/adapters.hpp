@@ -44,14 +44,12 @@ class PfvFlow final : public FlowModel {
   void write_network_vtk(const std::filesystem::path& file) const override;
   [[nodiscard]] pfv::FlowSolver& solver() { return flow_; }
   [[nodiscard]] const pfv::FlowSolver& solver() const { return flow_; }
-  /// Times the ghost band had to be widened at a remesh, and the band now used.
-  [[nodiscard]] int ghost_widenings() const { return ghost_widenings_; }
-  [[nodiscard]] double ghost_band() const { return params_.ghost_band; }
+  /// Times the ghost band had to be widened at a remesh, and the band now used (pfv's policy).
+  [[nodiscard]] int ghost_widenings() const { return flow_.ghost_widenings(); }
+  [[nodiscard]] double ghost_band() const { return flow_.ghost_band(); }
 
  private:
-  pfv::FlowParams params_;
   pfv::FlowSolver flow_;
-  int ghost_widenings_ = 0;
   pfv::Injection inlet_;
   pfv::FlowBox box_;
 };

@@ -8,13 +8,12 @@
 #include <optional>
 
 #include "analytic/band.hpp"
-#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "coupling/adapters.hpp"
 #include "dem/deposit.hpp"
-#include "io/scenario.hpp"
 #include "io/atomic_file.hpp"
+#include "io/scenario.hpp"
 #include "io/packing_file.hpp"
 #include "io/vtk.hpp"
 #include "measure/bed.hpp"
@@ -99,124 +98,97 @@ class FileObserver final : public LoopObserver {
 
 }  // namespace
 
-InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
-  // --- inputs, checked before any output ------------------------------------------------------
-  // A deposit scenario is validated now (bad input before any output), deposited after the
-  // output folder exists.
-  std::optional<dem::DepositParams> dep;
-  if (!c.deposit_scenario.empty())
-    dep = dem::deposit_params(io::Scenario(c.deposit_scenario, dem::deposit_schema()));
+namespace {
+
+/// The initial layer: read from packing.file, or deposited from packing.deposit (its scenario
+/// is validated first; the deposit runs once the output folder exists).
+struct Layer {
   Packing packing;
-  std::string pf;
-  if (dep) {
-    io::ensure_output_dir(opt.out);
-    if (!opt.quiet) fmt::print(stderr, "inject: depositing {} spheres ({})\n", dep->count, c.deposit_scenario.string());
-    const auto d = dem::deposit(*dep);
-    packing = d.packing;
-    pf = (opt.out / "packing.csv").string();
-    io::write_packing(pf, packing);
+  std::string source;        ///< the packing file read or written
+  nlohmann::json deposit;    ///< the deposit scenario's record (null for a file)
+};
+
+Layer load_layer(const PackingSource& src, const InjectOptions& opt) {
+  Layer layer;
+  if (src.deposit.empty()) {
+    layer.packing = io::read_packing(src.file);
+    layer.source = src.file.string();
   } else {
-    packing = io::read_packing(c.packing_file);
-    pf = c.packing_file.string();
+    const io::Scenario sc(src.deposit, dem::deposit_schema());
+    const dem::DepositParams dep = dem::deposit_params(sc);
+    layer.deposit = sc.record();
+    io::ensure_output_dir(opt.out);
+    if (!opt.quiet) fmt::print(stderr, "inject: depositing {} spheres ({})\n", dep.count, src.deposit.string());
+    layer.packing = dem::deposit(dep).packing;
+    layer.source = (opt.out / "packing.csv").string();
+    io::write_packing(layer.source, layer.packing);
   }
-  if (packing.size() < 4) throw bad_input(pf, "spheres", std::to_string(packing.size()), "must be at least 4");
-  const double l = packing.period_x, s = packing.period_z;
-  const double D = measure::mean_diameter(packing.radii);
-  const double width = c.shape == "band" ? c.a_star * l : c.disc_diameter;
-  if (c.shape == "disc" && width > std::min(l, s))
-    throw bad_input(pf, "injection.diameter", fmt::format("{:g}", width),
-                    fmt::format("must be <= the smaller period {:g} m of the packing", std::min(l, s)));
+  if (layer.packing.size() < 4)
+    throw bad_input(layer.source, "spheres", std::to_string(layer.packing.size()), "must be at least 4");
+  return layer;
+}
 
-  InjectResult res;
-  res.particles = packing.size();
-  res.scales = Scales{sigma0_from_weight(packing.radii, c.density, c.fluid_density, l, s), D, c.viscosity, s};
-  res.scales.check();
-  res.aperture_star = width / l;
-
-  LoopSettings ls;
-  for (double v : c.level_values()) ls.levels_Q.push_back(c.unit == "q_star" ? res.scales.flux(v) : v);
-  ls.hold = c.hold;
-  ls.settle = c.settle;
-  ls.scales = res.scales;
-  ls.remesh_interval = c.remesh_interval;
-  ls.remesh_displacement = c.remesh_displacement * D;
-  ls.fluid_interval = c.fluid_interval;
-  ls.inlet_x0 = c.x0_star * l;
-  ls.region_width = c.region_width > 0.0 ? std::min(c.region_width, l) : width;
-  ls.exclude_bottom = c.exclude_bottom_d * D;
-  ls.exclude_top = c.exclude_top_d * D;
-  ls.height_column = c.height_column_d * D;
-  ls.series_interval = c.series_interval;
-
-  io::ensure_output_dir(opt.out);
-
-  // --- models ---------------------------------------------------------------------------------
-  dem::sort_spatially(packing, D);
-  dem::SystemConfig sc;
-  sc.density = c.density;
-  sc.fluid_density = c.fluid_density;
-  sc.gravity = kGravity;
-  sc.contact.young = c.young;
-  sc.contact.stiffness_ratio = c.stiffness_ratio;
-  sc.contact.friction_deg = c.friction_deg;
-  sc.contact.restitution = c.restitution;
-  sc.dt_factor = c.timestep_factor;
-  sc.local_damping = c.local_damping;
-  sc.threads = static_cast<int>(c.threads);
-  DemGranular granular(packing, sc);
-  res.dt = granular.time_step();
-
-  pfv::FlowParams fp;
-  fp.viscosity = c.viscosity;
-  fp.permeability_factor = c.permeability_factor;
-  fp.solver = c.solver == "pcg" ? pfv::LinearSolver::pcg : pfv::LinearSolver::cholmod;
-  fp.pcg_tolerance = c.pcg_tolerance;
-  fp.threads = static_cast<int>(c.threads);
-  fp.ghost_band = c.ghost_band;
+/// The inlet on this packing (shape, centre, width; the flux is set level by level).
+pfv::Injection inlet_on(const InletParams& in, const Packing& p, const std::string& source) {
+  const double l = p.period_x, s = p.period_z;
   pfv::Injection inlet;
-  inlet.shape = c.shape == "band" ? pfv::Aperture::band : pfv::Aperture::disc;
-  inlet.x0 = c.x0_star * l;
-  inlet.z0 = c.z0_star * s;
-  inlet.width = width;
+  inlet.shape = in.shape == InletShape::band ? pfv::Aperture::band : pfv::Aperture::disc;
+  inlet.x0 = in.x0_star * l;
+  inlet.z0 = in.z0_star * s;
+  inlet.width = in.shape == InletShape::band ? in.a_star * l : in.diameter;
+  if (in.shape == InletShape::disc && inlet.width > std::min(l, s))
+    throw bad_input(source, "injection.diameter", format_number(inlet.width),
+                    fmt::format("must be <= the smaller period {} m of the packing", format_number(std::min(l, s))));
+  return inlet;
+}
 
-  const BedState bed0 = measure_bed(ls, granular);
-  res.aspect = bed0.height / l;
-  // The pore model's own permeability of the initial layer, to calibrate Kozeny–Carman.
+/// The loop's settings: levels as fluxes, hold rule, remesh policy and measures in metres.
+LoopSettings loop_settings(const InjectConfig& c, const Scales& scales, double D, const pfv::Injection& inlet,
+                           double period_x) {
+  LoopSettings ls;
+  for (double v : c.level_values())
+    ls.levels_Q.push_back(c.schedule.unit == FluxUnit::q_star ? scales.flux(v) : v);
+  ls.hold = c.schedule.hold;
+  ls.settle = c.schedule.settle;
+  ls.scales = scales;
+  ls.remesh_interval = c.remesh.interval;
+  ls.remesh_displacement = c.remesh.max_displacement * D;
+  ls.fluid_interval = c.remesh.fluid_interval;
+  ls.inlet_x0 = inlet.x0;
+  ls.region_width = c.measure.region_width > 0.0 ? std::min(c.measure.region_width, period_x) : inlet.width;
+  ls.exclude_bottom = c.measure.exclude_bottom * D;
+  ls.exclude_top = c.measure.exclude_top * D;
+  ls.height_column = c.measure.height_column * D;
+  ls.series_interval = c.output.series_interval;
+  return ls;
+}
+
+/// Kozeny–Carman calibrated on the pore model: the PFV permeability of the initial layer
+/// against the KC κ0 of the initial porosity above the inlet.
+struct Calibration {
   pfv::PermeabilityResult perm;
-  for (;;) {  // widen the ghost band if this packing needs it (see PfvFlow::remesh)
-    try {
-      perm = pfv::measure_permeability(granular.positions(), granular.radii(), l, s, fp);
-      break;
-    } catch (const std::runtime_error& e) {
-      if (std::string(e.what()).find("ghost") == std::string::npos || fp.ghost_band >= 10.0) throw;
-      fp.ghost_band = std::min(10.0, 1.5 * fp.ghost_band);
-    }
-  }
-  res.kappa0_pfv = perm.K * c.viscosity / (D * D);
-  res.kappa0_kc = kozeny_carman_kappa0(bed0.porosity);
-  res.scales.kc_factor = res.kappa0_pfv / res.kappa0_kc;
-  ls.scales = res.scales;
-  PfvFlow flow(fp, inlet, l, s);
-  if (c.shape == "band") {
-    res.analytic_slope = analytic::band_inlet_pressure(
-        analytic::make_band(res.aperture_star, std::clamp(res.aspect, 0.02, 50.0), 1.0));
-  }
+  double kappa0_kc = 0.0;
+};
+Calibration calibrate(const pfv::FlowParams& fp, const GranularModel& g, double porosity) {
+  Calibration cal;
+  cal.perm = pfv::measure_permeability(g.positions(), g.radii(), g.period_x(), g.period_z(), fp);
+  cal.kappa0_kc = kozeny_carman_kappa0(porosity);
+  return cal;
+}
 
-  // --- run ------------------------------------------------------------------------------------
-  FileObserver obs(opt.out, c.vtk_levels, c.vtk_network, opt.quiet, static_cast<int>(ls.levels_Q.size()));
-  InjectionLoop loop(ls, granular, flow);
-  res.summary = loop.run(obs);
+nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const InjectConfig& c,
+                            const pfv::PermeabilityResult& perm, const PfvFlow& flow,
+                            const InjectOptions& opt) {
   const auto& sum = res.summary;
-
+  const auto& t = sum.timings;
   double peak = 0.0, peak_q = 0.0;
   for (const auto& r : sum.levels)
     if (r.direction >= 0 && r.p_star > peak) {
       peak = r.p_star;
       peak_q = r.q_star;
     }
-  const auto& t = sum.timings;
   nlohmann::json j;
-  j["packing"] = pf;
+  j["packing"] = layer.source;
   j["particles"] = res.particles;
   j["levels"] = sum.levels.size();
   j["steps"] = t.steps;
@@ -224,8 +196,8 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   j["sim_time_s"] = sum.sim_time_s;
   j["wall_time_s"] = t.total_s;
   j["sigma0_pa"] = res.scales.sigma0;
-  j["diameter_m"] = D;
-  j["viscosity_pa_s"] = c.viscosity;
+  j["diameter_m"] = res.scales.diameter;
+  j["viscosity_pa_s"] = c.flow.viscosity;
   j["aperture_star"] = res.aperture_star;
   j["aspect"] = res.aspect;
   j["analytic_inlet_slope"] = res.analytic_slope;
@@ -247,10 +219,57 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   j["time_split_s"] = {{"dem", t.dem_s}, {"remesh", t.remesh_s}, {"solve", t.solve_s},
                        {"forces", t.forces_s}, {"other", t.other_s}};
   j["step_ms"] = t.steps ? 1e3 * t.total_s / static_cast<double>(t.steps) : 0.0;
-  res.json = j;
-  io::write_json_atomic(opt.out / "summary.json", j);
-  obs.finish(fmt::format("{} levels, {} steps, peak p* = {:.3f} at q* = {:.3e}", sum.levels.size(),
-                         t.steps, peak, peak_q));
+  if (!opt.scenario.is_null()) j["scenario"] = opt.scenario;
+  if (!layer.deposit.is_null()) j["deposit_scenario"] = layer.deposit;
+  return j;
+}
+
+}  // namespace
+
+InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
+  // --- inputs, checked before any output ------------------------------------------------------
+  Layer layer = load_layer(c.packing, opt);
+  const Packing& packing = layer.packing;
+  const double l = packing.period_x, s = packing.period_z;
+  const double D = measure::mean_diameter(packing.radii);
+  const pfv::Injection inlet = inlet_on(c.injection, packing, layer.source);
+  InjectResult res;
+  res.particles = packing.size();
+  res.scales = Scales{sigma0_from_weight(packing.radii, c.granular.density, c.granular.fluid_density, l, s), D,
+                      c.flow.viscosity, s};
+  res.scales.check();
+  res.aperture_star = inlet.width / l;
+  LoopSettings ls = loop_settings(c, res.scales, D, inlet, l);
+  io::ensure_output_dir(opt.out);
+
+  // --- models ---------------------------------------------------------------------------------
+  dem::sort_spatially(layer.packing, D);
+  DemGranular granular(packing, c.granular);
+  res.dt = granular.time_step();
+  const BedState bed0 = measure_bed(ls, granular);
+  res.aspect = bed0.height / l;
+  const Calibration cal = calibrate(c.flow, granular, bed0.porosity);
+  res.kappa0_pfv = cal.perm.K * c.flow.viscosity / (D * D);  // D of the packing as read
+  res.kappa0_kc = cal.kappa0_kc;
+  res.scales.kc_factor = res.kappa0_pfv / res.kappa0_kc;
+  ls.scales = res.scales;
+  PfvFlow flow(c.flow, inlet, l, s);
+  if (c.injection.shape == InletShape::band)
+    res.analytic_slope = analytic::band_inlet_pressure(
+        analytic::make_band(res.aperture_star, std::clamp(res.aspect, 0.02, 50.0), 1.0));
+
+  // --- run ------------------------------------------------------------------------------------
+  FileObserver obs(opt.out, c.output.vtk_levels, c.output.vtk_network, opt.quiet,
+                   static_cast<int>(ls.levels_Q.size()));
+  InjectionLoop loop(ls, granular, flow);
+  res.summary = loop.run(obs);
+
+  // --- summary --------------------------------------------------------------------------------
+  res.json = summary_json(res, layer, c, cal.perm, flow, opt);
+  io::write_json_atomic(opt.out / "summary.json", res.json);
+  obs.finish(fmt::format("{} levels, {} steps, peak p* = {:.3f} at q* = {:.3e}", res.summary.levels.size(),
+                         res.summary.timings.steps, res.json["peak_p_star"].get<double>(),
+                         res.json["peak_q_star"].get<double>()));
   return res;
 }
 

@@ -2,7 +2,7 @@
 // PFV (through the adapters), run the schedule, write the outputs in `out`:
 //   levels.csv, series.csv (coupling/records.hpp), summary.json (see inject_summary_json),
 //   particles_NNNN.vtp + particles.pvd (position, radius, velocity, fluid force) and
-//   network_NNNN.vtp + network.pvd (pore centres, pressure; throats) at the end of every k-th level.
+//   network_NNNN.vtp + network.pvd (io::write_network_vtp) at the end of every k-th level.
 // Used by `fluidize inject` and by the smoke tests.
 #pragma once
 
@@ -19,6 +19,9 @@ namespace fluidize::coupling {
 struct InjectOptions {
   std::filesystem::path out;  ///< output folder (created)
   bool quiet = false;         ///< no progress on stderr
+  /// The merged scenario the configuration was read from (io::Scenario::record()), recorded in
+  /// summary.json under "scenario" (null: not recorded).
+  nlohmann::json scenario;
 };
 
 struct InjectResult {

@@ -1,7 +1,5 @@
-// Deposition protocol, cloud generation and layer measures (see deposit.hpp).
+// Deposition protocol and cloud generation (see deposit.hpp).
 #include "dem/deposit.hpp"
-
-#include "measure/bed.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -14,50 +12,6 @@
 #include "core/rng.hpp"
 
 namespace fluidize::dem {
-
-Schema deposit_schema() {
-  const double inf = std::numeric_limits<double>::infinity();
-  Schema s;
-  s.push_back({"particles", "The spheres of the layer.",
-               {int_param("particles.count", 5000, 1, 1e7, "number of spheres"),
-                real_param("particles.diameter", "m", 0.0166, 0, inf, "mean diameter D", true, true),
-                real_param("particles.spread", "-", 0.02, 0, 0.5,
-                           "diameters uniform in D (1 +- spread)", false, true),
-                real_param("particles.density", "kg/m^3", 2230, 0, inf, "solid density rho_s", true, true),
-                int_param("particles.seed", 1, 0, 9007199254740992.0, "seed of the random cloud")}});
-  s.push_back({"box", "Box: periodic in x and z by default, bottom plane at y = 0.",
-               {real_param("box.period_x", "m", 0.5312, 0, inf, "width l along x (period or wall distance)", true, true),
-                real_param("box.period_z", "m", 0.1162, 0, inf, "depth s along z (period or wall distance)", true, true),
-                bool_param("box.periodic_x", true, "periodic along x (false: frictional walls at x = 0 and l)"),
-                bool_param("box.periodic_z", true, "periodic along z (false: frictional walls at z = 0 and s)"),
-                bool_param("box.lid", false, "frictional lid at y = box.lid_height"),
-                real_param("box.lid_height", "m", 2.0, 0, inf, "height of the lid (used when box.lid)", true, true)}});
-  s.push_back({"fluid", "Fluid seen by the particles during deposition.",
-               {real_param("fluid.density", "kg/m^3", 850, 0, inf,
-                           "rho_f; weight is (rho_s - rho_f) V g; 0 = dry", false, true)}});
-  s.push_back({"contact", "Contact law (Cundall-Strack): kn = 2 E r1 r2/(r1+r2), ks = alpha kn, Coulomb friction.",
-               {real_param("contact.young", "Pa", 1e7, 0, inf, "Young modulus E", true, true),
-                real_param("contact.stiffness_ratio", "-", 0.5, 0, 1e3, "alpha = ks/kn"),
-                real_param("contact.friction_deg", "deg", 30, 0, 90, "friction angle phi (restored at the end of deposition)", false, true),
-                real_param("contact.restitution", "-", 1.0, 0, 1,
-                           "normal restitution e of the viscous damping; 1 = none", true, false)}});
-  s.push_back({"time", "Explicit time step.",
-               {real_param("time.dt_factor", "-", 0.3, 0, 1, "c in dt = c min sqrt(m/(E r))", true, false)}});
-  s.push_back({"neighbour", "Neighbour search (cell list + Verlet list).",
-               {real_param("neighbour.skin", "-", 0.1, 0, 2, "Verlet skin as a fraction of the mean diameter", true, false)}});
-  s.push_back({"deposit", "Deposition protocol.",
-               {real_param("deposit.friction_deg", "deg", 5, 0, 90, "friction angle during the fall", false, true),
-                real_param("deposit.local_damping", "-", 0.2, 0, 1, "YADE-style local damping during deposition", false, true),
-                real_param("deposit.unbalanced", "-", 0.01, 0, 1, "equilibrium when the unbalanced force ratio is below this", true, false),
-                real_param("deposit.kinetic", "-", 1e-6, 0, 1, "and translational kinetic energy / (N <weight> D) below this", true, false),
-                real_param("deposit.cloud_fraction", "-", 0.2, 0, 0.35, "solid fraction of the initial random cloud", true, false),
-                real_param("deposit.max_time", "s", 20, 0, 1e4, "simulated time limit of each phase", true, false),
-                int_param("deposit.check_interval", 200, 1, 1e9, "steps between equilibrium checks and series rows"),
-                int_param("deposit.vtk_interval", 0, 0, 1e12, "steps between VTK snapshots (0 = none)")}});
-  s.push_back({"run", "Execution.",
-               {int_param("run.threads", 1, 1, 256, "OpenMP threads")}});
-  return s;
-}
 
 Packing random_cloud(const DepositParams& p) {
   if (p.count < 1) throw std::invalid_argument("random_cloud: count must be >= 1");
@@ -127,16 +81,6 @@ Packing random_cloud(const DepositParams& p) {
   return out;
 }
 
-double layer_height(const Packing& p) {
-  return measure::bed_height(p.centers, p.radii, p.period_x, p.period_z, mean_diameter(p));
-}
-
-double layer_porosity(const Packing& p) {
-  return measure::layer_porosity(p.centers, p.radii, p.period_x, p.period_z);
-}
-
-double mean_diameter(const Packing& p) { return measure::mean_diameter(p.radii); }
-
 namespace {
 
 double top_of(const System& s) {
@@ -184,8 +128,6 @@ DepositResult deposit(const DepositParams& p, const DepositObserver& observer) {
       smp.kinetic = sys.kinetic_energy();
       smp.kinetic_translation = sys.translational_kinetic_energy();
       smp.unbalanced = sys.unbalanced_force();
-      const Packing pk = sys.packing();
-      smp.height = layer_height(pk);
       smp.top = top_of(sys);
       smp.contacts = sys.pair_contact_count();
       if (observer.sample) observer.sample(sys, smp);

@@ -4,8 +4,9 @@
 // under the buoyant weight onto the bottom plane with a low deposition friction and YADE-style
 // local damping, until the unbalanced-force ratio is below `unbalanced` and the kinetic energy is
 // negligible (translational kinetic energy below `kinetic` times N <weight> <D>); then the contact friction is restored and the
-// layer re-equilibrated with the same criteria. The parameters below are documented once, in
-// deposit_schema(), which also validates scenario files and generates docs/scenario.md.
+// layer re-equilibrated with the same criteria. The scenario keys of the parameters below are in
+// the tables cloud_table(), box_table() and deposit_table() (deposit_scenario.cpp), composed with
+// the engine's tables (dem/params.hpp) into deposit_schema().
 #pragma once
 
 #include <cstdint>
@@ -15,10 +16,6 @@
 #include "core/packing.hpp"
 #include "core/params.hpp"
 #include "dem/system.hpp"
-
-namespace fluidize::io {
-class Scenario;
-}
 
 namespace fluidize::dem {
 
@@ -44,18 +41,21 @@ struct DepositParams {
   SystemConfig system;
 };
 
-/// Scenario schema of `fluidize deposit` (sections particles, box, fluid, contact, time,
-/// neighbour, deposit, run). Keys, units, defaults and ranges in one place.
+/// [particles] count, diameter, spread, seed (the random cloud).
+const ParamTable<DepositParams>& cloud_table();
+/// [box] period_x, period_z, periodic_x, periodic_z, lid, lid_height.
+const ParamTable<DepositParams>& box_table();
+/// [deposit] the protocol.
+const ParamTable<DepositParams>& deposit_table();
+
+/// Scenario schema of `fluidize deposit`: [particles] (cloud + grain density), [box], [fluid]
+/// (density), [contact], [time], [neighbour], [deposit], [run].
 Schema deposit_schema();
 
 /// Reads the parameters from a scenario validated against deposit_schema(); rules involving
 /// several keys (fluid density below solid density, periods larger than twice the neighbour
-/// cut-off, lid above the cloud) throw InputError naming the file and key.
-DepositParams deposit_params(const io::Scenario& scenario);
-
-/// Engine configuration from the [particles] density, [box], [fluid], [contact], [time],
-/// [neighbour] and [run] keys (shared by any verb that builds a System from a scenario).
-SystemConfig system_config(const io::Scenario& scenario);
+/// cut-off, lid above the cloud) throw InputError naming the file that set the key.
+DepositParams deposit_params(const ParamSource& scenario);
 
 /// One row of the deposition time series.
 struct DepositSample {
@@ -65,7 +65,6 @@ struct DepositSample {
   double kinetic = 0.0;     ///< total kinetic energy [J]
   double kinetic_translation = 0.0;  ///< translational part [J] (used by the criterion)
   double unbalanced = 0.0;  ///< unbalanced force ratio (inf before the first contact -> large)
-  double height = 0.0;      ///< surface height of the layer (layer_height) [m]
   double top = 0.0;         ///< highest sphere top [m]
   std::size_t contacts = 0; ///< particle-particle contacts
 };
@@ -96,13 +95,5 @@ Packing random_cloud(const DepositParams& p);
 
 /// Runs the protocol. Throws std::invalid_argument on unusable parameters.
 DepositResult deposit(const DepositParams& p, const DepositObserver& observer = {});
-
-// --- layer measures of the summary (thin wrappers over measure/bed.hpp) -------------------------
-
-/// Surface height: measure::bed_height with columns of one mean diameter.
-double layer_height(const Packing& p);
-/// Porosity excluding one mean diameter at the bottom and at the top: measure::layer_porosity.
-double layer_porosity(const Packing& p);
-double mean_diameter(const Packing& p);
 
 }  // namespace fluidize::dem

@@ -1,59 +1,80 @@
-// Scenario keys -> DepositParams / SystemConfig (the schema itself is in deposit.cpp).
+// The deposit's scenario tables and their reading into DepositParams (the engine's own tables are
+// in params.cpp; the protocol in deposit.cpp).
 #include <fmt/format.h>
 
 #include <cmath>
 
+#include "core/run.hpp"
 #include "dem/deposit.hpp"
-#include "io/scenario.hpp"
+#include "dem/params.hpp"
 
 namespace fluidize::dem {
 
-SystemConfig system_config(const io::Scenario& sc) {
-  SystemConfig c;
-  c.density = sc.real("particles.density");
-  c.fluid_density = sc.real("fluid.density");
-  if (!(c.fluid_density < c.density))
-    throw sc.error("fluid.density", fmt::format("must be below particles.density = {:g}", c.density));
-  c.contact.young = sc.real("contact.young");
-  c.contact.stiffness_ratio = sc.real("contact.stiffness_ratio");
-  c.contact.friction_deg = sc.real("contact.friction_deg");
-  c.contact.restitution = sc.real("contact.restitution");
-  c.boundaries.periodic_x = sc.flag("box.periodic_x");
-  c.boundaries.periodic_z = sc.flag("box.periodic_z");
-  c.boundaries.bottom = true;
-  c.boundaries.lid = sc.flag("box.lid");
-  c.boundaries.lid_height = sc.real("box.lid_height");
-  c.dt_factor = sc.real("time.dt_factor");
-  c.skin = sc.real("neighbour.skin");
-  c.threads = static_cast<int>(sc.integer("run.threads"));
-  return c;
+const ParamTable<DepositParams>& cloud_table() {
+  static const auto t = ParamTable<DepositParams>("particles", "The spheres of the layer.")
+      .integer("count", &DepositParams::count, closed(1, 1e7), "number of spheres")
+      .real("diameter", &DepositParams::diameter, "m", positive(), "mean diameter D")
+      .real("spread", &DepositParams::spread, "-", closed_open(0, 0.5), "diameters uniform in D (1 +- spread)")
+      .integer("seed", &DepositParams::seed, closed(0, 9007199254740992.0), "seed of the random cloud");
+  return t;
 }
 
-DepositParams deposit_params(const io::Scenario& sc) {
+const ParamTable<DepositParams>& box_table() {
+  static const auto t = [] {
+    DepositParams d;
+    d.system.boundaries.lid_height = 2.0;  // used only with box.lid
+    return ParamTable<DepositParams>("box", "Box: periodic in x and z by default, bottom plane at y = 0.", d)
+        .real("period_x", &DepositParams::period_x, "m", positive(), "width l along x (period or wall distance)")
+        .real("period_z", &DepositParams::period_z, "m", positive(), "depth s along z (period or wall distance)")
+        .flag("periodic_x", [](auto& p) -> auto& { return p.system.boundaries.periodic_x; },
+              "periodic along x (false: frictional walls at x = 0 and l)")
+        .flag("periodic_z", [](auto& p) -> auto& { return p.system.boundaries.periodic_z; },
+              "periodic along z (false: frictional walls at z = 0 and s)")
+        .flag("lid", [](auto& p) -> auto& { return p.system.boundaries.lid; },
+              "frictional lid at y = box.lid_height")
+        .real("lid_height", [](auto& p) -> auto& { return p.system.boundaries.lid_height; }, "m", positive(),
+              "height of the lid (used when box.lid)");
+  }();
+  return t;
+}
+
+const ParamTable<DepositParams>& deposit_table() {
+  static const auto t = ParamTable<DepositParams>("deposit", "Deposition protocol.")
+      .real("friction_deg", &DepositParams::friction_deg, "deg", closed_open(0, 90), "friction angle during the fall")
+      .real("local_damping", &DepositParams::local_damping, "-", closed_open(0, 1),
+            "YADE-style local damping during deposition")
+      .real("unbalanced", &DepositParams::unbalanced, "-", open_closed(0, 1),
+            "equilibrium when the unbalanced force ratio is below this")
+      .real("kinetic", &DepositParams::kinetic, "-", open_closed(0, 1),
+            "and translational kinetic energy / (N <weight> D) below this")
+      .real("cloud_fraction", &DepositParams::cloud_fraction, "-", open_closed(0, 0.35),
+            "solid fraction of the initial random cloud")
+      .real("max_time", &DepositParams::max_time, "s", open_closed(0, 1e4), "simulated time limit of each phase")
+      .integer("check_interval", &DepositParams::check_interval, closed(1, 1e9),
+               "steps between equilibrium checks and series rows")
+      .integer("vtk_interval", &DepositParams::vtk_interval, closed(0, 1e12), "steps between VTK snapshots (0 = none)");
+  return t;
+}
+
+Schema deposit_schema() {
+  return {&cloud_table(), &particles_table(), &box_table(), &buoyancy_table(), &contact_table(),
+          &time_table(), &neighbour_table(), &deposit_table(), &run_table()};
+}
+
+DepositParams deposit_params(const ParamSource& sc) {
   DepositParams p;
   p.system = system_config(sc);
-  p.count = sc.integer("particles.count");
-  p.diameter = sc.real("particles.diameter");
-  p.spread = sc.real("particles.spread");
-  p.seed = static_cast<std::uint64_t>(sc.integer("particles.seed"));
-  p.period_x = sc.real("box.period_x");
-  p.period_z = sc.real("box.period_z");
-  p.friction_deg = sc.real("deposit.friction_deg");
-  p.local_damping = sc.real("deposit.local_damping");
-  p.unbalanced = sc.real("deposit.unbalanced");
-  p.kinetic = sc.real("deposit.kinetic");
-  p.cloud_fraction = sc.real("deposit.cloud_fraction");
-  p.max_time = sc.real("deposit.max_time");
-  p.check_interval = sc.integer("deposit.check_interval");
-  p.vtk_interval = sc.integer("deposit.vtk_interval");
+  cloud_table().read(sc, p);
+  box_table().read(sc, p);
+  deposit_table().read(sc, p);
 
   const double dmax = p.diameter * (1.0 + p.spread);
   const double cutoff = dmax + p.system.skin * p.diameter;
   auto min_period = [&](const char* key, double v, bool periodic) {
     const double need = periodic ? 2.0 * cutoff : 2.0 * dmax;
     if (!(v > need))
-      throw sc.error(key, fmt::format("must exceed {:g} m ({} the largest diameter plus the skin)",
-                                      need, periodic ? "twice" : "twice just"));
+      throw sc.error(key, fmt::format("must exceed {} m ({} the largest diameter plus the skin)",
+                                      format_number(need), periodic ? "twice" : "twice just"));
   };
   min_period("box.period_x", p.period_x, p.system.boundaries.periodic_x);
   min_period("box.period_z", p.period_z, p.system.boundaries.periodic_z);
@@ -63,8 +84,8 @@ DepositParams deposit_params(const io::Scenario& sc) {
     const double cloud = vs / (p.cloud_fraction * p.period_x * p.period_z) + 2.0 * dmax;
     if (!(p.system.boundaries.lid_height > cloud))
       throw sc.error("box.lid_height",
-                     fmt::format("must exceed the initial cloud height {:g} m (raise it or "
-                                 "deposit.cloud_fraction)", cloud));
+                     fmt::format("must exceed the initial cloud height {} m (raise it or "
+                                 "deposit.cloud_fraction)", format_number(cloud)));
   }
   return p;
 }

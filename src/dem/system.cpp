@@ -21,6 +21,7 @@
 #include <string>
 
 #include "core/constants.hpp"
+#include "dem/params.hpp"
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define FLUIDIZE_DEM_CLONES __attribute__((target_clones("default", "arch=x86-64-v3")))
@@ -114,17 +115,10 @@ struct System::Impl {
     n = p.size();
     check(n > 0, "empty packing");
     check(p.radii.size() == n, "radii and centres differ in size");
-    check(c.density > 0 && std::isfinite(c.density), "density must be > 0");
-    check(c.fluid_density >= 0 && c.fluid_density < c.density,
-          "fluid_density must be in [0, density)");
+    // ranges of the scenario keys (dem/params.hpp), then what no key covers
+    if (const auto bad = check_config(c)) check(false, bad->key + " = " + bad->value + ": " + bad->rule);
+    check(c.fluid_density < c.density, "fluid_density must be below density");
     check(c.gravity >= 0 && std::isfinite(c.gravity), "gravity must be >= 0");
-    check(c.contact.young > 0 && std::isfinite(c.contact.young), "young must be > 0");
-    check(c.contact.stiffness_ratio >= 0 && c.contact.stiffness_ratio <= 1e3,
-          "stiffness_ratio must be in [0, 1e3]");
-    check(c.contact.restitution > 0 && c.contact.restitution <= 1,
-          "restitution must be in (0, 1]");
-    check(c.dt_factor > 0 && c.dt_factor <= 1, "dt_factor must be in (0, 1]");
-    check(c.skin > 0 && c.skin <= 2, "skin must be in (0, 2]");
     check(c.threads >= 1, "threads must be >= 1");
     set_friction(c.contact.friction_deg);
     set_damping(c.local_damping);

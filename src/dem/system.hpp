@@ -38,6 +38,7 @@
 #include <span>
 #include <vector>
 
+#include "core/constants.hpp"
 #include "core/packing.hpp"
 #include "core/vec3.hpp"
 
@@ -62,9 +63,9 @@ struct Boundaries {
 };
 
 struct SystemConfig {
-  double density = 2230.0;        ///< solid density rho_s [kg/m^3]
+  double density = kPaperGrainDensity;  ///< solid density rho_s [kg/m^3]
   double fluid_density = 0.0;     ///< rho_f [kg/m^3]; weight (rho_s - rho_f) V g; 0 = dry
-  double gravity = 9.81;          ///< |g| [m/s^2] along -y (0 = none)
+  double gravity = kGravity;      ///< |g| [m/s^2] along -y (0 = none)
   ContactParams contact;
   Boundaries boundaries;
   double dt_factor = 0.3;         ///< c in dt = c min_i sqrt(m_i / (E r_i)); (0, 1]

@@ -86,6 +86,29 @@ void write_vtp(const std::filesystem::path& path, const VtkPolyData& d) {
   write_text_atomic(path, out);
 }
 
+void write_network_vtp(const std::filesystem::path& path, const PoreNetwork& net,
+                       const std::vector<std::pair<std::string, double>>& extra) {
+  VtkPolyData d;
+  d.points = net.pore_center;
+  VtkArray kind{"kind", 1, {}};
+  for (int k : net.pore_kind) kind.values.push_back(k);
+  d.point_data = {{"pressure_Pa", 1, net.pore_pressure},
+                  {"volume_m3", 1, net.pore_volume},
+                  {"fluid_volume_m3", 1, net.pore_fluid_volume},
+                  kind};
+  VtkArray g{"conductance_m3_per_Pa_s", 1, {}}, q{"flux_m3_per_s", 1, {}};
+  for (std::size_t t = 0; t < net.throat_pores.size(); ++t) {
+    if (t < net.throat_periodic.size() && net.throat_periodic[t]) continue;  // drawn across the box
+    d.lines.push_back({net.throat_pores[t][0], net.throat_pores[t][1]});
+    g.values.push_back(net.throat_conductance[t]);
+    q.values.push_back(net.throat_flux[t]);
+  }
+  d.line_data = {g, q};
+  d.field_data.emplace_back("top_m", net.top);
+  d.field_data.insert(d.field_data.end(), extra.begin(), extra.end());
+  write_vtp(path, d);
+}
+
 void PvdWriter::add(double time, const std::string& relative_file) {
   entries_.emplace_back(time, relative_file);
   std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/pore_network.hpp"
 #include "core/vec3.hpp"
 
 namespace fluidize::io {
@@ -31,6 +32,14 @@ struct VtkPolyData {
 /// Cells are the vertices (one per point) followed by the lines; the cell data of vertex cells is
 /// 0 for line arrays, so a line array has one value per line in the second block.
 void write_vtp(const std::filesystem::path& path, const VtkPolyData& data);
+
+/// The pore network as a `.vtp` (every program that writes one uses this): points = pore
+/// centres with `pressure_Pa`, `volume_m3`, `fluid_volume_m3`, `kind` (0 interior, 1 bottom,
+/// 2 top); lines = throats (those drawn across a period are left out) with
+/// `conductance_m3_per_Pa_s` and `flux_m3_per_s`; field data `top_m` and the `extra` values
+/// (e.g. {"time", t}).
+void write_network_vtp(const std::filesystem::path& path, const PoreNetwork& network,
+                       const std::vector<std::pair<std::string, double>>& extra = {});
 
 /// A `.pvd` collection: a list of (time, file relative to the .pvd) rewritten on each add.
 class PvdWriter {

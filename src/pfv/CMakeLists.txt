@@ -1,5 +1,7 @@
 # pfv: pore-scale finite-volume flow on the regular triangulation. The only module that includes
-# CGAL (triangulation.cpp) and CHOLMOD + METIS (solver.cpp); its public header is flow.hpp.
+# CGAL (triangulation.cpp) and CHOLMOD + METIS (solver.cpp); its public headers are flow.hpp,
+# params.hpp (its parameter tables) and types.hpp (the plain types those share with the internal
+# files). analytic gives the Kozeny-Carman comparison of measure_permeability.
 find_package(CGAL 5.5 REQUIRED)
 find_library(FLUIDIZE_CHOLMOD_LIB cholmod REQUIRED)
 find_path(FLUIDIZE_CHOLMOD_INCLUDE cholmod.h PATHS /usr/include/suitesparse REQUIRED)
@@ -9,6 +11,7 @@ find_path(FLUIDIZE_METIS_INCLUDE metis.h REQUIRED)
 
 add_library(fluidize_pfv
   flow.cpp
+  params.cpp
   geometry.cpp
   solver.cpp
   triangulation.cpp
@@ -17,7 +20,7 @@ target_include_directories(fluidize_pfv PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(fluidize_pfv SYSTEM PRIVATE ${FLUIDIZE_CHOLMOD_INCLUDE} ${FLUIDIZE_METIS_INCLUDE})
 target_link_libraries(fluidize_pfv
   PUBLIC fluidize_core
-  PRIVATE CGAL::CGAL ${FLUIDIZE_CHOLMOD_LIB} ${FLUIDIZE_METIS_LIB} OpenMP::OpenMP_CXX fluidize_warnings)
+  PRIVATE fluidize_analytic CGAL::CGAL ${FLUIDIZE_CHOLMOD_LIB} ${FLUIDIZE_METIS_LIB} OpenMP::OpenMP_CXX fluidize_warnings)
 # CGAL headers trip the project's strict warnings; keep them quiet in that one file.
 set_source_files_properties(triangulation.cpp PROPERTIES COMPILE_OPTIONS
   "-Wno-conversion;-Wno-old-style-cast;-Wno-shadow;-Wno-cast-align;-Wno-pedantic")

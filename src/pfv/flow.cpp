@@ -9,12 +9,12 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "core/constants.hpp"
+#include "analytic/regime.hpp"
 #include "core/error.hpp"
 #include "pfv/geometry.hpp"
 #include "pfv/mesh.hpp"
@@ -30,20 +30,8 @@ double seconds_since(Clock::time_point t0) {
 }
 double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-void check_params(const FlowParams& p) {
-  const ParamSection sec = flow_param_section();
-  const double values[] = {p.viscosity,   p.permeability_factor, p.ghost_band,
-                           p.top_gap,     p.g_min_ratio,         p.g_max_ratio,
-                           p.pcg_tolerance, static_cast<double>(p.pcg_max_iterations),
-                           static_cast<double>(p.threads)};
-  for (std::size_t i = 0; i < sec.params.size(); ++i) {
-    if (!sec.params[i].accepts(values[i])) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.17g", values[i]);
-      throw bad_input("pfv", sec.params[i].key, buf, sec.params[i].rule());
-    }
-  }
-}
+/// Ghost-band policy of remesh: widen by this factor up to kGhostBandMax (types.hpp).
+constexpr double kGhostBandGrowth = 1.5;
 
 }  // namespace
 
@@ -56,7 +44,7 @@ struct FlowSolver::Impl {
   std::size_t nspheres = 0;
   double lx = 0, lz = 0, top = 0;
   bool meshed = false;
-  std::size_t band_retries = 0;
+  int ghost_widenings = 0;
 
   std::vector<double> rate;      // dV/dt per pore
   std::vector<double> source;    // Q_i per pore
@@ -119,30 +107,8 @@ struct FlowSolver::Impl {
   }
 };
 
-ParamSection flow_param_section() {
-  const double inf = std::numeric_limits<double>::infinity();
-  return ParamSection{
-      "flow",
-      "PFV flow model (src/pfv/flow.hpp FlowParams)",
-      {real_param("flow.viscosity", "Pa s", 0.0183, 0.0, inf, "fluid dynamic viscosity mu", true, true),
-       real_param("flow.permeability_factor", "-", 1.0, 0.0, inf,
-                  "factor on every throat conductance", true, true),
-       real_param("flow.ghost_band", "-", 2.5, 1.0, 10.0,
-                  "periodic ghost band per side, in max sphere diameters (x2 under the free top)"),
-       real_param("flow.top_gap", "m", 0.0, 0.0, inf,
-                  "gap between the packing top max(y + r) and the p = 0 plane", false, true),
-       real_param("flow.g_min_ratio", "-", 1e-4, 0.0, 1.0,
-                  "lower conductance clamp, times the mean conductance", true, false),
-       real_param("flow.g_max_ratio", "-", 100.0, 1.0, inf,
-                  "upper conductance clamp, times the mean conductance", false, true),
-       real_param("flow.pcg_tolerance", "-", 1e-10, 0.0, 1.0,
-                  "relative residual of the PCG option", true, true),
-       int_param("flow.pcg_max_iterations", 20000, 1, 1e9, "iteration cap of the PCG option"),
-       int_param("flow.threads", 0, 0, 256, "OpenMP threads (0: OMP_NUM_THREADS)")}};
-}
-
 FlowSolver::FlowSolver(const FlowParams& params) : impl_(std::make_unique<Impl>()) {
-  check_params(params);
+  if (const auto bad = check_params(params)) throw bad_input("pfv", bad->key, bad->value, bad->rule);
   impl_->params = params;
 }
 FlowSolver::~FlowSolver() = default;
@@ -244,16 +210,15 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
     dmax = std::max(dmax, 2 * radii[i]);
   }
   m.top = box.top > 0 ? box.top : top + m.params.top_gap;
-  double band = m.params.ghost_band * dmax;
   detail::Mesh mesh;
-  for (int attempt = 0;; ++attempt) {
+  for (;;) {  // the one ghost-band policy (flow.hpp, remesh)
     try {
-      mesh = m.tri.build(wrapped, radii, m.lx, m.lz, m.top, band);
+      mesh = m.tri.build(wrapped, radii, m.lx, m.lz, m.top, m.params.ghost_band * dmax);
       break;
-    } catch (const detail::GhostBandTooNarrow&) {
-      if (attempt >= 3) throw;
-      band *= 1.6;  // rare: very uneven free surface
-      ++m.band_retries;
+    } catch (const GhostBandTooNarrow&) {
+      if (m.params.ghost_band >= kGhostBandMax) throw;
+      m.params.ghost_band = std::min(kGhostBandMax, kGhostBandGrowth * m.params.ghost_band);
+      ++m.ghost_widenings;
     }
   }
   m.timings.triangulate_s = seconds_since(t0);
@@ -467,10 +432,14 @@ PoreNetwork FlowSolver::network() const {
     net.throat_flux[t] = g.conductance[t] * (m.pressure[i] - m.pressure[j]);
     net.throat_periodic[t] = g.throat_periodic[t] != 0;
   }
+  net.top = m.top;
   return net;
 }
 
 const FlowTimings& FlowSolver::timings() const { return impl_->timings; }
+const FlowParams& FlowSolver::params() const { return impl_->params; }
+double FlowSolver::ghost_band() const { return impl_->params.ghost_band; }
+int FlowSolver::ghost_widenings() const { return impl_->ghost_widenings; }
 std::size_t FlowSolver::pores() const { return impl_->geo.pores(); }
 std::size_t FlowSolver::free_pores() const { return impl_->solver.unknowns(); }
 std::size_t FlowSolver::throats() const { return impl_->geo.throats(); }
@@ -490,24 +459,27 @@ double FlowSolver::total_volume() const {
 }
 bool FlowSolver::triangulation_valid() const { return impl_->tri.is_valid(); }
 
-PermeabilityResult measure_permeability(std::span<const Vec3> centers,
-                                        std::span<const double> radii, double period_x,
-                                        double period_z, const FlowParams& params) {
-  FlowSolver flow(params);
-  flow.remesh(centers, radii, FlowBox{period_x, period_z, 0.0});
+PermeabilityResult measure_permeability(FlowSolver& flow, std::span<const double> radii,
+                                        double period_x, double period_z) {
+  if (radii.empty()) throw std::invalid_argument("pfv::measure_permeability: no sphere");
   const double area = period_x * period_z;
   const double q = 1e-3;  // superficial velocity [m/s]; the problem is linear
-  flow.set_injection({Aperture::uniform, 0.0, 0.0, 0.0, q * area});
-  flow.solve();
   PermeabilityResult r;
+  r.flux = q * area;
+  flow.clear_volume_rates();
+  flow.set_injection({Aperture::uniform, 0.0, 0.0, 0.0, r.flux});
+  flow.solve();
   r.inlet_pressure = flow.inlet_pressure();
   r.height = flow.top();
   r.K = q * r.height / r.inlet_pressure;
   double rsum = 0;
   for (double x : radii) rsum += x;
-  const double d = 2 * rsum / static_cast<double>(radii.size());
-  r.kappa0 = r.K * params.viscosity / (d * d);
+  r.diameter = 2 * rsum / static_cast<double>(radii.size());
+  const double mu = flow.params().viscosity;
+  r.kappa0 = r.K * mu / (r.diameter * r.diameter);
   r.porosity = flow.porosity();
+  r.K_kozeny_carman = analytic::kozeny_carman_kappa0(r.porosity) * r.diameter * r.diameter / mu;
+  r.mass_residual = flow.mass_balance().max_residual / r.flux;
   {
     // least-squares line through the pore pressures of 0.2 H < y < 0.7 H, weighted by volume
     const PoreNetwork net = flow.network();
@@ -529,9 +501,18 @@ PermeabilityResult measure_permeability(std::span<const Vec3> centers,
     }
   }
   r.cells = flow.pores();
+  r.free_cells = flow.free_pores();
   r.throats = flow.throats();
   r.timings = flow.timings();
   return r;
+}
+
+PermeabilityResult measure_permeability(std::span<const Vec3> centers,
+                                        std::span<const double> radii, double period_x,
+                                        double period_z, const FlowParams& params) {
+  FlowSolver flow(params);
+  flow.remesh(centers, radii, FlowBox{period_x, period_z, 0.0});
+  return measure_permeability(flow, radii, period_x, period_z);
 }
 
 }  // namespace fluidize::pfv

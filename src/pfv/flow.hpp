@@ -32,59 +32,19 @@
 // force. Not thread-safe for concurrent calls on one object; internally it may use OpenMP.
 #pragma once
 
-#include <array>
 #include <cstddef>
 #include <memory>
 #include <span>
-#include <stdexcept>
-#include <string>
 #include <vector>
 
-#include "core/params.hpp"
+#include "core/pore_network.hpp"
 #include "core/vec3.hpp"
+#include "pfv/params.hpp"
+#include "pfv/types.hpp"
 
 namespace fluidize::pfv {
 
-/// Linear solver for the pressure system.
-enum class LinearSolver {
-  cholmod,  ///< sparse Cholesky (CHOLMOD supernodal): factorize once per mesh, back-substitute
-  pcg,      ///< Jacobi-preconditioned conjugate gradient, warm-started from the last pressure
-};
-
-/// Fill-reducing ordering of the CHOLMOD factorization.
-enum class FillOrdering {
-  metis,      ///< METIS nested dissection on the graph (best fill, slower analysis)
-  geometric,  ///< nested dissection by coordinate bisection of the pore centres (fast analysis)
-};
-
-/// Parameters of the flow model (validated by the FlowSolver constructor; InputError otherwise).
-struct FlowParams {
-  double viscosity = 0.0183;         ///< mu [Pa s], > 0
-  double permeability_factor = 1.0;  ///< multiplies every conductance [-], > 0
-  /// Width of the band of periodic ghost copies on each side, in max sphere diameters [-],
-  /// in [1, 10]. Too narrow a band is detected at remesh (GhostBandTooNarrow).
-  double ghost_band = 2.5;
-  /// Extra gap between the top of the packing (max y + r) and the free-top plane [m], >= 0.
-  double top_gap = 0.0;
-  /// Conductance clamp: every g is kept in [g_min_ratio, g_max_ratio] * mean(g) (YADE-like);
-  /// lengths are at least 0.05 * mean facet radius; fluid area and hydraulic radius at least
-  /// 1e-3 of the facet area and of the mean facet radius. See docs/pfv.md.
-  double g_min_ratio = 1e-4;
-  double g_max_ratio = 100.0;
-  LinearSolver solver = LinearSolver::cholmod;
-  FillOrdering ordering = FillOrdering::metis;
-  double pcg_tolerance = 1e-10;  ///< relative residual of the PCG option, in (0, 1)
-  int pcg_max_iterations = 20000;
-  /// OpenMP threads of the geometry loops and of the back-substitution (which uses at most 2:
-  /// the two halves of the elimination tree); 0 = the OpenMP default (OMP_NUM_THREADS). The
-  /// results do not depend on it.
-  int threads = 0;
-};
-
-/// The documented specs of FlowParams' numeric fields (section "flow": key, unit, default,
-/// range, meaning), used by the constructor's validation and available to scenario schemas
-/// and docs (schema_markdown).
-ParamSection flow_param_section();
+using fluidize::PoreNetwork;
 
 /// Box of the flow domain.
 struct FlowBox {
@@ -92,30 +52,6 @@ struct FlowBox {
   double period_z = 0.0;  ///< [m] > 0; z in [0, period_z)
   /// Height of the free top plane [m]. <= 0 means "max(y + r) + FlowParams::top_gap".
   double top = 0.0;
-};
-
-enum class Aperture {
-  none,     ///< no injection (Q ignored)
-  uniform,  ///< the whole bottom (permeability measurement)
-  band,     ///< |x - x0| < width/2 over the whole depth (periodic in x)
-  disc,     ///< (x - x0)^2 + (z - z0)^2 < (width/2)^2 (periodic images considered)
-};
-
-/// Injected flux through the bottom, distributed over the bottom pores in proportion to the
-/// area of their bottom face inside the aperture.
-struct Injection {
-  Aperture shape = Aperture::none;
-  double x0 = 0.0;     ///< aperture centre x [m]
-  double z0 = 0.0;     ///< aperture centre z [m] (disc only)
-  double width = 0.0;  ///< band width a, or disc diameter d [m]
-  double flux = 0.0;   ///< total volume flux Q [m^3/s] (>= 0 upward into the bed)
-};
-
-/// FlowSolver::remesh throws this when the band of periodic ghost copies stays too narrow for the
-/// pores near the period boundaries after its own retries (each 1.6x wider, three times): the
-/// caller may widen FlowParams::ghost_band and remesh again.
-struct GhostBandTooNarrow : std::runtime_error {
-  using std::runtime_error::runtime_error;
 };
 
 /// Wall-clock seconds of the phases of the last remesh / last step calls.
@@ -143,19 +79,6 @@ struct MassBalance {
   double max_residual = 0.0;   ///< max_i |sum_j g_ij (p_i - p_j) + dV_i/dt - Q_i|
 };
 
-/// The pore network for output (VTK) and measurement: pores and throats in flat arrays.
-struct PoreNetwork {
-  std::vector<Vec3> pore_center;       ///< weighted circumcentre (on the plane for wall pores)
-  std::vector<double> pore_volume;     ///< total volume [m^3]
-  std::vector<double> pore_fluid_volume;
-  std::vector<double> pore_pressure;   ///< [Pa]
-  std::vector<int> pore_kind;          ///< 0 interior, 1 bottom, 2 top (p = 0)
-  std::vector<std::array<int, 2>> throat_pores;  ///< pore ids (i, j); j may be a periodic image
-  std::vector<double> throat_conductance;        ///< g [m^3/(Pa s)]
-  std::vector<double> throat_flux;               ///< g (p_i - p_j) [m^3/s], i -> j
-  std::vector<bool> throat_periodic;             ///< true if i and j are drawn across a period
-};
-
 class FlowSolver {
  public:
   /// Throws InputError if a parameter is out of range.
@@ -170,7 +93,17 @@ class FlowSolver {
   /// radii: ghosts, regular triangulation, identification, geometry, conductances, matrix and
   /// factorization. Resets volume rates to zero and keeps the injection. Throws
   /// std::invalid_argument on mismatched sizes or a bad box.
+  /// Ghost band: when the band is too narrow for this packing (loose or agitated layers, a
+  /// chimney, a very uneven free surface), it is widened 1.5x (up to 40 max diameters) and the
+  /// triangulation rebuilt; the wider band is kept for the later remeshes. GhostBandTooNarrow
+  /// only when 40 diameters are still too narrow.
   void remesh(std::span<const Vec3> centers, std::span<const double> radii, const FlowBox& box);
+  /// The parameters in use (ghost_band as widened by remesh).
+  [[nodiscard]] const FlowParams& params() const;
+  /// The ghost band used now [max diameters] (FlowParams::ghost_band, or wider after a widening).
+  [[nodiscard]] double ghost_band() const;
+  /// Times remesh() had to widen the ghost band so far.
+  [[nodiscard]] int ghost_widenings() const;
 
   /// Sets the injection (may be called before or after remesh; redistributes Q over pores).
   void set_injection(const Injection& injection);
@@ -223,20 +156,31 @@ class FlowSolver {
 struct PermeabilityResult {
   double K = 0.0;          ///< hydraulic conductivity K = q H / Δp [m^2/(Pa s)]
   double kappa0 = 0.0;     ///< K mu / D^2 (D = mean diameter) [-]
+  double diameter = 0.0;   ///< mean sphere diameter D [m]
   double porosity = 0.0;   ///< from the pores
-  double inlet_pressure = 0.0;  ///< Δp [Pa]
+  double K_kozeny_carman = 0.0;  ///< Kozeny–Carman D^2 n^3 / (180 mu (1 - n)^2) of that porosity
+  double inlet_pressure = 0.0;   ///< Δp [Pa]
+  double flux = 0.0;       ///< imposed total flux Q [m^3/s]
   double height = 0.0;     ///< top plane height H [m]
   /// Bulk values from a linear fit of the pore pressure p(y) over 0.2 H < y < 0.7 H (away from
   /// the wall and the loose top layer): K_bulk = q / |dp/dy|, and the height where the fit
   /// reaches p = 0 (the equivalent free-surface height of a homogeneous layer).
   double K_bulk = 0.0;
   double height_equivalent = 0.0;
-  std::size_t cells = 0, throats = 0;
+  /// Largest per-pore continuity residual of the solve, over the imposed flux [-].
+  double mass_residual = 0.0;
+  std::size_t cells = 0, free_cells = 0, throats = 0;
   FlowTimings timings;
 };
 
-/// Imposes a uniform upward flux through the whole bottom of a frozen packing, solves, and
-/// returns K (Darcy: Q/(l s) = K Δp / H).
+/// Imposes a uniform upward flux through the whole bottom of the packing meshed last in `flow`
+/// (its current mesh: no new triangulation), solves, and returns K (Darcy: Q/(l s) = K Δp / H)
+/// with the comparisons above. `radii` are those given to the last remesh. `flow` keeps the
+/// uniform injection and its solution (for network()).
+PermeabilityResult measure_permeability(FlowSolver& flow, std::span<const double> radii,
+                                        double period_x, double period_z);
+
+/// Same on a frozen packing: builds a FlowSolver, meshes it once and measures.
 PermeabilityResult measure_permeability(std::span<const Vec3> centers,
                                         std::span<const double> radii, double period_x,
                                         double period_z, const FlowParams& params);

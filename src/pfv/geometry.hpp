@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/vec3.hpp"
-#include "pfv/flow.hpp"
+#include "pfv/types.hpp"
 #include "pfv/mesh.hpp"
 
 namespace fluidize::pfv::detail {

@@ -11,14 +11,14 @@
 #include <vector>
 
 #include "core/vec3.hpp"
-#include "pfv/flow.hpp"
+#include "pfv/types.hpp"
 
 namespace fluidize::pfv::detail {
 
 inline constexpr int kBottom = -1;  ///< vertex id of the bottom wall (plane y = 0)
 inline constexpr int kTop = -2;     ///< vertex id of the free-top plane (y = top)
 
-/// Triangulator::build throws pfv::GhostBandTooNarrow (flow.hpp) when the ghost band is too
+/// Triangulator::build throws pfv::GhostBandTooNarrow (types.hpp) when the ghost band is too
 /// narrow for the pores near the period boundaries; FlowSolver::remesh retries with a wider band.
 using fluidize::pfv::GhostBandTooNarrow;
 

@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "pfv/flow.hpp"
+#include "pfv/types.hpp"
 #include "pfv/geometry.hpp"
 
 namespace fluidize::pfv::detail {

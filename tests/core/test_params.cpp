@@ -16,9 +16,9 @@ TEST(ParamSpec, HalfOpenIntervalRule) {
 }
 
 TEST(ParamSpec, MarkdownListsEveryKey) {
-  Schema s{{"contact", "Contact law", {real_param("contact.young", "Pa", 1e7, 0, 1e12, "E", true),
-                                       string_param("contact.model", "cundall", {"cundall"}, "law")}}};
-  const auto md = schema_markdown(s);
+  const ParamSection contact{"contact", "Contact law", {real_param("contact.young", "Pa", 1e7, 0, 1e12, "E", true),
+                                                        string_param("contact.model", "cundall", {"cundall"}, "law")}};
+  const auto md = schema_markdown({&contact});
   EXPECT_NE(md.find("`contact.young`"), std::string::npos);
   EXPECT_NE(md.find("one of cundall"), std::string::npos);
   EXPECT_NE(md.find("| Pa |"), std::string::npos);

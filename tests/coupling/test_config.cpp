@@ -2,10 +2,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
 #include "coupling/config.hpp"
+#include "io/scenario.hpp"
 
 using namespace fluidize;
 using namespace fluidize::coupling;
@@ -26,13 +29,13 @@ std::string message_of(const std::string& text) {
 
 TEST(InjectConfig, DefaultsArePaperValues) {
   const auto c = parse("[packing]\nfile = \"p.csv\"\n");
-  EXPECT_EQ(c.packing_file.filename(), "p.csv");
-  EXPECT_DOUBLE_EQ(c.density, 2230.0);
-  EXPECT_DOUBLE_EQ(c.fluid_density, 850.0);
-  EXPECT_DOUBLE_EQ(c.viscosity, 0.0183);
-  EXPECT_DOUBLE_EQ(c.a_star, 0.1);
+  EXPECT_EQ(c.packing.file.filename(), "p.csv");
+  EXPECT_DOUBLE_EQ(c.granular.density, 2230.0);
+  EXPECT_DOUBLE_EQ(c.granular.fluid_density, 850.0);
+  EXPECT_DOUBLE_EQ(c.flow.viscosity, 0.0183);
+  EXPECT_DOUBLE_EQ(c.injection.a_star, 0.1);
   EXPECT_EQ(c.level_values().size(), 80u) << "paper cycle up to 2.3e-3 by 5.7e-5 and back";
-  EXPECT_EQ(c.hold.mode, HoldSpec::Mode::Steady);
+  EXPECT_EQ(c.schedule.hold.mode, HoldSpec::Mode::Steady);
 }
 
 TEST(InjectConfig, ExplicitLevelsAndDurationMode) {
@@ -41,7 +44,7 @@ TEST(InjectConfig, ExplicitLevelsAndDurationMode) {
       "duration = 0.1\nwindow = 0.05\n");
   ASSERT_EQ(c.level_values().size(), 3u);
   EXPECT_DOUBLE_EQ(c.level_values()[1], 2e-4);
-  EXPECT_EQ(c.hold.mode, HoldSpec::Mode::Duration);
+  EXPECT_EQ(c.schedule.hold.mode, HoldSpec::Mode::Duration);
 }
 
 TEST(InjectConfig, BadInputNamesFileKeyValueAndRule) {
@@ -82,7 +85,7 @@ TEST(InjectConfig, StudyScenariosAreValid) {
   }
   EXPECT_GE(n, 5) << "smoke, paper, paper_a09 and the two viscosity variants";
   const auto a09 = load_inject_config(dir / "paper_a09.toml");
-  EXPECT_DOUBLE_EQ(a09.a_star, 0.9);
+  EXPECT_DOUBLE_EQ(a09.injection.a_star, 0.9);
   EXPECT_EQ(load_inject_config(dir / "paper.toml").level_values().size(), 80u) << "paper cycle: 80 levels";
 }
 
@@ -92,4 +95,46 @@ TEST(InjectConfig, DocsScenarioHoldsTheGeneratedTable) {
   ss << in.rdbuf();
   EXPECT_NE(ss.str().find(schema_markdown(inject_schema())), std::string::npos)
       << "docs/scenario.md must contain `fluidize inject --help-scenario` verbatim (regenerate it)";
+}
+
+TEST(InjectConfig, StudyScenariosMergeToTheirFormerValues) {
+  // The study files were collapsed into bases and overrides (extends); each must still merge to
+  // the values its standalone copy had (tests/coupling/data/study_scenarios_e6fd6fd.json: origin
+  // and regeneration written in the file).
+  const auto dir = std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/inject";
+  std::ifstream in(std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "tests/coupling/data/study_scenarios_e6fd6fd.json");
+  ASSERT_TRUE(in.good());
+  const auto ref = nlohmann::json::parse(in);
+  // Keys whose default issue 10 unified with the owning module's (one spec per key): old inject
+  // default -> pfv's. The tolerance is read by the pcg solver only, and every study uses cholmod.
+  const std::map<std::string, std::pair<double, double>> unified = {{"fluid.pcg_tolerance", {1e-8, 1e-10}}};
+  // Keys the old inject scenario did not have, with the value its run used (SystemConfig's skin).
+  const std::map<std::string, nlohmann::json> implicit = {{"neighbour.skin", 0.1}};
+  int files = 0, composed = 0;
+  for (const auto& [name, diff] : ref["scenarios"].items()) {
+    const io::Scenario sc(dir / name, inject_schema());
+    EXPECT_NO_THROW((void)read_inject_config(sc)) << name;
+    const auto values = sc.record()["values"];
+    for (const auto& [key, def] : ref["defaults"].items()) {
+      nlohmann::json old = diff.contains(key) ? diff[key] : def;
+      if ((key == "packing.file" || key == "packing.deposit") && !old.get<std::string>().empty())
+        old = (dir / old.get<std::string>()).lexically_normal().string();  // relative to the file
+      if (const auto u = unified.find(key); u != unified.end() && !diff.contains(key)) {
+        EXPECT_EQ(old.get<double>(), u->second.first) << name << ": " << key << " old default";
+        EXPECT_EQ(values[key].get<double>(), u->second.second) << name << ": " << key << " unified default";
+        EXPECT_EQ(values["fluid.solver"], "cholmod") << name << ": " << key << " is unused by the cholmod solver";
+        continue;
+      }
+      EXPECT_EQ(values[key], old) << name << ": " << key << " merges to its former value";
+    }
+    for (const auto& [key, v] : values.items())
+      if (!ref["defaults"].contains(key)) {
+        ASSERT_TRUE(implicit.count(key)) << name << ": new key " << key << " has no former value";
+        EXPECT_EQ(v, implicit.at(key)) << name << ": " << key << " = the value the former run used";
+      }
+    ++files;
+    if (sc.files().size() > 1) ++composed;
+  }
+  EXPECT_EQ(files, 21) << "every study scenario of the reference table";
+  EXPECT_EQ(composed, 18) << "all but paper.toml (the base), smoke.toml and demo.toml extend another file";
 }

@@ -27,12 +27,12 @@ InjectConfig low_flux_config(double fluid_interval) {
   auto c = load_inject_config(study("smoke.toml"));
   // Low fluxes, far below fluidization (the analytic cavity onset is q*_k ~ 1, q* ~ 1e-3):
   // the bed barely moves and the PFV answer is the Darcy answer of the frozen layer.
-  c.levels = {5e-5, 1e-4, 2e-4};
-  c.hold.mode = HoldSpec::Mode::Duration;
-  c.hold.duration = 0.03;
-  c.hold.window = 0.01;
-  c.fluid_interval = static_cast<long>(fluid_interval);
-  c.vtk_levels = 0;
+  c.schedule.levels = {5e-5, 1e-4, 2e-4};
+  c.schedule.hold.mode = HoldSpec::Mode::Duration;
+  c.schedule.hold.duration = 0.03;
+  c.schedule.hold.window = 0.01;
+  c.remesh.fluid_interval = static_cast<long>(fluid_interval);
+  c.output.vtk_levels = 0;
   return c;
 }
 
@@ -90,7 +90,7 @@ TEST(InjectSmoke, SolvingEveryFourthStepKeepsLevelPressures) {
   // The paper scenarios solve the pressure every 4 DEM steps. Compare with every-step solving on
   // a static level and on one where the bed expands (q* = 1.4e-3, p* ~ 0.9 for a* = 0.2).
   auto c1 = low_flux_config(1), c4 = low_flux_config(4);
-  c1.levels = c4.levels = {1e-4, 1.4e-3};
+  c1.schedule.levels = c4.schedule.levels = {1e-4, 1.4e-3};
   InjectOptions o1, o4;
   o1.out = out_dir("fi1");
   o4.out = out_dir("fi4");

@@ -142,7 +142,7 @@ TEST(DemDeposit, SmokeReachesEquilibriumDenseAndWithoutLargeOverlap) {
   EXPECT_TRUE(r.converged) << "smoke deposition meets unbalanced < " << p.unbalanced << " within max_time";
   EXPECT_LT(r.unbalanced, p.unbalanced) << "unbalanced force ratio at the end";
   EXPECT_LT(r.max_overlap, 0.01) << "no overlap above 1 % of a radius";
-  const double n = layer_porosity(r.packing);
+  const double n = measure::layer_porosity(r.packing.centers, r.packing.radii, r.packing.period_x, r.packing.period_z);
   EXPECT_GT(n, 0.35) << "porosity band of a dense random packing of a small periodic box [0.35, 0.39]";
   EXPECT_LT(n, 0.39) << "porosity band of a dense random packing of a small periodic box [0.35, 0.39]";
   EXPECT_GT(r.coordination, 4.0) << "a settled frictional packing has coordination > 4";

@@ -257,12 +257,12 @@ TEST(PfvParams, BadParametersAreInputErrors) {
   try {
     FlowSolver f{p};
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("flow.viscosity = -1: must be a finite number in (0, inf)"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("fluid.viscosity = -1: must be a finite number in (0, inf)"), std::string::npos)
         << "message names key, value and range: " << e.what();
   }
   p = FlowParams{};
   p.ghost_band = 0.2;
-  EXPECT_THROW(FlowSolver{p}, InputError) << "ghost_band must be in [1, 10]";
+  EXPECT_THROW(FlowSolver{p}, InputError) << "ghost_band must be in [1, 40]";
 }
 
 TEST(PfvSolve, SupernodalBackSubstitutionSolvesAHighContrastLattice) {
@@ -321,10 +321,11 @@ TEST(PfvSolve, SupernodalBackSubstitutionSolvesAHighContrastLattice) {
   EXPECT_TRUE(p2 == p) << "back-substitution on 2 threads equals 1 thread bit for bit";
 }
 
-TEST(PfvMesh, SparseCloudNeedsAWiderGhostBand) {
-  // 12 spheres of 1 cm scattered in a 0.4 m x 0.4 m period: the pores near the period
-  // boundaries reach far beyond a band of 1 diameter (even after remesh's own 1.6x retries),
-  // which is reported as the typed error the coupling widens on; a 10-diameter band meshes it.
+TEST(PfvMesh, GhostBandIsWidenedUntilThePoresClose) {
+  // The one ghost-band policy (FlowSolver::remesh): 12 spheres of 1 cm scattered in a
+  // 0.4 m x 0.4 m period have pores near the period boundaries that reach far beyond a band of one
+  // diameter. remesh widens the band 1.5x at a time (at most to 40 diameters), keeps the wider
+  // band for later remeshes, and gives the mesh a solver started at that band gives.
   Rng rng(11);
   std::vector<Vec3> c;
   std::vector<double> r;
@@ -335,12 +336,33 @@ TEST(PfvMesh, SparseCloudNeedsAWiderGhostBand) {
   FlowParams narrow;
   narrow.ghost_band = 1.0;
   FlowSolver a(narrow);
-  EXPECT_THROW(a.remesh(c, r, {0.4, 0.4, 0.0}), GhostBandTooNarrow)
-      << "a 1-diameter ghost band cannot close the pores of a sparse periodic cloud";
+  EXPECT_NO_THROW(a.remesh(c, r, {0.4, 0.4, 0.0})) << "a too narrow band is widened, not an error";
+  const int widenings = a.ghost_widenings();
+  EXPECT_GE(widenings, 1) << "the 1-diameter band had to be widened";
+  EXPECT_NEAR(a.ghost_band(), std::min(40.0, std::pow(1.5, widenings)), 1e-12)
+      << "band = min(40, 1.5^k) diameters after k widenings";
+  a.remesh(c, r, {0.4, 0.4, 0.0});
+  EXPECT_EQ(a.ghost_widenings(), widenings) << "the later remesh starts from the wider band";
   FlowParams wide;
-  wide.ghost_band = 10.0;
+  wide.ghost_band = a.ghost_band();
   FlowSolver b(wide);
-  EXPECT_NO_THROW(b.remesh(c, r, {0.4, 0.4, 0.0}));
+  b.remesh(c, r, {0.4, 0.4, 0.0});
+  EXPECT_EQ(b.ghost_widenings(), 0) << "started at the final band: no widening";
+  EXPECT_EQ(a.pores(), b.pores()) << "widening gives the mesh of the wider band";
+  EXPECT_NEAR(a.total_volume(), 0.4 * 0.4 * a.top(), 1e-12 * 0.4 * 0.4 * a.top())
+      << "the pores tile the box: sum of pore volumes = l s H";
+
+  // A cloud whose pores reach beyond 40 diameters: the typed error, at the widest band.
+  std::vector<Vec3> sparse;
+  std::vector<double> rs;
+  for (int i = 0; i < 6; ++i) {
+    sparse.push_back(Vec3{rng.uniform(0.0, 2.0), rng.uniform(0.01, 0.02), rng.uniform(0.0, 2.0)});
+    rs.push_back(0.005);
+  }
+  FlowSolver d(narrow);
+  EXPECT_THROW(d.remesh(sparse, rs, {2.0, 2.0, 0.0}), GhostBandTooNarrow)
+      << "6 spheres of 1 cm in a 2 m period: 40 diameters cannot close the boundary pores";
+  EXPECT_DOUBLE_EQ(d.ghost_band(), 40.0) << "given up at the widest band only";
 }
 
 }  // namespace

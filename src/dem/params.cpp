@@ -1,0 +1,85 @@
+// The DEM engine's parameter tables (see params.hpp): key, unit, range and meaning of each
+// SystemConfig field a scenario may set; the defaults are SystemConfig's.
+#include "dem/params.hpp"
+
+#include <fmt/format.h>
+
+#include "core/constants.hpp"
+#include "core/run.hpp"
+
+namespace fluidize::dem {
+
+const ParamTable<SystemConfig>& particles_table() {
+  static const auto t = ParamTable<SystemConfig>("particles", "Grain material.")
+      .real("density", &SystemConfig::density, "kg/m^3", positive(), "solid density rho_s");
+  return t;
+}
+
+const ParamTable<SystemConfig>& buoyancy_table() {
+  static const auto t = [] {
+    SystemConfig oil;  // the paper's fluid (SystemConfig{} is dry, for closed-form tests)
+    oil.fluid_density = kPaperFluidDensity;
+    return ParamTable<SystemConfig>("fluid", "Fluid seen by the grains.", oil)
+        .real("density", &SystemConfig::fluid_density, "kg/m^3", non_negative(),
+              "rho_f; the weight is (rho_s - rho_f) V g, 0 = dry");
+  }();
+  return t;
+}
+
+const ParamTable<ContactParams>& contact_table() {
+  static const auto t =
+      ParamTable<ContactParams>(
+          "contact", "Contact law (Cundall-Strack): kn = 2 E r1 r2/(r1+r2), ks = alpha kn, Coulomb friction.")
+          .real("young", &ContactParams::young, "Pa", positive(), "Young modulus E")
+          .real("stiffness_ratio", &ContactParams::stiffness_ratio, "-", closed(0, 1e3), "alpha = ks/kn")
+          .real("friction_deg", &ContactParams::friction_deg, "deg", closed_open(0, 90),
+                "friction angle phi (in a deposit: restored at the end)")
+          .real("restitution", &ContactParams::restitution, "-", open_closed(0, 1),
+                "normal restitution e of the viscous damping; 1 = none");
+  return t;
+}
+
+const ParamTable<SystemConfig>& damping_table() {
+  static const auto t = ParamTable<SystemConfig>("contact", "")
+      .real("local_damping", &SystemConfig::local_damping, "-", closed_open(0, 1),
+            "YADE-style local damping of a coupled run (paper: 0)");
+  return t;
+}
+
+const ParamTable<SystemConfig>& time_table() {
+  static const auto t = ParamTable<SystemConfig>("time", "Explicit time step.")
+      .real("dt_factor", &SystemConfig::dt_factor, "-", open_closed(0, 1), "c in dt = c min sqrt(m/(E r))");
+  return t;
+}
+
+const ParamTable<SystemConfig>& neighbour_table() {
+  static const auto t = ParamTable<SystemConfig>("neighbour", "Neighbour search (cell list + Verlet list).")
+      .real("skin", &SystemConfig::skin, "-", open_closed(0, 2), "Verlet skin as a fraction of the mean diameter");
+  return t;
+}
+
+SystemConfig system_config(const ParamSource& s) {
+  SystemConfig c;
+  particles_table().read(s, c);
+  buoyancy_table().read(s, c);
+  contact_table().read(s, c.contact);
+  damping_table().read(s, c);
+  time_table().read(s, c);
+  neighbour_table().read(s, c);
+  RunParams run;
+  run_table().read(s, run);
+  c.threads = run.threads;
+  if (!(c.fluid_density < c.density))
+    throw s.error("fluid.density", fmt::format("must be below particles.density = {} kg/m^3 (grains must sink)",
+                                               format_number(c.density)));
+  return c;
+}
+
+std::optional<ParamViolation> check_config(const SystemConfig& c) {
+  for (const ParamTable<SystemConfig>* t :
+       {&particles_table(), &buoyancy_table(), &damping_table(), &time_table(), &neighbour_table()})
+    if (auto v = t->check(c)) return v;
+  return contact_table().check(c.contact);
+}
+
+}  // namespace fluidize::dem

@@ -1,0 +1,78 @@
+// The plain types shared by the pfv module's public header (flow.hpp) and its internal files
+// (mesh, geometry, solver): parameters, inlet, the typed remesh error.
+#pragma once
+
+#include <stdexcept>
+
+#include "core/constants.hpp"
+
+namespace fluidize::pfv {
+
+/// Linear solver for the pressure system.
+enum class LinearSolver {
+  cholmod,  ///< sparse Cholesky (CHOLMOD supernodal): factorize once per mesh, back-substitute
+  pcg,      ///< Jacobi-preconditioned conjugate gradient, warm-started from the last pressure
+};
+
+/// Fill-reducing ordering of the CHOLMOD factorization.
+enum class FillOrdering {
+  metis,      ///< METIS nested dissection on the graph (best fill, slower analysis)
+  geometric,  ///< nested dissection by coordinate bisection of the pore centres (fast analysis)
+};
+
+/// Widest periodic ghost band [max sphere diameters]: the top of FlowParams::ghost_band's range and
+/// the limit of FlowSolver::remesh's widening (about the combined limit of the earlier per-call
+/// retries, 10 x 1.6^3).
+inline constexpr double kGhostBandMax = 40.0;
+
+/// Parameters of the flow model. Keys, units and ranges: pfv/params.hpp (fluid_table() for the
+/// scenario keys, model_table() for the others); the FlowSolver constructor validates against
+/// them (InputError otherwise).
+struct FlowParams {
+  double viscosity = kPaperViscosity;  ///< mu [Pa s]
+  double permeability_factor = 1.0;    ///< multiplies every conductance [-]
+  /// Width of the band of periodic ghost copies on each side, in max sphere diameters [-]. A
+  /// band too narrow for a packing is widened by FlowSolver::remesh (up to 40, see there).
+  double ghost_band = 2.5;
+  /// Extra gap between the top of the packing (max y + r) and the free-top plane [m].
+  double top_gap = 0.0;
+  /// Conductance clamp: every g is kept in [g_min_ratio, g_max_ratio] * mean(g) (YADE-like);
+  /// lengths are at least 0.05 * mean facet radius; fluid area and hydraulic radius at least
+  /// 1e-3 of the facet area and of the mean facet radius. See docs/pfv.md.
+  double g_min_ratio = 1e-4;
+  double g_max_ratio = 100.0;
+  LinearSolver solver = LinearSolver::cholmod;
+  FillOrdering ordering = FillOrdering::metis;
+  double pcg_tolerance = 1e-10;  ///< relative residual of the PCG option
+  int pcg_max_iterations = 20000;
+  /// OpenMP threads of the geometry loops and of the back-substitution (which uses at most 2:
+  /// the two halves of the elimination tree); 0 = the OpenMP default (OMP_NUM_THREADS). The
+  /// results do not depend on it.
+  int threads = 0;
+};
+
+enum class Aperture {
+  none,     ///< no injection (Q ignored)
+  uniform,  ///< the whole bottom (permeability measurement)
+  band,     ///< |x - x0| < width/2 over the whole depth (periodic in x)
+  disc,     ///< (x - x0)^2 + (z - z0)^2 < (width/2)^2 (periodic images considered)
+};
+
+/// Injected flux through the bottom, distributed over the bottom pores in proportion to the
+/// area of their bottom face inside the aperture.
+struct Injection {
+  Aperture shape = Aperture::none;
+  double x0 = 0.0;     ///< aperture centre x [m]
+  double z0 = 0.0;     ///< aperture centre z [m] (disc only)
+  double width = 0.0;  ///< band width a, or disc diameter d [m]
+  double flux = 0.0;   ///< total volume flux Q [m^3/s] (>= 0 upward into the bed)
+};
+
+/// The triangulation throws this when the band of periodic ghost copies is too narrow for the
+/// pores near the period boundaries; FlowSolver::remesh widens the band and retries, and throws
+/// it only when the widest band (40 diameters) is still too narrow.
+struct GhostBandTooNarrow : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace fluidize::pfv
