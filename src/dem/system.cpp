@@ -21,6 +21,7 @@
 #include <string>
 
 #include "core/constants.hpp"
+#include "dem/contact.hpp"
 #include "dem/params.hpp"
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
@@ -131,10 +132,7 @@ struct System::Impl {
     hlz = 0.5 * lz;
     ks_ratio = c.contact.stiffness_ratio;
     e2 = 2.0 * c.contact.young;
-    if (c.contact.restitution < 1.0) {
-      const double le = std::log(c.contact.restitution);
-      beta2 = 2.0 * (-le / std::sqrt(kPi * kPi + le * le));
-    }
+    beta2 = damping_factor(c.contact.restitution);
 
     x = p.centers;
     r = p.radii;
@@ -378,7 +376,8 @@ struct System::Impl {
     const double* __restrict M = m.data();
     const std::uint32_t* __restrict J = nj.data();
     Hist* __restrict H = hist.data();
-    const double h_dt = 0.5 * dt, ksdt = ks_ratio * dt, tp = tanphi, E2 = e2, cb = beta2;
+    const double E2 = e2;
+    const ContactLaw law{0.5 * dt, ks_ratio * dt, tanphi, beta2};
     const double Lx = lx, Lz = lz, Hx = hlx, Hz = hlz;
     const std::uint32_t i0 = owner_split[static_cast<std::size_t>(t)];
     const std::uint32_t i1 = owner_split[static_cast<std::size_t>(t) + 1];
@@ -405,29 +404,15 @@ struct System::Impl {
         const double dist = std::sqrt(d2);
         const Vec3 nr = d * (1.0 / dist);
         const double un = rs - dist;
-        const double kn = E2 * ri * rj / rs;
+        const double kn = pair_stiffness(E2, ri, rj, rs);
         const double ai = ri - 0.5 * un, aj = rj - 0.5 * un;
         const Vec3 vj = V[j], wj = W[j];
         const Vec3 vrel = vj - vi - cross(ai * wi + aj * wj, nr);
-        const double vn = dot(vrel, nr);
-        const Vec3 vt = vrel - vn * nr;
-        Vec3 fs = h.fs;
-        if (h.un != 0.0) {
-          fs -= cross(fs, cross(h.n, nr));
-          const double tw = h_dt * dot(wi + wj, nr);
-          fs -= cross(fs, tw * nr);
-          fs -= dot(fs, nr) * nr;
-        }
-        fs += (ksdt * kn) * vt;
-        const double fne = kn * un;
-        const double cap = tp * fne;
-        const double fs2 = norm2(fs);
-        if (fs2 > cap * cap) fs *= cap / std::sqrt(fs2);
-        double fn = fne;
-        if constexpr (VISC) {
-          const double meff = M[i] * M[j] / (M[i] + M[j]);
-          fn -= cb * std::sqrt(meff * kn) * vn;
-        }
+        const double meff = VISC ? M[i] * M[j] / (M[i] + M[j]) : 0.0;
+        const ContactStep c = contact_forces<VISC, true>(law, h.fs, h.un != 0.0, h.n, nr, wi + wj, vrel,
+                                                         un, kn, meff);
+        const Vec3 fs = c.fs;
+        const double fn = c.fn;
         h.fs = fs;
         h.n = nr;
         h.fn = fn;
@@ -448,7 +433,7 @@ struct System::Impl {
   [[gnu::always_inline]] inline void wall_forces(int t) {
     Vec3* __restrict F = fbuf[static_cast<std::size_t>(t)].data();
     Vec3* __restrict Tq = tbuf[static_cast<std::size_t>(t)].data();
-    const double h_dt = 0.5 * dt, ksdt = ks_ratio * dt, tp = tanphi, cb = beta2;
+    const ContactLaw law{0.5 * dt, ks_ratio * dt, tanphi, beta2};
     for (Wall& wl : walls) {
       const std::size_t nc = wl.candidates.size();
       const std::size_t c0 = nc * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
@@ -465,24 +450,14 @@ struct System::Impl {
           if (h.un != 0.0) h = WallHist{};
           continue;
         }
-        const double kn = e2 * ri;
+        const double kn = wall_stiffness(e2, ri);
         const double arm = ri - un;
         const Vec3 vrel = -v[i] - cross(arm * w[i], nr);
-        const double vn = dot(vrel, nr);
-        const Vec3 vt = vrel - vn * nr;
-        Vec3 fs = h.fs;
-        if (h.un != 0.0) {
-          const double tw = h_dt * dot(w[i], nr);
-          fs -= cross(fs, tw * nr);
-          fs -= dot(fs, nr) * nr;
-        }
-        fs += (ksdt * kn) * vt;
-        const double fne = kn * un;
-        const double cap = tp * fne;
-        const double fs2 = norm2(fs);
-        if (fs2 > cap * cap) fs *= cap / std::sqrt(fs2);
-        double fn = fne;
-        if constexpr (VISC) fn -= cb * std::sqrt(m[i] * kn) * vn;
+        // a plane's normal does not tilt: only the twist turns the stored force
+        const ContactStep cs = contact_forces<VISC, false>(law, h.fs, h.un != 0.0, nr, nr, w[i], vrel, un,
+                                                           kn, m[i]);
+        const Vec3 fs = cs.fs;
+        const double fn = cs.fn;
         h.fs = fs;
         h.fn = fn;
         h.un = un;
@@ -812,6 +787,16 @@ void sort_spatially(Packing& packing, double cell) {
     out.radii.push_back(packing.radii[k.second]);
   }
   packing = std::move(out);
+}
+
+}  // namespace fluidize::dem
+
+namespace fluidize::dem {
+
+double damping_factor(double restitution) {
+  if (!(restitution < 1.0)) return 0.0;
+  const double le = std::log(restitution);
+  return 2.0 * (-le / std::sqrt(kPi * kPi + le * le));
 }
 
 }  // namespace fluidize::dem

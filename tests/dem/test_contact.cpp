@@ -1,15 +1,107 @@
-// Two-body and single-body closed forms for the DEM contact law (Cundall-Strack as in the paper):
-// elastic collision, restitution, Coulomb sliding, rolling, tangential spring reversal.
+// Closed forms of the DEM contact law (Cundall-Strack as in the paper): first the plain kernel of
+// dem/contact.hpp alone (stiffness, Hooke, Coulomb cap, spring reversal, frame rotation, viscous
+// damping and its restitution), then the same law through dem::System (elastic collision,
+// restitution, Coulomb sliding, rolling, tangential spring reversal on a wall).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/constants.hpp"
+#include "dem/contact.hpp"
 #include "dem/system.hpp"
 
 namespace fluidize::dem {
 namespace {
+
+// --- the kernel alone -------------------------------------------------------------------------
+
+constexpr Vec3 kNy{0, 1, 0};  // normal along +y (towards the other body)
+
+TEST(ContactKernel, StiffnessOfPairAndWall) {
+  const double two_e = 2e7;
+  EXPECT_NEAR(pair_stiffness(two_e, 0.005, 0.005, 0.01), 1e7 * 0.005, 1e-9) << "equal radii: kn = E r";
+  EXPECT_NEAR(pair_stiffness(two_e, 0.004, 0.006, 0.01), 2e7 * 0.004 * 0.006 / 0.01, 1e-9)
+      << "kn = 2 E r1 r2 / (r1 + r2)";
+  EXPECT_NEAR(wall_stiffness(two_e, 0.005), 2e7 * 0.005, 1e-9) << "a plane is a sphere of infinite radius: kn = 2 E r";
+}
+
+TEST(ContactKernel, HookeNormalForceAndNoShearWithoutSliding) {
+  const ContactLaw law{1e-5, 1e-5, std::tan(30.0 * kPi / 180.0), 0.0};
+  const double kn = 5e4, un = 2e-5;
+  const ContactStep c = contact_forces<false, true>(law, Vec3{}, false, kNy, kNy, Vec3{}, Vec3{}, un, kn, 1.0);
+  EXPECT_NEAR(c.fn, kn * un, 1e-12 * kn * un) << "Hooke normal force kn un";
+  EXPECT_EQ(norm(c.fs), 0.0) << "no relative tangential motion, no tangential force";
+}
+
+TEST(ContactKernel, ElasticIncrementThenCoulombCap) {
+  const double dt = 1e-5, alpha = 0.5, kn = 5e4, un = 2e-5, tan_phi = std::tan(20.0 * kPi / 180.0);
+  const ContactLaw law{0.5 * dt, alpha * dt, tan_phi, 0.0};
+  const Vec3 vslow{1e-4, 0, 0};
+  const ContactStep a = contact_forces<false, true>(law, Vec3{}, false, kNy, kNy, Vec3{}, vslow, un, kn, 1.0);
+  EXPECT_NEAR(a.fs.x, alpha * kn * 1e-4 * dt, 1e-15) << "elastic increment ks vt dt";
+  const Vec3 vfast{10.0, 0, 3.0};
+  const ContactStep b = contact_forces<false, true>(law, Vec3{}, false, kNy, kNy, Vec3{}, vfast, un, kn, 1.0);
+  EXPECT_NEAR(norm(b.fs), tan_phi * kn * un, 1e-12 * kn * un) << "Coulomb cap |fs| = tan(phi) kn un";
+  EXPECT_NEAR(b.fs.z / b.fs.x, 0.3, 1e-12) << "the capped force keeps the direction of the slip";
+  const ContactStep n = contact_forces<false, true>(law, Vec3{}, false, kNy, kNy, Vec3{}, Vec3{0, 1.0, 0}, un, kn, 1.0);
+  EXPECT_EQ(norm(n.fs), 0.0) << "normal relative velocity adds no tangential force";
+}
+
+TEST(ContactKernel, TangentialSpringReversesUnderCyclicShear) {
+  // Imposed tangential velocity +v, then -v: elastic branch, plateau, unloading with the elastic
+  // slope, opposite plateau (the frame does not move: spins zero, normal fixed).
+  const double dt = 1e-5, alpha = 0.5, kn = 5e4, un = 1e-5, tan_phi = std::tan(20.0 * kPi / 180.0);
+  const ContactLaw law{0.5 * dt, alpha * dt, tan_phi, 0.0};
+  const double cap = tan_phi * kn * un, ks = alpha * kn, v = 1e-3, du = v * dt;
+  const long slip = static_cast<long>(cap / (ks * du));
+  Vec3 fs{};
+  auto run = [&](double vx, long steps) {
+    for (long k = 0; k < steps; ++k)
+      fs = contact_forces<false, true>(law, fs, true, kNy, kNy, Vec3{}, Vec3{vx, 0, 0}, un, kn, 1.0).fs;
+  };
+  run(v, slip / 2);
+  EXPECT_NEAR(fs.x, ks * du * static_cast<double>(slip / 2), 1e-9 * cap) << "elastic branch fs = ks u";
+  run(v, slip);
+  EXPECT_NEAR(fs.x, cap, 1e-9 * cap) << "Coulomb plateau |fs| = tan(phi) kn un";
+  run(-v, slip / 2);
+  EXPECT_NEAR(fs.x, cap - ks * du * static_cast<double>(slip / 2), 1e-9 * cap) << "unloading with the elastic slope";
+  run(-v, 2 * slip);
+  EXPECT_NEAR(fs.x, -cap, 1e-9 * cap) << "opposite plateau after a reversal of 2 cap/ks";
+}
+
+TEST(ContactKernel, StoredForceTurnsWithTheContactFrame) {
+  const Vec3 fs0{1.0, 0, 0};
+  // twist: spin about the normal turns fs by (dt/2)(spin . n) (first order)
+  const double half_dt = 1e-5, spin = 2.0;
+  const Vec3 t = twist_about_normal(fs0, Vec3{0, 0, 1}, Vec3{0, 0, spin}, half_dt);
+  EXPECT_NEAR(t.y, half_dt * spin, 1e-15) << "turned by the angle (dt/2) spin about n";
+  EXPECT_NEAR(t.x, 1.0, 1e-15) << "length kept to first order";
+  // tilt: the normal turns by theta about z from +y; fs (along x, tangent) follows the tangent plane
+  const double theta = 1e-4;
+  const Vec3 n1{-std::sin(theta), std::cos(theta), 0};
+  const Vec3 r = tilt_with_normal(fs0, kNy, n1);
+  EXPECT_NEAR(dot(r, n1), 0.0, 2 * theta * theta) << "tilted force in the new tangent plane to second order";
+  EXPECT_NEAR(norm(r), 1.0, 2 * theta * theta) << "length kept to second order";
+  EXPECT_NEAR(dot(twist_about_normal(Vec3{1, 0.3, 0}, kNy, Vec3{}, half_dt), kNy), 0.0, 1e-15)
+      << "projection back into the tangent plane";
+}
+
+TEST(ContactKernel, ViscousDampingGivesTheRestitution) {
+  EXPECT_EQ(damping_factor(1.0), 0.0) << "e = 1: no viscous damping";
+  for (double e : {0.3, 0.5, 0.9}) {
+    const double beta = 0.5 * damping_factor(e);
+    // the linear spring-dashpot rebounds with e = exp(-pi beta / sqrt(1 - beta^2))
+    EXPECT_NEAR(std::exp(-kPi * beta / std::sqrt(1.0 - beta * beta)), e, 1e-12)
+        << "damping factor 2 beta of restitution " << e;
+  }
+  const double kn = 5e4, un = 2e-5, m = 1e-3, vn = -0.01, d = damping_factor(0.5);
+  const ContactLaw law{1e-5, 1e-5, 0.5, d};
+  const ContactStep c = contact_forces<true, true>(law, Vec3{}, false, kNy, kNy, Vec3{}, Vec3{0, vn, 0}, un, kn, m);
+  EXPECT_NEAR(c.fn, kn * un - d * std::sqrt(m * kn) * vn, 1e-12) << "fn = kn un - cn vn, cn = 2 beta sqrt(m kn)";
+}
+
+// --- the law through dem::System ----------------------------------------------------------------
 
 constexpr double kR = 0.005;
 constexpr double kRho = 2230.0;
