@@ -8,3 +8,11 @@ add_test(NAME cli.readme_example
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.py
                  $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.readme_example PROPERTIES LABELS "smoke;cli" TIMEOUT 300)
+
+# Scenario composition and the figure scripts through the command line: --set of an unknown key,
+# an extends cycle, the merged scenario in summary.json, figures without a shell (an --out folder
+# named like a shell command), a failed figure script reported.
+add_test(NAME cli.scenario_and_plots
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_and_plots.py
+                 $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scenario_and_plots)
+set_tests_properties(cli.scenario_and_plots PROPERTIES LABELS "smoke;cli" TIMEOUT 300)

@@ -20,15 +20,21 @@ def check(cond, msg):
 
 
 smoke = open(os.path.join(src, "studies/deposit/smoke.toml")).read()
-smoke = re.sub(r"vtk_interval = \d+", "vtk_interval = 1000", smoke)
 scen = os.path.join(work, "smoke.toml")
 open(scen, "w").write(smoke)
 out = os.path.join(work, "out")
-r = subprocess.run([fb, "deposit", scen, "--out", out, "--quiet", "--json"], capture_output=True, text=True)
+# the snapshot interval of the smoke scenario replaced on the command line
+r = subprocess.run([fb, "deposit", scen, "--out", out, "--quiet", "--json", "--set", "deposit.vtk_interval=1000"],
+                   capture_output=True, text=True)
 check(r.returncode == 0, "deposit exit status 0, got %d: %s" % (r.returncode, r.stderr))
 summary = json.loads(r.stdout)
 check(summary == json.load(open(os.path.join(out, "summary.json"))), "--json prints summary.json")
 N = summary["N"]
+rec = summary.get("scenario", {})
+check(rec.get("files") == [scen] and rec.get("set") == ["deposit.vtk_interval=1000"],
+      "summary.json records the scenario file and the --set: %s %s" % (rec.get("files"), rec.get("set")))
+check(rec.get("values", {}).get("deposit.vtk_interval") == 1000 and rec["values"].get("particles.count") == 400,
+      "summary.json records the merged values")
 check(N == 400, "N = particles.count = 400")
 check(summary["converged"], "smoke deposition converged")
 check(0.35 < summary["porosity"] < 0.39, "porosity %.4f in [0.35, 0.39]" % summary["porosity"])
@@ -74,5 +80,7 @@ for body, key in (("[deposit]\nfrictoin_deg = 3.0\n", "deposit.frictoin_deg"),
     check(not os.path.exists(bad_out), "bad %s: nothing written" % key)
 r = subprocess.run([fb, "deposit", "--help-scenario"], capture_output=True, text=True)
 check(r.returncode == 0 and "deposit.friction_deg" in r.stdout, "--help-scenario lists the keys")
+listed = {line.split("`")[1] for line in r.stdout.splitlines() if line.startswith("| `")}
+check(listed and set(rec.get("values", {})) == listed, "summary.json values hold every key of --help-scenario (%d)" % len(listed))
 print("check_deposit_cli: %d failure(s)" % len(fails))
 sys.exit(1 if fails else 0)
