@@ -1,5 +1,7 @@
 #include "app/cli.hpp"
 
+#include "core/error.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -47,6 +49,20 @@ void add_scenario_options(CLI::App* cmd, ScenarioOptions& o) {
                   "string); repeatable, applied after the files")
       ->allow_extra_args(false);
   cmd->add_flag("--help-scenario", o.help, "print the scenario keys (unit, default, range) and exit");
+  cmd->add_option("--out", o.out, "output folder (created)");
+  cmd->add_flag("--quiet", o.quiet, "no progress line on stderr");
+  cmd->add_flag("--json", o.json, "print summary.json on stdout");
+}
+
+bool print_help_or_check(const ScenarioOptions& o, const Schema& schema, const std::string& title) {
+  if (o.help) {
+    fmt::print("{}{}", title.empty() ? "" : title + "\n\n", schema_markdown(schema));
+    return true;
+  }
+  if (o.file.empty())
+    throw bad_input("option", "scenario", "(missing)", "a scenario TOML file is required (see --help-scenario)");
+  if (o.out.empty()) throw bad_input("option", "--out", "(missing)", "an output folder is required");
+  return false;
 }
 
 CLI::Option* add_param_option(CLI::App* cmd, const std::string& flag, const ParamSection& table,

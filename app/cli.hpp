@@ -34,14 +34,19 @@ CLI::Validator positive(const std::string& unit = "");
 /// x >= 0 (finite).
 CLI::Validator non_negative(const std::string& unit = "");
 
-/// The options of a verb that reads a scenario: the file, `--set section.key=value`
-/// (repeatable) and `--help-scenario`.
+/// The options of a verb that runs a scenario: the file, `--set section.key=value` (repeatable),
+/// `--help-scenario`, `--out`, `--quiet`, `--json`.
 struct ScenarioOptions {
   std::string file;
   std::vector<std::string> sets;
   bool help = false;
+  std::string out;
+  bool quiet = false, json = false;
 };
 void add_scenario_options(CLI::App* cmd, ScenarioOptions& o);
+/// With --help-scenario: prints `title` (if any) and the tables of `schema`, returns true.
+/// Otherwise checks that a scenario file and --out are given (InputError) and returns false.
+bool print_help_or_check(const ScenarioOptions& o, const Schema& schema, const std::string& title = "");
 
 /// A numeric option whose meaning, unit, default and accepted range are those of a scenario
 /// key's spec (the key of `table` named `key`); `value` starts at the spec's default.

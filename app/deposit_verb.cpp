@@ -127,31 +127,17 @@ dem::DepositResult deposit_with_outputs(const dem::DepositParams& p, const std::
 }  // namespace
 
 void register_deposit(CLI::App& parent, Action& action) {
-  struct Opts {
-    ScenarioOptions scenario;
-    std::string out;
-    bool quiet = false, json = false;
-  };
-  auto o = std::make_shared<Opts>();
+  auto o = std::make_shared<ScenarioOptions>();
   auto* cmd = parent.add_subcommand(
       "deposit",
       "Gravitational deposition of a random cloud of spheres into a settled layer (periodic x/z, "
       "bottom plane). Writes packing.csv, summary.json, series.csv (and vtk/ when "
       "deposit.vtk_interval > 0) in --out.");
-  add_scenario_options(cmd, o->scenario);
-  cmd->add_option("--out", o->out, "output folder (created)");
-  cmd->add_flag("--quiet", o->quiet, "no progress line on stderr");
-  cmd->add_flag("--json", o->json, "print summary.json on stdout");
+  add_scenario_options(cmd, *o);
   cmd->callback([o, &action] {
     action = [o] {
-      if (o->scenario.help) {
-        fmt::print("# fluidize deposit scenario keys\n\n{}", schema_markdown(dem::deposit_schema()));
-        return 0;
-      }
-      if (o->scenario.file.empty())
-        throw InputError("option: scenario: a scenario TOML file is required (see --help-scenario)");
-      if (o->out.empty()) throw InputError("option: --out: an output folder is required");
-      const io::Scenario sc(o->scenario.file, dem::deposit_schema(), o->scenario.sets);
+      if (print_help_or_check(*o, dem::deposit_schema(), "# fluidize deposit scenario keys")) return 0;
+      const io::Scenario sc(o->file, dem::deposit_schema(), o->sets);
       const dem::DepositParams p = dem::deposit_params(sc);
       const std::filesystem::path out(o->out);
       io::ensure_output_dir(out);

@@ -18,29 +18,16 @@
 namespace fluidize::app {
 
 void register_inject(CLI::App& parent, Action& action) {
-  struct Opts {
-    ScenarioOptions scenario;
-    std::string out;
-    bool quiet = false, json = false;
-  };
-  auto o = std::make_shared<Opts>();
+  auto o = std::make_shared<ScenarioOptions>();
   auto* cmd = parent.add_subcommand(
       "inject",
       "Coupled DEM-PFV run: a deposited layer fed through a bottom aperture at stepwise imposed "
       "fluxes; writes levels.csv (p*, q*, q*_k per level), series.csv, VTK series and figures");
-  add_scenario_options(cmd, o->scenario);
-  cmd->add_option("--out", o->out, "output folder (created)");
-  cmd->add_flag("--quiet", o->quiet, "no progress line on stderr");
-  cmd->add_flag("--json", o->json, "print a JSON summary on stdout");
+  add_scenario_options(cmd, *o);
   cmd->callback([o, &action] {
     action = [o] {
-      if (o->scenario.help) {
-        fmt::print("{}", schema_markdown(coupling::inject_schema()));
-        return 0;
-      }
-      if (o->scenario.file.empty()) throw bad_input("option", "scenario", "(missing)", "a scenario TOML file is required");
-      if (o->out.empty()) throw bad_input("option", "--out", "(missing)", "an output folder is required");
-      const io::Scenario sc(o->scenario.file, coupling::inject_schema(), o->scenario.sets);
+      if (print_help_or_check(*o, coupling::inject_schema())) return 0;
+      const io::Scenario sc(o->file, coupling::inject_schema(), o->sets);
       const auto config = coupling::read_inject_config(sc);
       coupling::InjectOptions opt;
       opt.out = o->out;
