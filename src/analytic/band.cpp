@@ -196,7 +196,7 @@ std::vector<std::size_t> mirror_map(const std::vector<double>& xs) {
 }  // namespace
 
 Band make_band(double aperture, double aspect, double qk, const char* where) {
-  auto num = [](double v) { return fmt::format("{:g}", v); };
+  auto num = [](double v) { return format_number(v); };
   if (!(aperture > 0.0 && aperture <= 1.0))
     throw bad_input(where, "aperture a*", num(aperture), "must be in (0, 1]");
   if (!(aspect >= 0.02 && aspect <= 50.0))
@@ -209,7 +209,7 @@ Band make_band(double aperture, double aspect, double qk, const char* where) {
 double band_pressure(const Band& b, double x_star, double y_star, Method m) {
   // The series are valid inside the layer (and just above it, for derivatives at the surface).
   if (!(y_star >= 0.0 && y_star <= 1.01) || !std::isfinite(x_star))
-    throw bad_input("band_pressure", "(x*, y*)", fmt::format("({:g}, {:g})", x_star, y_star),
+    throw bad_input("band_pressure", "(x*, y*)", "(" + format_number(x_star) + ", " + format_number(y_star) + ")",
                     "y* must be in [0, 1] and x* finite");
   return m == Method::images ? images_point(b, x_star, y_star) : fourier_point(b, x_star, y_star);
 }

@@ -37,7 +37,7 @@ double window(double k, double k1, double k2) {
 }  // namespace
 
 DiscSetup make_disc_setup(DiscSetup s) {
-  auto num = [](double v) { return fmt::format("{:g}", v); };
+  auto num = [](double v) { return format_number(v); };
   auto pos = [&](double v, const char* key) {
     if (!(v > 0.0 && std::isfinite(v))) throw bad_input("option", key, num(v), "must be > 0");
   };
@@ -49,11 +49,11 @@ DiscSetup make_disc_setup(DiscSetup s) {
   pos(s.rho_s, "rho_s");
   pos(s.rho_f, "rho_f");
   if (!(s.d > 0.0 && s.d < std::min(s.L, s.S)))
-    throw bad_input("option", "d", num(s.d), fmt::format("must be in (0, {:g}) m", std::min(s.L, s.S)));
+    throw bad_input("option", "d", num(s.d), "must be in (0, " + format_number(std::min(s.L, s.S)) + ") m");
   if (!(s.porosity > 0.0 && s.porosity < 1.0))
     throw bad_input("option", "porosity", num(s.porosity), "must be in (0, 1)");
   if (!(s.rho_s > s.rho_f))
-    throw bad_input("option", "rho_s", num(s.rho_s), fmt::format("must be > rho_f = {:g}", s.rho_f));
+    throw bad_input("option", "rho_s", num(s.rho_s), "must be > rho_f = " + format_number(s.rho_f));
   if (std::isnan(s.kappa0) || (s.kappa0 >= 0.0 && !(s.kappa0 > 0.0)))
     throw bad_input("option", "kappa0", num(s.kappa0), "must be > 0 (or omitted for Kozeny-Carman)");
   if (s.kappa0 < 0.0) s.kappa0 = kozeny_carman_kappa0(s.porosity);
@@ -144,7 +144,7 @@ double DiscModel::top_slope_unit() const {
 double DiscModel::pressure(double Q, double x, double y, double z) const {
   const double X = x - 0.5 * s_.L, Z = z - 0.5 * s_.S;
   if (std::abs(X) < 1e-12 * s_.L && std::abs(Z) < 1e-12 * s_.S) return Q * axis_unit(y);
-  if (!(y > 0.0)) throw bad_input("disc pressure", "y", fmt::format("{:g}", y), "must be > 0 off the axis");
+  if (!(y > 0.0)) throw bad_input("disc pressure", "y", format_number(y), "must be > 0 off the axis");
   const double R = 0.5 * s_.d, A = s_.L * s_.S;
   // Terms are bounded by phi(k)/k e^{-k y}: stop at k y = 36.
   const double kmax = std::max(36.0 / y, 40.0 / s_.H);

@@ -80,7 +80,7 @@ std::pair<double, double> extremum(const AxisRatio& g, double sign) {
 
 double kozeny_carman_kappa0(double porosity) {
   if (!(porosity > 0.0 && porosity < 1.0))
-    throw bad_input("option", "porosity", fmt::format("{:g}", porosity), "must be in (0, 1)");
+    throw bad_input("option", "porosity", format_number(porosity), "must be in (0, 1)");
   const double s = 1.0 - porosity;
   return porosity * porosity * porosity / (180.0 * s * s);
 }

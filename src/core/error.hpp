@@ -21,6 +21,10 @@ class InputError : public std::runtime_error {
 [[nodiscard]] InputError bad_input(const std::string& where, const std::string& key,
                                    const std::string& value, const std::string& rule);
 
+/// Shortest text that reads back to the same double ("0.2", "1e-10", "2230", "inf"): the form of
+/// every number in a message.
+[[nodiscard]] std::string format_number(double v);
+
 /// Exit status of every front end for bad input.
 inline constexpr int kExitBadInput = 2;
 

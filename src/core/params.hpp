@@ -40,9 +40,6 @@
 
 namespace fluidize {
 
-/// Shortest text that reads back to the same double ("0.2", "1e-10", "2230", "inf").
-std::string format_number(double v);
-
 /// Accepted interval of a number; the ends are open or closed.
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();

@@ -262,10 +262,10 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
 
 void FlowSolver::set_injection(const Injection& injection) {
   if (!(injection.flux >= 0) || !std::isfinite(injection.flux))
-    throw bad_input("pfv", "injection.flux", std::to_string(injection.flux), "must be >= 0 [m^3/s]");
+    throw bad_input("pfv", "injection.flux", format_number(injection.flux), "must be >= 0 [m^3/s]");
   if (injection.shape == Aperture::band || injection.shape == Aperture::disc) {
     if (!(injection.width > 0) || !std::isfinite(injection.width))
-      throw bad_input("pfv", "injection.width", std::to_string(injection.width), "must be > 0 [m]");
+      throw bad_input("pfv", "injection.width", format_number(injection.width), "must be > 0 [m]");
   }
   impl_->injection = injection;
   impl_->distribute_injection();
