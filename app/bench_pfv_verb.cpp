@@ -24,8 +24,7 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
     std::string packing;
     int repeat = 3;
     int steps = 50;
-    std::string solver = "cholmod";
-    std::string ordering = "metis";
+    std::string solver, ordering;
     bool json = false;
     double cold_mb = 0.0;
   };
@@ -38,10 +37,8 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
       ->capture_default_str();
   cmd->add_option("--steps", o->steps, "steps timed per remesh")->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  cmd->add_option("--solver", o->solver, "linear solver")
-      ->check(CLI::IsMember({"cholmod", "pcg"}))->capture_default_str();
-  cmd->add_option("--ordering", o->ordering, "CHOLMOD fill-reducing ordering")
-      ->check(CLI::IsMember({"metis", "geometric"}))->capture_default_str();
+  add_choice_option(cmd, "--solver", pfv::fluid_table(), "fluid.solver", o->solver);
+  add_choice_option(cmd, "--ordering", pfv::model_table(), "pfv.ordering", o->ordering);
   cmd->add_option("--cold", o->cold_mb,
                   "MB of other data read after every step, as the DEM and the forces do between two "
                   "solves of a coupled run (0: the factor stays warm in the caches)")
@@ -51,8 +48,10 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
     action = [o] {
       const Packing p = io::read_packing(o->packing);
       pfv::FlowParams params;
-      params.solver = o->solver == "pcg" ? pfv::LinearSolver::pcg : pfv::LinearSolver::cholmod;
-      params.ordering = o->ordering == "geometric" ? pfv::FillOrdering::geometric : pfv::FillOrdering::metis;
+      OptionValues names;  // the names parsed into the enums by the tables
+      names.v = {{"fluid.solver", o->solver}, {"pfv.ordering", o->ordering}};
+      pfv::fluid_table().read(names, params);
+      pfv::model_table().read(names, params);
       pfv::FlowSolver flow(params);
       const double inf = std::numeric_limits<double>::infinity();
       double tri = inf, geo = inf, fac = inf, remesh = inf, rates = inf, solve = inf, forces = inf,

@@ -65,16 +65,36 @@ bool print_help_or_check(const ScenarioOptions& o, const Schema& schema, const s
   return false;
 }
 
-CLI::Option* add_param_option(CLI::App* cmd, const std::string& flag, const ParamSection& table,
-                              const std::string& key, double& value) {
+namespace {
+const ParamSpec& spec_of(const ParamSection& table, const std::string& key) {
   const auto& ps = table.params();
   const auto it = std::find_if(ps.begin(), ps.end(), [&](const ParamSpec& p) { return p.key == key; });
-  if (it == ps.end()) throw std::logic_error("add_param_option: no key " + key);
+  if (it == ps.end()) throw std::logic_error("no scenario key " + key + " in [" + table.name() + "]");
+  return *it;
+}
+}  // namespace
+
+CLI::Option* add_choice_option(CLI::App* cmd, const std::string& flag, const ParamSection& table,
+                               const std::string& key, std::string& value) {
+  const ParamSpec& s = spec_of(table, key);
+  value = s.def_str;
+  return cmd->add_option(flag, value, fmt::format("{} (parameter {})", s.doc, key))
+      ->check(CLI::IsMember(s.choices))
+      ->capture_default_str();
+}
+
+InputError OptionValues::error(const std::string& key, const std::string& rule) const {
+  return bad_input("option", key, value_text(v.at(key)), rule);
+}
+
+CLI::Option* add_param_option(CLI::App* cmd, const std::string& flag, const ParamSection& table,
+                              const std::string& key, double& value) {
+  const ParamSpec* it = &spec_of(table, key);
   value = it->def;
   const std::string unit = it->unit == "-" ? std::string() : it->unit;
   return cmd
       ->add_option(flag, value,
-                   fmt::format("{}{} (scenario key {})", it->doc, unit.empty() ? "" : " [" + unit + "]", key))
+                   fmt::format("{}{} (parameter {})", it->doc, unit.empty() ? "" : " [" + unit + "]", key))
       ->check(in_range(it->lo, it->hi, it->lo_open, it->hi_open, unit))
       ->capture_default_str();
 }

@@ -48,6 +48,18 @@ void add_scenario_options(CLI::App* cmd, ScenarioOptions& o);
 /// Otherwise checks that a scenario file and --out are given (InputError) and returns false.
 bool print_help_or_check(const ScenarioOptions& o, const Schema& schema, const std::string& title = "");
 
+/// A choice option (an enum of a table, e.g. fluid.solver): accepted names and default from the
+/// spec; read it into the struct with OptionValues and the table's read().
+CLI::Option* add_choice_option(CLI::App* cmd, const std::string& flag, const ParamSection& table,
+                               const std::string& key, std::string& value);
+
+/// Option values under their scenario keys, for a table's read() (errors name "option").
+struct OptionValues final : ParamSource {
+  ParamValues v;
+  [[nodiscard]] const ParamValues& values() const override { return v; }
+  [[nodiscard]] InputError error(const std::string& key, const std::string& rule) const override;
+};
+
 /// A numeric option whose meaning, unit, default and accepted range are those of a scenario
 /// key's spec (the key of `table` named `key`); `value` starts at the spec's default.
 CLI::Option* add_param_option(CLI::App* cmd, const std::string& flag, const ParamSection& table,
