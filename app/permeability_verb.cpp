@@ -56,7 +56,8 @@ struct BandCheck {
 BandCheck band_check(const Packing& p, const pfv::FlowParams& params, double k, double h_eq,
                      double a_star, const std::string& csv) {
   pfv::FlowSolver flow(params);
-  flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
+  // a centred band: the periodic box and the walled one are the same problem by symmetry
+  flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0, p.periodic_x, p.periodic_z});
   const double x0 = 0.5 * p.period_x, flux = 1e-5;
   flow.set_injection({pfv::Aperture::band, x0, 0.0, a_star * p.period_x, flux});
   flow.solve();
@@ -150,7 +151,10 @@ void register_permeability(CLI::App& parent, Action& action) {
       params.viscosity = o->viscosity;
       params.permeability_factor = o->factor;
       pfv::FlowSolver flow(params);
-      flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
+      // the packing's box: periodic, or walled on the axes its header names (walls=)
+      const pfv::FlowBox box{p.period_x, p.period_z, 0.0, p.periodic_x, p.periodic_z};
+      const std::string walls = std::string(p.periodic_x ? "" : "x") + (p.periodic_z ? "" : "z");
+      flow.remesh(p.centers, p.radii, box);
       const double area = p.period_x * p.period_z;
       const double q = 1e-3;  // superficial velocity [m/s]; linear problem
       flow.set_injection({pfv::Aperture::uniform, 0, 0, 0, q * area});
@@ -169,7 +173,7 @@ void register_permeability(CLI::App& parent, Action& action) {
       if (!o->vtk.empty()) write_network_vtk(o->vtk, flow);
       BandCheck bc;
       const pfv::PermeabilityResult pr =
-          pfv::measure_permeability(p.centers, p.radii, p.period_x, p.period_z, params);
+          pfv::measure_permeability(p.centers, p.radii, box, params);
       if (!o->band_csv.empty())
         bc = band_check(p, params, pr.K_bulk, pr.height_equivalent, o->band, o->band_csv);
       if (o->json) {
@@ -180,6 +184,7 @@ void register_permeability(CLI::App& parent, Action& action) {
         j["cells"] = flow.pores();
         j["throats"] = flow.throats();
         j["spheres"] = p.size();
+        j["walls"] = walls;
         j["free_cells"] = flow.free_pores();
         j["height_m"] = h;
         j["mean_diameter_m"] = d;
@@ -206,8 +211,9 @@ void register_permeability(CLI::App& parent, Action& action) {
           fmt::print("band a* = {:g}: max relative error away from the inlet {:.3f} over {} bins; "
                      "inlet pressure PFV {:.4g} Pa, analytic {:.4g} Pa\n",
                      o->band, bc.max_rel_error, bc.bins, bc.p_inlet_pfv, bc.p_inlet_analytic);
-        fmt::print("spheres {}  pores {}  throats {}  porosity {:.4f}  H {:.4g} m  D {:.4g} m\n",
-                   p.size(), flow.pores(), flow.throats(), n, h, d);
+        fmt::print("spheres {}  pores {}  throats {}  porosity {:.4f}  H {:.4g} m  D {:.4g} m  {}\n",
+                   p.size(), flow.pores(), flow.throats(), n, h, d,
+                   walls.empty() ? "periodic box" : "walls in " + walls);
         fmt::print("K = {:.5g} m^2/(Pa s)  kappa0 = K mu/D^2 = {:.5g}  (Kozeny-Carman K = {:.5g})\n",
                    k, kappa0, kkc);
         fmt::print("timings: triangulate {:.4f} s  geometry {:.4f} s  factorize {:.4f} s  "

@@ -66,6 +66,8 @@ Packing random_cloud(const DepositParams& p) {
   Packing out;
   out.period_x = p.period_x;
   out.period_z = p.period_z;
+  out.periodic_x = p.system.boundaries.periodic_x;
+  out.periodic_z = p.system.boundaries.periodic_z;
   out.radii.resize(n);
   double vs = 0.0, rmax = 0.0;
   for (double& r : out.radii) {

@@ -645,6 +645,8 @@ Packing System::packing() const {
   Packing p;
   p.period_x = impl_->lx;
   p.period_z = impl_->lz;
+  p.periodic_x = impl_->px;
+  p.periodic_z = impl_->pz;
   p.centers = impl_->x;
   p.radii = impl_->r;
   return p;
@@ -811,6 +813,8 @@ void sort_spatially(Packing& packing, double cell) {
   Packing out;
   out.period_x = packing.period_x;
   out.period_z = packing.period_z;
+  out.periodic_x = packing.periodic_x;
+  out.periodic_z = packing.periodic_z;
   out.centers.reserve(n);
   out.radii.reserve(n);
   for (const auto& k : key) {

@@ -57,6 +57,15 @@ Packing read_packing(const std::filesystem::path& path) {
   Packing p;
   p.period_x = header_value(file, line, "period_x");
   p.period_z = header_value(file, line, "period_z");
+  if (const auto w = line.find(" walls="); w != std::string::npos) {
+    const auto start = w + 7;
+    const auto end = line.find_first_of(" \t\r", start);
+    const std::string axes = line.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    if (axes != "x" && axes != "z" && axes != "xz")
+      throw bad_input(file, "line 1 walls", axes, "must be x, z or xz (the axes bounded by walls)");
+    p.periodic_x = axes.find('x') == std::string::npos;
+    p.periodic_z = axes.find('z') == std::string::npos;
+  }
   int lineno = 1;
   bool have_columns = false;
   while (std::getline(in, line)) {
@@ -106,7 +115,9 @@ Packing read_packing(const std::filesystem::path& path) {
 void write_packing(const std::filesystem::path& path, const Packing& p) {
   AtomicFile f(path);
   auto& o = f.stream();
-  o << fmt::format("# fluidize packing v1 period_x={:.17g} period_z={:.17g}\n", p.period_x, p.period_z);
+  const std::string walls = std::string(p.periodic_x ? "" : "x") + (p.periodic_z ? "" : "z");
+  o << fmt::format("# fluidize packing v1 period_x={:.17g} period_z={:.17g}{}\n", p.period_x,
+                   p.period_z, walls.empty() ? "" : " walls=" + walls);
   o << "x,y,z,radius\n";
   std::string buf;
   for (std::size_t i = 0; i < p.size(); ++i) {

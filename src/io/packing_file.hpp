@@ -2,13 +2,15 @@
 //
 // fluidize packing v1 (what `fluidize deposit` writes and every later command reads):
 //
-//   # fluidize packing v1 period_x=<l> period_z=<s>
+//   # fluidize packing v1 period_x=<l> period_z=<s> [walls=x|z|xz]
 //   x,y,z,radius
 //   <x>,<y>,<z>,<r>          one row per sphere, metres, bottom at y = 0, y up (y >= 0.99 r:
 //                            the elastic overlap of a settled layer with the bottom is allowed),
 //   ...                      x in [0, l), z in [0, s)
 //
-// Other lines starting with '#' are comments. Files written by other tools can be imported:
+// `walls=` (absent for the periodic box) names the axes bounded by walls at 0 and at the period
+// instead of being periodic (Packing::periodic_x / periodic_z). Other lines starting with '#' are
+// comments. Files written by other tools can be imported:
 // YADE's text export (`x y z r` per line, whitespace separated, '#' comments; YADE usually has z
 // up) with read_xyzr_text(), given the vertical axis and the periods.
 #pragma once

@@ -55,6 +55,7 @@ struct FlowSolver::Impl {
   detail::PressureSolver solver;
   std::size_t nspheres = 0;
   double lx = 0, lz = 0, top = 0;
+  bool periodic_x = true, periodic_z = true;
   bool meshed = false;
   std::size_t band_retries = 0;
 
@@ -72,7 +73,7 @@ struct FlowSolver::Impl {
   std::vector<std::array<double, 6>> fop_coef;
   void build_force_operator();
   [[nodiscard]] int threads() const { return params.threads > 0 ? params.threads : omp_get_max_threads(); }
-  Vec3 wall_force;
+  std::array<Vec3, detail::kPlanes> wall_force{};  // per plane index (-id - 1)
   FlowTimings timings;
 
   // aperture share of every pore, recomputed only when the mesh or the aperture changes (a flux
@@ -80,7 +81,7 @@ struct FlowSolver::Impl {
   std::vector<double> share;
   Injection share_of;
   bool share_valid = false;
-  std::vector<std::size_t> wall_throats;  // throats with a viscous share on the bottom wall
+  std::vector<std::size_t> wall_throats;  // throats with a viscous share on a wall
   std::vector<std::size_t> top_throats;   // throats between a free pore and a p = 0 pore
   std::vector<std::size_t> inlet_pores;   // pores with a share of the injection, ascending
   double free_source_sum = 0.0;           // sum of Q_i over the free pores (distribute_injection)
@@ -97,10 +98,12 @@ struct FlowSolver::Impl {
     if (!same) {
       share.assign(geo.pores(), 0.0);
       double total = 0.0;
-      for (std::size_t c = 0; c < geo.pores(); ++c) {
-        if (geo.kind[c] != detail::PoreKind::bottom) continue;
-        const double a = detail::aperture_area(geo.bottom_triangle[c], injection, lx, lz);
-        share[c] = a;
+      for (const detail::WallFace& f : geo.wall_face) {
+        if (f.wall != detail::kBottom) continue;
+        const double a = detail::aperture_area(
+            std::span<const Vec3>(f.poly.data(), static_cast<std::size_t>(f.corners)), injection,
+            lx, lz, periodic_x, periodic_z);
+        share[static_cast<std::size_t>(f.pore)] += a;
         total += a;
       }
       if (!(total > 0))
@@ -231,14 +234,24 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   const double c0 = cpu_now();
   m.lx = box.period_x;
   m.lz = box.period_z;
+  m.periodic_x = box.periodic_x;
+  m.periodic_z = box.periodic_z;
   std::vector<Vec3> wrapped(centers.begin(), centers.end());
   double top = 0.0, dmax = 0.0;
   for (std::size_t i = 0; i < wrapped.size(); ++i) {
     Vec3& c = wrapped[i];
-    c.x -= m.lx * std::floor(c.x / m.lx);
-    c.z -= m.lz * std::floor(c.z / m.lz);
-    if (c.x >= m.lx) c.x -= m.lx;
-    if (c.z >= m.lz) c.z -= m.lz;
+    if (m.periodic_x) {
+      c.x -= m.lx * std::floor(c.x / m.lx);
+      if (c.x >= m.lx) c.x -= m.lx;
+    } else if (!(c.x > 0.0 && c.x < m.lx)) {
+      throw std::invalid_argument("pfv::remesh: a sphere centre lies outside the walls x = 0, l");
+    }
+    if (m.periodic_z) {
+      c.z -= m.lz * std::floor(c.z / m.lz);
+      if (c.z >= m.lz) c.z -= m.lz;
+    } else if (!(c.z > 0.0 && c.z < m.lz)) {
+      throw std::invalid_argument("pfv::remesh: a sphere centre lies outside the walls z = 0, s");
+    }
     if (!(radii[i] > 0)) throw std::invalid_argument("pfv::remesh: radius <= 0");
     top = std::max(top, c.y + radii[i]);
     dmax = std::max(dmax, 2 * radii[i]);
@@ -248,7 +261,7 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   detail::Mesh mesh;
   for (int attempt = 0;; ++attempt) {
     try {
-      mesh = m.tri.build(wrapped, radii, m.lx, m.lz, m.top, band);
+      mesh = m.tri.build(wrapped, radii, m.lx, m.lz, m.periodic_x, m.periodic_z, m.top, band);
       break;
     } catch (const detail::GhostBandTooNarrow&) {
       if (attempt >= 3) throw;
@@ -279,7 +292,7 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   m.wall_throats.clear();
   m.top_throats.clear();
   for (std::size_t t = 0; t < m.geo.throats(); ++t) {
-    if (norm(m.geo.throat_wall_force[t]) > 0.0) m.wall_throats.push_back(t);
+    if (m.geo.throat_wall[t][0] != 0) m.wall_throats.push_back(t);
     const bool ti = m.geo.kind[static_cast<std::size_t>(m.geo.throat_pore[t][0])] == detail::PoreKind::top;
     const bool tj = m.geo.kind[static_cast<std::size_t>(m.geo.throat_pore[t][1])] == detail::PoreKind::top;
     if (ti != tj) m.top_throats.push_back(t);
@@ -291,7 +304,7 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   m.pressure.assign(m.geo.pores(), 0.0);
   m.force.assign(m.nspheres, Vec3{});
   m.torque.assign(m.nspheres, Vec3{});
-  m.wall_force = Vec3{};
+  m.wall_force.fill(Vec3{});
   m.distribute_injection();
 }
 
@@ -389,16 +402,22 @@ void FlowSolver::compute_forces() {
     }
   };
   detail::two_way(m.threads() > 1, half);
-  // bottom wall: pressure on its faces in the bottom pores, plus the viscous share of the
-  // throats along it
-  double wall = 0.0;
-  for (std::size_t c = 0; c < g.pores(); ++c)
-    if (g.kind[c] == detail::PoreKind::bottom) wall += m.pressure[c] * g.bottom_area[c];
-  m.wall_force = Vec3{0.0, -wall, 0.0};
+  // walls: the pressure on the faces of their pores (pushing each wall outwards), plus the
+  // viscous share of the throats along them
+  std::array<double, detail::kPlanes> push{};
+  for (const detail::WallFace& f : g.wall_face)
+    push[static_cast<std::size_t>(detail::plane_index(f.wall))] += m.pressure[static_cast<std::size_t>(f.pore)] * f.area;
+  const auto planes = detail::box_planes(m.lx, m.lz, m.top);
+  for (std::size_t w = 0; w < planes.size(); ++w) {
+    m.wall_force[w] = Vec3{};
+    m.wall_force[w][planes[w].axis] = -planes[w].sigma * push[w];
+  }
   for (const std::size_t t : m.wall_throats) {
     const double dp = m.pressure[static_cast<std::size_t>(g.throat_pore[t][0])] -
                       m.pressure[static_cast<std::size_t>(g.throat_pore[t][1])];
-    m.wall_force += dp * g.throat_wall_force[t];
+    for (std::size_t k = 0; k < 2; ++k)
+      if (const int id = g.throat_wall[t][k]; id != 0)
+        m.wall_force[static_cast<std::size_t>(detail::plane_index(id))] += dp * g.throat_wall_force[t][k];
   }
   m.timings.forces_s = seconds_since(t0);
   m.timings.forces_cpu_s = cpu_now() - c0;
@@ -406,7 +425,18 @@ void FlowSolver::compute_forces() {
 
 const std::vector<Vec3>& FlowSolver::forces() const { return impl_->force; }
 const std::vector<Vec3>& FlowSolver::torques() const { return impl_->torque; }
-Vec3 FlowSolver::bottom_wall_force() const { return impl_->wall_force; }
+Vec3 FlowSolver::bottom_wall_force() const { return wall_force(Wall::bottom); }
+Vec3 FlowSolver::wall_force(Wall w) const {
+  int id = detail::kBottom;
+  switch (w) {
+    case Wall::bottom: id = detail::kBottom; break;
+    case Wall::x0: id = detail::kWallX0; break;
+    case Wall::x1: id = detail::kWallX1; break;
+    case Wall::z0: id = detail::kWallZ0; break;
+    case Wall::z1: id = detail::kWallZ1; break;
+  }
+  return impl_->wall_force[static_cast<std::size_t>(detail::plane_index(id))];
+}
 
 MassBalance FlowSolver::mass_balance() const {
   const Impl& m = *impl_;
@@ -493,9 +523,17 @@ bool FlowSolver::triangulation_valid() const { return impl_->tri.is_valid(); }
 PermeabilityResult measure_permeability(std::span<const Vec3> centers,
                                         std::span<const double> radii, double period_x,
                                         double period_z, const FlowParams& params) {
+  return measure_permeability(centers, radii, FlowBox{period_x, period_z, 0.0}, params);
+}
+
+PermeabilityResult measure_permeability(std::span<const Vec3> centers,
+                                        std::span<const double> radii, const FlowBox& box,
+                                        const FlowParams& params) {
   FlowSolver flow(params);
-  flow.remesh(centers, radii, FlowBox{period_x, period_z, 0.0});
-  const double area = period_x * period_z;
+  FlowBox b = box;
+  b.top = 0.0;  // the top of the packing
+  flow.remesh(centers, radii, b);
+  const double area = box.period_x * box.period_z;
   const double q = 1e-3;  // superficial velocity [m/s]; the problem is linear
   flow.set_injection({Aperture::uniform, 0.0, 0.0, 0.0, q * area});
   flow.solve();

@@ -4,11 +4,13 @@
 // This header is the whole public face of the module: plain ids, Vec3 and arrays. CGAL and
 // CHOLMOD live in the .cpp files only.
 //
-// Geometry. Box periodic in x (period_x) and z (period_z), rigid bottom wall at y = 0, free top
-// at y = top (by default the top of the packing, max(y + r)). Every pore (tetrahedral cell of the
-// regular triangulation with weights r^2, or a prism between three spheres and the bottom/top
-// plane) has one pressure unknown; periodic copies are identified. Pores touching the top plane
-// have p = 0 (excess pressure). The bottom is impermeable except for the injection aperture.
+// Geometry. Box periodic in x (period_x) and z (period_z), or bounded on either axis by
+// impermeable lateral walls (at x = 0 and x = period_x, z = 0 and z = period_z), rigid bottom wall
+// at y = 0, free top at y = top (by default the top of the packing, max(y + r)). Every pore
+// (tetrahedral cell of the regular triangulation with weights r^2, or the block between some
+// spheres and one, two or three perpendicular box planes) has one pressure unknown; periodic
+// copies are identified. Pores touching the top plane have p = 0 (excess pressure). The bottom is
+// impermeable except for the injection aperture; no flux crosses a lateral wall.
 //
 // Equations. For every free pore i:  sum_j g_ij (p_i - p_j) = -dV_i/dt + Q_i,
 //   g_ij = factor * A_f R_h^2 / (2 mu L)  (throat fluid area, hydraulic radius, length between
@@ -88,17 +90,24 @@ ParamSection flow_param_section();
 
 /// Box of the flow domain.
 struct FlowBox {
-  double period_x = 0.0;  ///< [m] > 0; x in [0, period_x)
-  double period_z = 0.0;  ///< [m] > 0; z in [0, period_z)
+  double period_x = 0.0;  ///< [m] > 0; x in [0, period_x): the period, or the wall distance
+  double period_z = 0.0;  ///< [m] > 0; z in [0, period_z): the period, or the wall distance
   /// Height of the free top plane [m]. <= 0 means "max(y + r) + FlowParams::top_gap".
   double top = 0.0;
+  /// Periodic along x; false: impermeable walls at x = 0 and x = period_x (every sphere centre
+  /// strictly between them).
+  bool periodic_x = true;
+  bool periodic_z = true;  ///< the same along z
 };
+
+/// The walls that receive a fluid force (the lateral ones exist on non-periodic axes only).
+enum class Wall { bottom, x0, x1, z0, z1 };
 
 enum class Aperture {
   none,     ///< no injection (Q ignored)
   uniform,  ///< the whole bottom (permeability measurement)
   band,     ///< |x - x0| < width/2 over the whole depth (periodic in x)
-  disc,     ///< (x - x0)^2 + (z - z0)^2 < (width/2)^2 (periodic images considered)
+  disc,     ///< (x - x0)^2 + (z - z0)^2 < (width/2)^2 (images across the periodic axes counted)
 };
 
 /// Injected flux through the bottom, distributed over the bottom pores in proportion to the
@@ -188,11 +197,14 @@ class FlowSolver {
   /// (for Aperture::uniform: the bottom pressure that drives the flux).
   [[nodiscard]] double inlet_pressure() const;
 
-  /// Fluid force and torque on every sphere, and force on the bottom wall, from the last solve.
+  /// Fluid force and torque on every sphere, and force on every wall, from the last solve.
   void compute_forces();
   [[nodiscard]] const std::vector<Vec3>& forces() const;   ///< [N], per sphere
   [[nodiscard]] const std::vector<Vec3>& torques() const;  ///< [N m], per sphere
-  [[nodiscard]] Vec3 bottom_wall_force() const;            ///< [N], pressure on the bottom
+  [[nodiscard]] Vec3 bottom_wall_force() const;            ///< [N], = wall_force(Wall::bottom)
+  /// [N] fluid force on a wall: the pressure on its faces plus the viscous share of the throats
+  /// along it (zero for the walls of a periodic axis).
+  [[nodiscard]] Vec3 wall_force(Wall wall) const;
 
   /// Mass balance of the last solve, with the largest per-pore continuity residual (one pass
   /// over every throat).
@@ -209,7 +221,7 @@ class FlowSolver {
   [[nodiscard]] double top() const;           ///< height of the top plane used [m]
   /// Porosity of the domain from the pores: sum fluid volume / sum volume.
   [[nodiscard]] double porosity() const;
-  /// Total pore volume (should equal period_x * period_z * top) [m^3].
+  /// Total pore volume (equals period_x * period_z * top, walls or not) [m^3].
   [[nodiscard]] double total_volume() const;
   /// Runs CGAL's is_valid() on the last triangulation (slow; for tests).
   [[nodiscard]] bool triangulation_valid() const;
@@ -236,7 +248,12 @@ struct PermeabilityResult {
 };
 
 /// Imposes a uniform upward flux through the whole bottom of a frozen packing, solves, and
-/// returns K (Darcy: Q/(l s) = K Δp / H).
+/// returns K (Darcy: Q/(l s) = K Δp / H). The box's periodic flags are used; its `top` is
+/// ignored (the top of the packing).
+PermeabilityResult measure_permeability(std::span<const Vec3> centers,
+                                        std::span<const double> radii, const FlowBox& box,
+                                        const FlowParams& params);
+/// The same in the periodic box period_x x period_z.
 PermeabilityResult measure_permeability(std::span<const Vec3> centers,
                                         std::span<const double> radii, double period_x,
                                         double period_z, const FlowParams& params);

@@ -9,6 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <initializer_list>
+#include <tuple>
+#include <utility>
 
 #include "core/constants.hpp"
 
@@ -49,6 +52,60 @@ bool power_center_on_plane(const std::array<Vec3, 3>& p, const std::array<double
   return true;
 }
 
+bool power_center_on_planes(std::span<const Vec3> p, std::span<const double> w,
+                            std::span<const Plane> planes, Vec3& out) {
+  // x = p0 + y with the fixed coordinates of y set by the planes; for k >= 1 the equal-power
+  // conditions are linear: d_k . y = (|d_k|^2 - (w_k - w_0)) / 2, d_k = p_k - p_0.
+  const std::size_t n = p.size();
+  Vec3 y{};
+  bool fixed[3] = {false, false, false};
+  for (const Plane& pl : planes) {
+    y[pl.axis] = pl.pos - p[0][pl.axis];
+    fixed[pl.axis] = true;
+  }
+  int fa[3] = {0, 0, 0};
+  std::size_t nf = 0;
+  for (int a = 0; a < 3; ++a)
+    if (!fixed[a]) fa[nf++] = a;
+  if (n == 0 || nf + 1 != n) return false;
+  double m[2][2] = {{0, 0}, {0, 0}}, b[2] = {0, 0};
+  double scale = 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const Vec3 d = p[k] - p[0];
+    double rhs = 0.5 * (norm2(d) - (w[k] - w[0]));
+    for (int a = 0; a < 3; ++a)
+      if (fixed[a]) rhs -= d[a] * y[a];
+    b[k - 1] = rhs;
+    for (std::size_t j = 0; j < nf; ++j) {
+      m[k - 1][j] = d[fa[j]];
+      scale = std::max(scale, std::abs(d[fa[j]]));
+    }
+  }
+  if (nf == 1) {
+    if (!(std::abs(m[0][0]) > 1e-12 * scale)) return false;
+    y[fa[0]] = b[0] / m[0][0];
+  } else if (nf == 2) {
+    const double det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    if (!(std::abs(det) > 1e-12 * scale * scale)) return false;
+    y[fa[0]] = (b[0] * m[1][1] - b[1] * m[0][1]) / det;
+    y[fa[1]] = (m[0][0] * b[1] - m[1][0] * b[0]) / det;
+  }
+  out = p[0] + y;
+  for (const Plane& pl : planes) out[pl.axis] = pl.pos;  // exactly on the planes
+  return true;
+}
+
+std::array<Plane, kPlanes> box_planes(double lx, double lz, double top) {
+  std::array<Plane, kPlanes> pl{};
+  pl[static_cast<std::size_t>(plane_index(kBottom))] = {1, 0.0, 1.0};
+  pl[static_cast<std::size_t>(plane_index(kTop))] = {1, top, -1.0};
+  pl[static_cast<std::size_t>(plane_index(kWallX0))] = {0, 0.0, 1.0};
+  pl[static_cast<std::size_t>(plane_index(kWallX1))] = {0, lx, -1.0};
+  pl[static_cast<std::size_t>(plane_index(kWallZ0))] = {2, 0.0, 1.0};
+  pl[static_cast<std::size_t>(plane_index(kWallZ1))] = {2, lz, -1.0};
+  return pl;
+}
+
 namespace {
 
 double angle_between(const Vec3& a, const Vec3& b) {
@@ -84,14 +141,18 @@ double area2(const std::vector<P2>& poly) {
 
 }  // namespace
 
-double aperture_area(const std::array<Vec3, 3>& tri, const Injection& inj, double lx, double lz) {
-  std::vector<P2> poly = {P2{tri[0].x, tri[0].z}, P2{tri[1].x, tri[1].z}, P2{tri[2].x, tri[2].z}};
+double aperture_area(std::span<const Vec3> corners, const Injection& inj, double lx, double lz,
+                     bool periodic_x, bool periodic_z) {
+  std::vector<P2> poly;
+  poly.reserve(corners.size());
+  for (const Vec3& c : corners) poly.push_back(P2{c.x, c.z});
   if (inj.shape == Aperture::none) return 0.0;
   if (inj.shape == Aperture::uniform) return area2(poly);
   double total = 0.0;
+  const int ix = periodic_x ? 2 : 0;
   if (inj.shape == Aperture::band) {
     const double h = 0.5 * std::min(inj.width, lx);
-    for (int m = -2; m <= 2; ++m) {
+    for (int m = -ix; m <= ix; ++m) {
       const double xc = inj.x0 + m * lx;
       auto p = clip(poly, 1, 0, xc + h);
       if (p.size() >= 3) p = clip(p, -1, 0, -(xc - h));
@@ -104,8 +165,9 @@ double aperture_area(const std::array<Vec3, 3>& tri, const Injection& inj, doubl
   const double r = 0.5 * inj.width *
                    std::sqrt((2 * kPi / kSides) / std::sin(2 * kPi / kSides));  // equal area
   const double apothem = r * std::cos(kPi / kSides);
-  for (int mx = -1; mx <= 1; ++mx) {
-    for (int mz = -1; mz <= 1; ++mz) {
+  const int jx = periodic_x ? 1 : 0, jz = periodic_z ? 1 : 0;
+  for (int mx = -jx; mx <= jx; ++mx) {
+    for (int mz = -jz; mz <= jz; ++mz) {
       const double xc = inj.x0 + mx * lx, zc = inj.z0 + mz * lz;
       auto p = poly;
       for (int s = 0; s < kSides && p.size() >= 3; ++s) {
@@ -120,7 +182,9 @@ double aperture_area(const std::array<Vec3, 3>& tri, const Injection& inj, doubl
 }
 
 ThroatGeometry throat_geometry(std::span<const Vec3> pts, std::span<const double> rad,
-                               const Vec3& c1, const Vec3& c2, const Vec3& normal_hint) {
+                               const Vec3& c1, const Vec3& c2, const Vec3& normal_hint,
+                               std::span<const std::uint8_t> on_plane,
+                               const std::array<Plane, kPlanes>* planes) {
   ThroatGeometry g;
   const std::size_t n = pts.size();
   Vec3 s{};
@@ -153,15 +217,24 @@ ThroatGeometry throat_geometry(std::span<const Vec3> pts, std::span<const double
       }
     }
   }
-  // wall surface: faces (q_a, q_b, apex) of the pyramids lying in the wall plane, i.e. a polygon
-  // edge between two projection points and an apex on the same plane (a wall pore's centre)
-  for (const Vec3& apex : {c1, c2}) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t j = (i + 1) % n;
-      if (rad[i] > 0 || rad[j] > 0) continue;
-      const double tol = 1e-9 * (std::abs(pts[i].y) + norm(pts[j] - pts[i]));
-      if (std::abs(apex.y - pts[i].y) > tol || std::abs(apex.y - pts[j].y) > tol) continue;
-      g.wall_surface += 0.5 * norm(cross(pts[j] - pts[i], apex - pts[i]));
+  // wall surface: faces (q_a, q_b, apex) of the pyramids lying in a plane, i.e. a polygon edge
+  // between two projection points on the same plane and an apex on it (a wall pore's centre)
+  if (on_plane.size() == n && planes != nullptr) {
+    for (const Vec3& apex : {c1, c2}) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t j = (i + 1) % n;
+        const unsigned common = static_cast<unsigned>(on_plane[i] & on_plane[j]);
+        if (common == 0) continue;
+        for (std::size_t w = 0; w < static_cast<std::size_t>(kPlanes); ++w) {
+          if (!(common & (1u << w))) continue;
+          const Plane& pl = (*planes)[w];
+          const double tol = 1e-9 * (std::abs(pl.pos) + norm(pts[j] - pts[i]));
+          if (std::abs(apex[pl.axis] - pl.pos) > tol) continue;
+          const double a = 0.5 * norm(cross(pts[j] - pts[i], apex - pts[i]));
+          g.plane_surface[w] += a;
+          g.wall_surface += a;
+        }
+      }
     }
   }
   for (double x : g.solid_surface) ssolid += x;
@@ -171,25 +244,71 @@ ThroatGeometry throat_geometry(std::span<const Vec3> pts, std::span<const double
   return g;
 }
 
+namespace {
+
+/// The planes among a cell's (or facet's) vertices are usable when they are mutually
+/// perpendicular (distinct axes): a side, a box edge or a box corner. Two opposite planes (bottom
+/// and top: a column one sphere thick; or the two walls of one axis) make a cell without volume.
+bool perpendicular(std::span<const int> ids, const std::array<Plane, kPlanes>& planes) {
+  bool seen[3] = {false, false, false};
+  for (const int id : ids) {
+    const int a = planes[static_cast<std::size_t>(plane_index(id))].axis;
+    if (seen[a]) return false;
+    seen[a] = true;
+  }
+  return true;
+}
+
+std::uint8_t plane_bit(int id) { return static_cast<std::uint8_t>(1u << plane_index(id)); }
+
+}  // namespace
+
 Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
                         std::span<const double> radii, double lx, double lz, double top,
                         const FlowParams& params) {
   Geometry g;
   const std::size_t nc = mesh.size();
   const int nthreads = params.threads > 0 ? params.threads : omp_get_max_threads();
+  const std::array<Plane, kPlanes> planes = box_planes(lx, lz, top);
+  auto plane = [&](int id) -> const Plane& { return planes[static_cast<std::size_t>(plane_index(id))]; };
+  auto project = [&](Vec3 q, int id) {
+    const Plane& pl = plane(id);
+    q[pl.axis] = pl.pos;
+    return q;
+  };
+  auto height = [&](const Vec3& q, int id) {
+    const Plane& pl = plane(id);
+    return pl.sigma * (q[pl.axis] - pl.pos);
+  };
+  auto toward = [&](int id) {  // unit vector from the pores towards the plane
+    Vec3 e{};
+    e[plane(id).axis] = -plane(id).sigma;
+    return e;
+  };
   g.vertex = mesh.vertex;
   g.volume_gradient.assign(nc, {});
   g.center.assign(nc, Vec3{});
   g.volume.assign(nc, 0.0);
   g.fluid_volume.assign(nc, 0.0);
   g.kind.assign(nc, PoreKind::interior);
-  g.bottom_triangle.assign(nc, {});
-  g.bottom_area.assign(nc, 0.0);
 
   auto position = [&](std::size_t c, std::size_t k) {
     const auto id = static_cast<std::size_t>(mesh.vertex[c][k]);
     return centers[id] + Vec3{mesh.sx[c][k] * lx, 0.0, mesh.sz[c][k] * lz};
   };
+
+  // Wall faces: a pore with m = 1, 2 or 3 perpendicular planes has one face on each (those on
+  // the free top are not kept). Counted first so that the parallel loop fills them in pore order.
+  std::vector<int> face_ptr(nc + 1, 0);
+  for (std::size_t c = 0; c < nc; ++c) {
+    int ids[4], m = 0, faces = 0;
+    for (const int v : mesh.vertex[c])
+      if (v < 0) ids[m++] = v;
+    if (m > 0 && m < 4 && perpendicular(std::span<const int>(ids, static_cast<std::size_t>(m)), planes))
+      for (int i = 0; i < m; ++i) faces += ids[i] != kTop ? 1 : 0;
+    face_ptr[c + 1] = face_ptr[c] + faces;
+  }
+  g.wall_face.assign(static_cast<std::size_t>(face_ptr[nc]), WallFace{});
 
   // --- pores ---
 #pragma omp parallel for schedule(static) num_threads(nthreads)
@@ -200,10 +319,15 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
     std::array<Vec3, 4> p{};
     std::array<double, 4> r{};
     std::array<std::size_t, 4> real{};
-    std::size_t nreal = 0;
+    std::array<int, 4> wid{};
+    std::size_t nreal = 0, m = 0;
     for (std::size_t k = 0; k < 4; ++k) {
-      if (v[k] == kBottom) { ++nbot; continue; }
-      if (v[k] == kTop) { ++ntop; continue; }
+      if (v[k] < 0) {
+        nbot += v[k] == kBottom ? 1 : 0;
+        ntop += v[k] == kTop ? 1 : 0;
+        wid[m++] = v[k];
+        continue;
+      }
       p[k] = position(c, k);
       r[k] = radii[static_cast<std::size_t>(v[k])];
       real[nreal++] = k;
@@ -230,39 +354,113 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
         solid += solid_angle(p[a] - p[k], p[b] - p[k], p[e] - p[k]) * r[k] * r[k] * r[k] / 3.0;
       }
       g.fluid_volume[c] = g.volume[c] - solid;
-    } else if (nreal == 3) {
-      // prism between the three spheres' triangle and the wall plane
-      const double yw = nbot > 0 ? 0.0 : top;
-      const double sigma = nbot > 0 ? 1.0 : -1.0;  // dh/dy
-      const Vec3 &a = p[real[0]], &b = p[real[1]], &e = p[real[2]];
-      const double a2 = 0.5 * ((b.x - a.x) * (e.z - a.z) - (b.z - a.z) * (e.x - a.x));
-      const double sa = a2 >= 0 ? 1.0 : -1.0;
-      const double ha = sigma * (a.y - yw), hb = sigma * (b.y - yw), he = sigma * (e.y - yw);
-      const double hbar = (ha + hb + he) / 3.0;
-      g.volume[c] = std::abs(a2) * hbar;
+    } else if (nreal >= 1 && perpendicular(std::span<const int>(wid.data(), m), planes)) {
+      // A pore against m perpendicular planes is the set of points reached from the simplex of
+      // its spheres by moving towards each plane along that plane's normal: a prism (m = 1), the
+      // ruled block between an edge of two spheres and a box edge (m = 2), or the box between
+      // one sphere and a box corner (m = 3). Its faces are the facets of its neighbours; see
+      // docs/pfv.md for the formulas.
+      std::array<Plane, 3> wp{};
+      bool fixed[3] = {false, false, false};
+      for (std::size_t i = 0; i < m; ++i) {
+        wp[i] = plane(wid[i]);
+        fixed[wp[i].axis] = true;
+      }
+      int fa[2] = {0, 0};
+      std::size_t nf = 0;
+      for (int a = 0; a < 3; ++a)
+        if (!fixed[a] && nf < 2) fa[nf++] = a;
       auto& gr = g.volume_gradient[c];
-      const double ay = std::abs(a2) * sigma / 3.0;
-      gr[real[0]] = Vec3{sa * hbar * 0.5 * (b.z - e.z), ay, sa * hbar * 0.5 * (e.x - b.x)};
-      gr[real[1]] = Vec3{sa * hbar * 0.5 * (e.z - a.z), ay, sa * hbar * 0.5 * (a.x - e.x)};
-      gr[real[2]] = Vec3{sa * hbar * 0.5 * (a.z - b.z), ay, sa * hbar * 0.5 * (b.x - a.x)};
-      const Vec3 down{0.0, -sigma, 0.0};
+      WallFace* face = g.wall_face.data() + face_ptr[c];
+      auto add_face = [&](int id, double area, std::initializer_list<Vec3> poly) {
+        if (id == kTop) return;
+        face->pore = static_cast<int>(c);
+        face->wall = id;
+        face->area = area;
+        face->corners = 0;
+        for (const Vec3& q : poly) face->poly[static_cast<std::size_t>(face->corners++)] = q;
+        ++face;
+      };
+      if (m == 1) {
+        const int u = fa[0], w = fa[1], ax = wp[0].axis;
+        const double sg = wp[0].sigma;
+        const std::size_t ia = real[0], ib = real[1], ie = real[2];
+        const Vec3 &a = p[ia], &b = p[ib], &e = p[ie];
+        const double a2 = 0.5 * ((b[u] - a[u]) * (e[w] - a[w]) - (b[w] - a[w]) * (e[u] - a[u]));
+        const double sa = a2 >= 0 ? 1.0 : -1.0, area = std::abs(a2);
+        const double hbar = (height(a, wid[0]) + height(b, wid[0]) + height(e, wid[0])) / 3.0;
+        g.volume[c] = area * hbar;
+        const double k = sa * hbar * 0.5;
+        gr[ia][u] = k * (b[w] - e[w]);
+        gr[ia][w] = k * (e[u] - b[u]);
+        gr[ib][u] = k * (e[w] - a[w]);
+        gr[ib][w] = k * (a[u] - e[u]);
+        gr[ie][u] = k * (a[w] - b[w]);
+        gr[ie][w] = k * (b[u] - a[u]);
+        gr[ia][ax] = gr[ib][ax] = gr[ie][ax] = sg * area / 3.0;
+        add_face(wid[0], area, {project(a, wid[0]), project(b, wid[0]), project(e, wid[0])});
+      } else if (m == 2) {
+        const int u = fa[0], w1 = wid[0], w2 = wid[1];
+        const std::size_t ia = real[0], ib = real[1];
+        const Vec3 &a = p[ia], &b = p[ib];
+        const double h1a = height(a, w1), h2a = height(a, w2), h1b = height(b, w1), h2b = height(b, w2);
+        const double du = b[u] - a[u], len = std::abs(du), su = du >= 0 ? 1.0 : -1.0;
+        const double integral = (h1a * h2a + h1b * h2b) / 3.0 + (h1a * h2b + h1b * h2a) / 6.0;
+        g.volume[c] = len * integral;
+        gr[ia][u] = -su * integral;
+        gr[ib][u] = su * integral;
+        gr[ia][wp[0].axis] = len * wp[0].sigma * (h2a / 3.0 + h2b / 6.0);
+        gr[ia][wp[1].axis] = len * wp[1].sigma * (h1a / 3.0 + h1b / 6.0);
+        gr[ib][wp[0].axis] = len * wp[0].sigma * (h2b / 3.0 + h2a / 6.0);
+        gr[ib][wp[1].axis] = len * wp[1].sigma * (h1b / 3.0 + h1a / 6.0);
+        const Vec3 ac = project(project(a, w1), w2), bc = project(project(b, w1), w2);
+        add_face(w1, 0.5 * len * (h2a + h2b), {project(a, w1), project(b, w1), bc, ac});
+        add_face(w2, 0.5 * len * (h1a + h1b), {project(a, w2), project(b, w2), bc, ac});
+      } else {
+        const std::size_t ia = real[0];
+        const Vec3& a = p[ia];
+        const double h[3] = {height(a, wid[0]), height(a, wid[1]), height(a, wid[2])};
+        g.volume[c] = h[0] * h[1] * h[2];
+        for (std::size_t i = 0; i < 3; ++i) {
+          const std::size_t j = (i + 1) % 3, k = (i + 2) % 3;
+          gr[ia][wp[i].axis] = wp[i].sigma * h[j] * h[k];
+          const Vec3 ai = project(a, wid[i]);
+          add_face(wid[i], h[j] * h[k],
+                   {ai, project(ai, wid[j]), project(project(ai, wid[j]), wid[k]), project(ai, wid[k])});
+        }
+      }
+      // solid sectors: the cell's corner at a sphere is the trihedron of its edges to the other
+      // spheres and of the directions towards its planes
       double solid = 0;
-      for (std::size_t i = 0; i < 3; ++i) {
-        const std::size_t k = real[i], k1 = real[(i + 1) % 3], k2 = real[(i + 2) % 3];
-        solid += solid_angle(p[k1] - p[k], p[k2] - p[k], down) * r[k] * r[k] * r[k] / 3.0;
+      for (std::size_t i = 0; i < nreal; ++i) {
+        const std::size_t k = real[i];
+        std::array<Vec3, 3> e{};
+        std::size_t ne = 0;
+        for (std::size_t j = 0; j < 4; ++j) {
+          if (j == k) continue;
+          e[ne++] = v[j] < 0 ? toward(v[j]) : p[j] - p[k];
+        }
+        solid += solid_angle(e[0], e[1], e[2]) * r[k] * r[k] * r[k] / 3.0;
       }
       g.fluid_volume[c] = g.volume[c] - solid;
-      Vec3 cc;
-      if (!power_center_on_plane({a, b, e}, {r[real[0]] * r[real[0]], r[real[1]] * r[real[1]],
-                                             r[real[2]] * r[real[2]]}, yw, cc))
-        cc = Vec3{(a.x + b.x + e.x) / 3.0, yw, (a.z + b.z + e.z) / 3.0};
-      g.center[c] = cc;
-      if (nbot > 0) {
-        g.bottom_triangle[c] = {Vec3{a.x, 0, a.z}, Vec3{b.x, 0, b.z}, Vec3{e.x, 0, e.z}};
-        g.bottom_area[c] = std::abs(a2);
+      std::array<Vec3, 3> q{};
+      std::array<double, 3> wq{};
+      for (std::size_t i = 0; i < nreal; ++i) {
+        q[i] = p[real[i]];
+        wq[i] = r[real[i]] * r[real[i]];
       }
+      Vec3 cc;
+      if (!power_center_on_planes(std::span<const Vec3>(q.data(), nreal),
+                                  std::span<const double>(wq.data(), nreal),
+                                  std::span<const Plane>(wp.data(), m), cc)) {
+        cc = Vec3{};
+        for (std::size_t i = 0; i < nreal; ++i) cc += q[i];
+        cc /= static_cast<double>(nreal);
+        for (std::size_t i = 0; i < m; ++i) cc[wp[i].axis] = wp[i].pos;
+      }
+      g.center[c] = cc;
     } else {
-      // two walls (a one-sphere-thick column): no volume; centre between the planes
+      // opposite planes (a column one sphere thick): no volume; centre between the planes
       Vec3 s{};
       for (std::size_t i = 0; i < nreal; ++i) s += p[real[i]];
       if (nreal > 0) s /= static_cast<double>(nreal);
@@ -270,19 +468,22 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
     }
   }
 
-  // --- throats: list once (i < j), skip facets between two p = 0 pores ---
+  // --- throats: list once (i < j), skip facets between two p = 0 pores and facets without
+  // area (two opposite planes, or three planes) ---
   struct Raw { int c, k, n; };
   std::vector<Raw> raw;
   raw.reserve(nc * 2);
   for (std::size_t c = 0; c < nc; ++c) {
     for (int k = 0; k < 4; ++k) {
       const int n = mesh.neighbor[c][static_cast<std::size_t>(k)];
-      if (n <= static_cast<int>(c)) continue;
+      if (n <= static_cast<int>(c)) continue;  // also the facets of planes only (n = -1)
       if (g.kind[c] == PoreKind::top && g.kind[static_cast<std::size_t>(n)] == PoreKind::top) continue;
-      int walls = 0;
+      int ids[3], walls = 0;
       for (int j = 0; j < 4; ++j)
-        if (j != k && mesh.vertex[c][static_cast<std::size_t>(j)] < 0) ++walls;
-      if (walls > 1) continue;  // facet with two wall vertices: no area
+        if (j != k && mesh.vertex[c][static_cast<std::size_t>(j)] < 0)
+          ids[walls++] = mesh.vertex[c][static_cast<std::size_t>(j)];
+      if (walls > 2) continue;
+      if (walls == 2 && !perpendicular(std::span<const int>(ids, 2), planes)) continue;
       raw.push_back({static_cast<int>(c), k, n});
     }
   }
@@ -291,7 +492,8 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
   g.throat_sphere.resize(nt);
   g.throat_force.assign(nt, {});
   g.throat_torque.assign(nt, {});
-  g.throat_wall_force.assign(nt, Vec3{});
+  g.throat_wall_force.assign(nt, {});
+  g.throat_wall.assign(nt, {});
   g.conductance.resize(nt);
   g.area.resize(nt);
   g.fluid_area.resize(nt);
@@ -308,51 +510,59 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
     g.throat_pore[t] = {raw[t].c, raw[t].n};
     const Vec3 cn = g.center[n] + Vec3{mesh.nsx[c][k] * lx, 0.0, mesh.nsz[c][k] * lz};
     g.throat_periodic[t] = (mesh.nsx[c][k] != 0 || mesh.nsz[c][k] != 0) ? 1 : 0;
-    // polygon of the facet opposite vertex k
+    // polygon of the facet opposite vertex k: the triangle of three spheres; with one plane the
+    // quadrilateral of two spheres and their projections on it; with two perpendicular planes
+    // the rectangle of one sphere, its projections on both and on their edge
     std::array<Vec3, 4> pts{};
     std::array<double, 4> rad{};
     std::array<int, 4> ids{-1, -1, -1, -1};
+    std::array<std::uint8_t, 4> mask{};
     std::size_t np = 0;
-    int wall = 0;
-    std::array<std::size_t, 3> fv{};
-    std::size_t nf = 0;
-    for (std::size_t j = 0; j < 4; ++j)
-      if (j != k) fv[nf++] = j;
-    for (std::size_t j : fv)
-      if (mesh.vertex[c][j] < 0) wall = mesh.vertex[c][j];
-    Vec3 hint;
-    const int vk = mesh.vertex[c][k];
-    if (wall == 0) {
-      for (std::size_t j : fv) {
-        pts[np] = position(c, j);
-        rad[np] = radii[static_cast<std::size_t>(mesh.vertex[c][j])];
-        ids[np] = mesh.vertex[c][j];
-        ++np;
+    std::array<std::size_t, 3> rv{};
+    std::array<int, 2> wv{};
+    std::size_t nr = 0, nw = 0;
+    for (std::size_t j = 0; j < 4; ++j) {
+      if (j == k) continue;
+      if (mesh.vertex[c][j] < 0) wv[nw++] = mesh.vertex[c][j];
+      else rv[nr++] = j;
+    }
+    auto sphere = [&](std::size_t j) {
+      return std::pair{position(c, j), radii[static_cast<std::size_t>(mesh.vertex[c][j])]};
+    };
+    if (nw == 0) {
+      for (std::size_t i = 0; i < 3; ++i) {
+        std::tie(pts[i], rad[i]) = sphere(rv[i]);
+        ids[i] = mesh.vertex[c][rv[i]];
       }
-    } else {
-      const double yw = wall == kBottom ? 0.0 : top;
-      std::array<std::size_t, 2> rv{};
-      std::size_t nr = 0;
-      for (std::size_t j : fv)
-        if (mesh.vertex[c][j] >= 0) rv[nr++] = j;
-      const Vec3 pa = position(c, rv[0]), pb = position(c, rv[1]);
-      pts = {pa, pb, Vec3{pb.x, yw, pb.z}, Vec3{pa.x, yw, pa.z}};
-      rad = {radii[static_cast<std::size_t>(mesh.vertex[c][rv[0]])],
-             radii[static_cast<std::size_t>(mesh.vertex[c][rv[1]])], 0.0, 0.0};
+      np = 3;
+    } else if (nw == 1) {
+      const auto [pa, ra] = sphere(rv[0]);
+      const auto [pb, rb] = sphere(rv[1]);
+      pts = {pa, pb, project(pb, wv[0]), project(pa, wv[0])};
+      rad = {ra, rb, 0.0, 0.0};
       ids = {mesh.vertex[c][rv[0]], mesh.vertex[c][rv[1]], -1, -1};
+      mask = {0, 0, plane_bit(wv[0]), plane_bit(wv[0])};
+      np = 4;
+    } else {
+      const auto [pa, ra] = sphere(rv[0]);
+      const Vec3 a1 = project(pa, wv[0]), a2 = project(pa, wv[1]);
+      pts = {pa, a1, project(a1, wv[1]), a2};
+      rad = {ra, 0.0, 0.0, 0.0};
+      ids = {mesh.vertex[c][rv[0]], -1, -1, -1};
+      mask = {0, plane_bit(wv[0]), static_cast<std::uint8_t>(plane_bit(wv[0]) | plane_bit(wv[1])),
+              plane_bit(wv[1])};
       np = 4;
     }
     Vec3 centroid{};
     for (std::size_t i = 0; i < np; ++i) centroid += pts[i];
     centroid /= static_cast<double>(np);
-    if (vk >= 0) {
-      hint = centroid - position(c, k);
-    } else {
-      hint = Vec3{0.0, vk == kBottom ? 1.0 : -1.0, 0.0};  // away from the opposite wall
-    }
+    const int vk = mesh.vertex[c][k];
+    // the normal hint points out of cell c: away from its vertex opposite the facet
+    const Vec3 hint = vk >= 0 ? centroid - position(c, k) : -toward(vk);
     const ThroatGeometry tg = throat_geometry(std::span<const Vec3>(pts.data(), np),
                                               std::span<const double>(rad.data(), np),
-                                              g.center[c], cn, hint);
+                                              g.center[c], cn, hint,
+                                              std::span<const std::uint8_t>(mask.data(), np), &planes);
     double rmean = 0;
     int nsph = 0;
     for (std::size_t i = 0; i < np; ++i)
@@ -372,7 +582,16 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
     double ssum = 0;
     for (std::size_t i = 0; i < np; ++i) ssum += tg.solid_surface[i];
     ssum += tg.wall_surface;
-    if (ssum > 0) g.throat_wall_force[t] = (tg.fluid_area * tg.wall_surface / ssum) * nrm;
+    if (ssum > 0 && tg.wall_surface > 0) {
+      std::size_t ws = 0;
+      for (int id = kBottom; id >= kWallZ1; --id) {
+        const double sw = tg.plane_surface[static_cast<std::size_t>(plane_index(id))];
+        if (!(sw > 0) || id == kTop || ws == 2) continue;  // the free top carries no force
+        g.throat_wall[t][ws] = static_cast<std::int8_t>(id);
+        g.throat_wall_force[t][ws] = (tg.fluid_area * sw / ssum) * nrm;
+        ++ws;
+      }
+    }
     std::size_t slot = 0;
     for (std::size_t i = 0; i < np; ++i) {
       if (ids[i] < 0) continue;

@@ -15,8 +15,15 @@
 
 namespace fluidize::pfv::detail {
 
-inline constexpr int kBottom = -1;  ///< vertex id of the bottom wall (plane y = 0)
-inline constexpr int kTop = -2;     ///< vertex id of the free-top plane (y = top)
+// Vertex ids of the planes bounding the box (each a huge sphere in the triangulation; the same
+// codes as dem::ContactForce's walls). The lateral walls exist only on non-periodic axes.
+inline constexpr int kBottom = -1;  ///< bottom wall, plane y = 0
+inline constexpr int kTop = -2;     ///< free-top plane y = top
+inline constexpr int kWallX0 = -3;  ///< lateral wall x = 0
+inline constexpr int kWallX1 = -4;  ///< lateral wall x = lx
+inline constexpr int kWallZ0 = -5;  ///< lateral wall z = 0
+inline constexpr int kWallZ1 = -6;  ///< lateral wall z = lz
+inline constexpr int kPlanes = 6;   ///< number of plane ids; plane index = -id - 1
 
 /// Triangulator::build throws pfv::GhostBandTooNarrow (flow.hpp) when the ghost band is too
 /// narrow for the pores near the period boundaries; FlowSolver::remesh retries with a wider band.
@@ -25,9 +32,11 @@ using fluidize::pfv::GhostBandTooNarrow;
 /// Base cells of the periodic regular triangulation. A cell is "base" when its lowest-id sphere
 /// vertex is an original sphere (no periodic shift); every other copy of it is identified with it.
 struct Mesh {
-  std::vector<std::array<int, 4>> vertex;          ///< sphere id, or kBottom / kTop
+  std::vector<std::array<int, 4>> vertex;          ///< sphere id, or a plane id (kBottom ...)
   std::vector<std::array<std::int8_t, 4>> sx, sz;  ///< periodic shift of each vertex (periods)
-  std::vector<std::array<int, 4>> neighbor;        ///< base cell across the facet opposite k
+  /// Base cell across the facet opposite k; -1 when that facet has only plane vertices (a box
+  /// edge or corner: no area, no throat).
+  std::vector<std::array<int, 4>> neighbor;
   /// Shift of that neighbour's actual copy relative to its base cell (periods).
   std::vector<std::array<std::int8_t, 4>> nsx, nsz;
   std::size_t vertices = 0;  ///< vertices of the triangulation (spheres + ghosts + 2 walls)
@@ -43,12 +52,13 @@ class Triangulator {
   Triangulator(Triangulator&&) noexcept;
   Triangulator& operator=(Triangulator&&) noexcept;
 
-  /// Triangulates spheres (wrapped centres in [0, lx) x [0, lz)), their ghosts within `band` of
-  /// the period boundaries, and two very large spheres standing for the planes y = 0 and
-  /// y = top. Throws std::runtime_error if a base cell's neighbour has no base copy (band too
-  /// narrow) or touches the infinite vertex.
+  /// Triangulates spheres (centres in [0, lx) x [0, lz), wrapped on the periodic axes), their
+  /// ghosts within `band` of the boundaries of the periodic axes, and very large spheres
+  /// standing for the planes y = 0 and y = top and, on each non-periodic axis, for the walls at
+  /// 0 and lx (lz). Throws GhostBandTooNarrow if a base cell's neighbour has no base copy (band
+  /// too narrow) or touches the infinite vertex.
   Mesh build(std::span<const Vec3> centers, std::span<const double> radii, double lx, double lz,
-             double top, double band);
+             bool periodic_x, bool periodic_z, double top, double band);
   [[nodiscard]] bool is_valid() const;
 
  private:

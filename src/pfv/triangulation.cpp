@@ -1,6 +1,7 @@
 // The only CGAL code of fluidize: regular triangulation of the spheres, their periodic ghosts and
-// two huge spheres standing for the bottom and top planes, and the identification of periodic
-// copies of cells with base cells (one pressure unknown per pore).
+// huge spheres standing for the bottom and top planes and for the lateral walls of non-periodic
+// axes, and the identification of periodic copies of cells with base cells (one pressure unknown
+// per pore).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_cell_base_3.h>
@@ -22,7 +23,7 @@ namespace {
 
 // --- the CGAL typedef ladder (the only one in the project) ---
 struct VertexInfo {
-  int id = 0;           // sphere id, or kBottom / kTop
+  int id = 0;           // sphere id, or a plane id (kBottom, kTop, kWallX0, ...)
   std::int8_t sx = 0;   // periodic shift along x (in periods)
   std::int8_t sz = 0;   // along z
 };
@@ -96,37 +97,47 @@ Triangulator& Triangulator::operator=(Triangulator&&) noexcept = default;
 bool Triangulator::is_valid() const { return impl_->rt.is_valid(false); }
 
 Mesh Triangulator::build(std::span<const Vec3> centers, std::span<const double> radii, double lx,
-                         double lz, double top, double band) {
+                         double lz, bool periodic_x, bool periodic_z, double top, double band) {
   Rt& rt = impl_->rt;
   rt.clear();
   const std::size_t n = centers.size();
   std::vector<std::pair<WPoint, VertexInfo>> pts;
-  pts.reserve(n * 2 + 2);
+  pts.reserve(n * 2 + 6);
   // Pores under the free top are wider (the top plane spans the dips of the surface), so the
-  // spheres near the top get a band twice as wide.
-  const int mx = static_cast<int>(std::ceil(2 * band / lx));
-  const int mz = static_cast<int>(std::ceil(2 * band / lz));
+  // spheres near the top get a band twice as wide. A walled axis has no ghosts.
+  const int mx = periodic_x ? static_cast<int>(std::ceil(2 * band / lx)) : 0;
+  const int mz = periodic_z ? static_cast<int>(std::ceil(2 * band / lz)) : 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& c = centers[i];
     const double w = radii[i] * radii[i];
     const double b = c.y > top - 2 * band ? 2 * band : band;
     for (int sx = -mx; sx <= mx; ++sx) {
       const double x = c.x + sx * lx;
-      if (x < -b || x >= lx + b) continue;
+      if (periodic_x && (x < -b || x >= lx + b)) continue;
       for (int sz = -mz; sz <= mz; ++sz) {
         const double z = c.z + sz * lz;
-        if (z < -b || z >= lz + b) continue;
+        if (periodic_z && (z < -b || z >= lz + b)) continue;
         pts.push_back({WPoint(Point(x, c.y, z), w),
                        VertexInfo{static_cast<int>(i), static_cast<std::int8_t>(sx), static_cast<std::int8_t>(sz)}});
       }
     }
   }
   // The planes: spheres so large that their surface is flat to ~1e-6 of the box over the
-  // triangulated region; their geometry is never used, only their combinatorics.
+  // triangulated region; their geometry is never used, only their combinatorics. Each touches its
+  // plane at the centre of the box face.
   const double extent = std::max({lx + 4 * band, lz + 4 * band, top});
   const double big = 1e5 * extent;
-  pts.push_back({WPoint(Point(0.5 * lx, -big, 0.5 * lz), big * big), VertexInfo{kBottom, 0, 0}});
-  pts.push_back({WPoint(Point(0.5 * lx, top + big, 0.5 * lz), big * big), VertexInfo{kTop, 0, 0}});
+  const double xm = 0.5 * lx, ym = 0.5 * top, zm = 0.5 * lz;
+  pts.push_back({WPoint(Point(xm, -big, zm), big * big), VertexInfo{kBottom, 0, 0}});
+  pts.push_back({WPoint(Point(xm, top + big, zm), big * big), VertexInfo{kTop, 0, 0}});
+  if (!periodic_x) {
+    pts.push_back({WPoint(Point(-big, ym, zm), big * big), VertexInfo{kWallX0, 0, 0}});
+    pts.push_back({WPoint(Point(lx + big, ym, zm), big * big), VertexInfo{kWallX1, 0, 0}});
+  }
+  if (!periodic_z) {
+    pts.push_back({WPoint(Point(xm, ym, -big), big * big), VertexInfo{kWallZ0, 0, 0}});
+    pts.push_back({WPoint(Point(xm, ym, lz + big), big * big), VertexInfo{kWallZ1, 0, 0}});
+  }
   const std::size_t inserted = pts.size();
   rt.insert(pts.begin(), pts.end());  // spatial sort, sequential (CGAL 5.5 parallel RT3 has a race)
 
@@ -168,6 +179,16 @@ Mesh Triangulator::build(std::span<const Vec3> centers, std::span<const double> 
       mesh.vertex[i][uk] = vi.id;
       mesh.sx[i][uk] = vi.sx;
       mesh.sz[i][uk] = vi.sz;
+      // a facet made of planes only (a box edge or corner) has no area: no throat across it
+      bool sphere_facet = false;
+      for (int j = 0; j < 4; ++j)
+        if (j != k && c->vertex(j)->info().id >= 0) sphere_facet = true;
+      if (!sphere_facet) {
+        mesh.neighbor[i][uk] = -1;
+        mesh.nsx[i][uk] = 0;
+        mesh.nsz[i][uk] = 0;
+        continue;
+      }
       CellHandle nb = c->neighbor(k);
       if (rt.is_infinite(nb))
         throw GhostBandTooNarrow("pfv: a base pore touches the convex hull (ghost band too narrow "

@@ -42,6 +42,35 @@ TEST(PackingFile, RoundTripIsExact) {
   EXPECT_FALSE(fs::exists(path.string() + ".tmp" + std::to_string(::getpid()))) << "no temporary left";
 }
 
+TEST(PackingFile, WalledBoxRoundTrip) {
+  Packing p;
+  p.period_x = 0.2;
+  p.period_z = 0.08;
+  p.periodic_x = false;
+  p.centers = {{0.1, 0.0083, 0.05}};
+  p.radii = {0.0083};
+  const auto path = temp("walled.csv");
+  io::write_packing(path, p);
+  std::ifstream in(path);
+  std::string head;
+  std::getline(in, head);
+  EXPECT_EQ(head, "# fluidize packing v1 period_x=0.20000000000000001 period_z=0.080000000000000002 walls=x")
+      << "the walled axes are named in the header";
+  auto q = io::read_packing(path);
+  EXPECT_FALSE(q.periodic_x) << "walls in x read back";
+  EXPECT_TRUE(q.periodic_z) << "z stays periodic";
+  p.periodic_z = false;
+  io::write_packing(path, p);
+  q = io::read_packing(path);
+  EXPECT_FALSE(q.periodic_x || q.periodic_z) << "walls=xz read back";
+  p.periodic_x = p.periodic_z = true;
+  io::write_packing(path, p);
+  q = io::read_packing(path);
+  EXPECT_TRUE(q.periodic_x && q.periodic_z) << "no walls= token: periodic";
+  write(path, "# fluidize packing v1 period_x=1 period_z=1 walls=y\nx,y,z,radius\n0.5,0.5,0.5,0.1\n");
+  EXPECT_EQ(message_of(path), path.string() + ": line 1 walls = y: must be x, z or xz (the axes bounded by walls)");
+}
+
 TEST(PackingFile, BadInputNamesFileLineAndRule) {
   const auto path = temp("bad.csv");
   write(path, "# fluidize packing v1 period_x=1 period_z=1\nx,y,z,radius\n0.5,0.5,0.5,-1\n");

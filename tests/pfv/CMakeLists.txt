@@ -1,11 +1,11 @@
 # Tests of the pfv module.
 fluidize_add_test(pfv_tests
-  SOURCES test_pfv.cpp
+  SOURCES test_pfv.cpp test_pfv_walls.cpp
   LIBS fluidize_pfv fluidize_io fluidize_core
   LABELS "pfv;unit")
 fluidize_add_test(pfv_verification_tests
-  SOURCES test_pfv_analytic.cpp
-  LIBS fluidize_pfv fluidize_analytic fluidize_measure fluidize_core
+  SOURCES test_pfv_analytic.cpp test_pfv_walls_analytic.cpp
+  LIBS fluidize_pfv fluidize_analytic fluidize_measure fluidize_io fluidize_core
   LABELS "pfv;verification")
 # Smoke run of the permeability study (1000-sphere packing): K, band error map, VTK.
 add_test(NAME pfv_permeability_demo_smoke

@@ -1,5 +1,6 @@
 // Small test packings for the pfv tests: a dilated, jittered FCC lattice in a periodic box (no
-// overlaps, porosity set by the dilation), with a ±2 % radius spread like the paper's beads.
+// overlaps, porosity set by the dilation), with a ±2 % radius spread like the paper's beads, and
+// the same lattice inside walls.
 #pragma once
 
 #include <cmath>
@@ -34,6 +35,31 @@ inline Packing fcc_packing(int nx, int ny, int nz, double d, double dilation, do
           p.centers.push_back(c);
           p.radii.push_back(r);
         }
+  return p;
+}
+
+/// The same lattice between walls on the axes where `walled_x` / `walled_z`: along such an axis
+/// the lattice starts 0.525 d from the wall at 0 and the box ends 0.525 d past its last sphere
+/// (no sphere touches a wall). period_x / period_z are then the wall distances.
+inline Packing fcc_walled_packing(int nx, int ny, int nz, double d, double dilation, double jitter,
+                                  std::uint64_t seed, bool walled_x, bool walled_z) {
+  Packing p = fcc_packing(nx, ny, nz, d, dilation, jitter, seed);
+  const double a = std::sqrt(2.0) * d * dilation;
+  const double gap = 0.525 * d;
+  auto unwrap = [&](double v, double period) {
+    // lattice coordinate (i + b + 0.25) a, jittered; map back to (i + b) a + gap
+    double u = v - 0.25 * a;
+    if (u < -0.5 * a) u += period;
+    return u + gap;
+  };
+  if (walled_x) {
+    for (auto& c : p.centers) c.x = unwrap(c.x, p.period_x);
+    p.period_x = (nx - 0.5) * a + 2 * gap;
+  }
+  if (walled_z) {
+    for (auto& c : p.centers) c.z = unwrap(c.z, p.period_z);
+    p.period_z = (nz - 0.5) * a + 2 * gap;
+  }
   return p;
 }
 
