@@ -10,7 +10,9 @@
 namespace fluidize::coupling {
 
 DemGranular::DemGranular(const Packing& packing, const dem::SystemConfig& config)
-    : sys_(packing, config) {}
+    : sys_(packing, config),
+      periodic_x_(config.boundaries.periodic_x),
+      periodic_z_(config.boundaries.periodic_z) {}
 
 void DemGranular::set_external(std::span<const Vec3> force, std::span<const Vec3> torque) {
   auto f = sys_.external_forces();
@@ -19,11 +21,8 @@ void DemGranular::set_external(std::span<const Vec3> force, std::span<const Vec3
   std::copy(torque.begin(), torque.begin() + static_cast<std::ptrdiff_t>(std::min(torque.size(), t.size())), t.begin());
 }
 
-PfvFlow::PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, double period_x,
-                 double period_z)
-    : params_(params), flow_(params), inlet_(inlet) {
-  box_.period_x = period_x;
-  box_.period_z = period_z;
+PfvFlow::PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, const pfv::FlowBox& box)
+    : params_(params), flow_(params), inlet_(inlet), box_(box) {
   box_.top = 0.0;  // follows the top of the packing at each remesh
   flow_.set_injection(inlet_);
 }

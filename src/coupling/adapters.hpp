@@ -18,6 +18,8 @@ class DemGranular final : public GranularModel {
   [[nodiscard]] double time_step() const override { return sys_.dt(); }
   [[nodiscard]] double period_x() const override { return sys_.period_x(); }
   [[nodiscard]] double period_z() const override { return sys_.period_z(); }
+  [[nodiscard]] bool periodic_x() const override { return periodic_x_; }
+  [[nodiscard]] bool periodic_z() const override { return periodic_z_; }
   [[nodiscard]] std::span<const Vec3> positions() const override { return sys_.positions(); }
   [[nodiscard]] std::span<const Vec3> velocities() const override { return sys_.velocities(); }
   [[nodiscard]] std::span<const double> radii() const override { return sys_.radii(); }
@@ -29,12 +31,15 @@ class DemGranular final : public GranularModel {
 
  private:
   dem::System sys_;
+  bool periodic_x_, periodic_z_;
 };
 
 class PfvFlow final : public FlowModel {
  public:
-  /// `inlet` gives the shape, centre and width; its flux is replaced by set_injection().
-  PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, double period_x, double period_z);
+  /// `inlet` gives the shape, centre and width; its flux is replaced by set_injection(). `box`
+  /// gives the periods or wall distances and which axes are walled; its top is ignored (the
+  /// free top follows the packing at each remesh).
+  PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, const pfv::FlowBox& box);
   void remesh(std::span<const Vec3> positions, std::span<const double> radii) override;
   void set_injection(double Q) override;
   double solve(std::span<const Vec3> positions, std::span<const Vec3> velocities) override;

@@ -121,6 +121,10 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   }
   if (packing.size() < 4) throw bad_input(pf, "spheres", std::to_string(packing.size()), "must be at least 4");
   const double l = packing.period_x, s = packing.period_z;
+  // The box: periodic, or walled on the axes the packing was made between walls (its header's
+  // walls=; a deposit scenario's box.periodic_x / box.periodic_z). The DEM walls and the pore
+  // model's no-flux walls are the same planes x = 0, l and z = 0, s.
+  const bool periodic_x = packing.periodic_x, periodic_z = packing.periodic_z;
   const double D = measure::mean_diameter(packing.radii);
   const double width = c.shape == "band" ? c.a_star * l : c.disc_diameter;
   if (c.shape == "disc" && width > std::min(l, s))
@@ -163,6 +167,8 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   sc.dt_factor = c.timestep_factor;
   sc.local_damping = c.local_damping;
   sc.threads = static_cast<int>(c.threads);
+  sc.boundaries.periodic_x = periodic_x;
+  sc.boundaries.periodic_z = periodic_z;
   DemGranular granular(packing, sc);
   res.dt = granular.time_step();
 
@@ -182,10 +188,11 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   const BedState bed0 = measure_bed(ls, granular);
   res.aspect = bed0.height / l;
   // The pore model's own permeability of the initial layer, to calibrate Kozeny–Carman.
+  const pfv::FlowBox flow_box{l, s, 0.0, periodic_x, periodic_z};
   pfv::PermeabilityResult perm;
   for (;;) {  // widen the ghost band if this packing needs it (see PfvFlow::remesh)
     try {
-      perm = pfv::measure_permeability(granular.positions(), granular.radii(), l, s, fp);
+      perm = pfv::measure_permeability(granular.positions(), granular.radii(), flow_box, fp);
       break;
     } catch (const std::runtime_error& e) {
       if (std::string(e.what()).find("ghost") == std::string::npos || fp.ghost_band >= 10.0) throw;
@@ -196,7 +203,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   res.kappa0_kc = kozeny_carman_kappa0(bed0.porosity);
   res.scales.kc_factor = res.kappa0_pfv / res.kappa0_kc;
   ls.scales = res.scales;
-  PfvFlow flow(fp, inlet, l, s);
+  PfvFlow flow(fp, inlet, flow_box);
   if (c.shape == "band") {
     res.analytic_slope = analytic::band_inlet_pressure(
         analytic::make_band(res.aperture_star, std::clamp(res.aspect, 0.02, 50.0), 1.0));
@@ -218,6 +225,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   nlohmann::json j;
   j["packing"] = pf;
   j["particles"] = res.particles;
+  j["walls"] = std::string(periodic_x ? "" : "x") + (periodic_z ? "" : "z");
   j["levels"] = sum.levels.size();
   j["steps"] = t.steps;
   j["dt_s"] = res.dt;

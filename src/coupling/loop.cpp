@@ -19,7 +19,10 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-double wrap_delta(double d, double period) { return d - period * std::floor(d / period + 0.5); }
+// minimum image along a periodic axis; a period <= 0 marks a walled axis (no image)
+double wrap_delta(double d, double period) {
+  return period > 0.0 ? d - period * std::floor(d / period + 0.5) : d;
+}
 
 }  // namespace
 
@@ -64,7 +67,11 @@ BedState measure_bed(const LoopSettings& s, const GranularModel& g) {
 }
 
 InjectionLoop::InjectionLoop(LoopSettings settings, GranularModel& granular, FlowModel& flow)
-    : s_(std::move(settings)), g_(granular), f_(flow) {
+    : s_(std::move(settings)),
+      g_(granular),
+      f_(flow),
+      image_x_(granular.periodic_x() ? granular.period_x() : 0.0),
+      image_z_(granular.periodic_z() ? granular.period_z() : 0.0) {
   s_.check();
   const std::size_t n = g_.size();
   force_.assign(n, Vec3{});
@@ -92,9 +99,9 @@ void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_in
     if (s_.fluid_interval > 1 && at_solve_.size() == pos.size() && since_solve_ > 0) {
       const double elapsed = static_cast<double>(since_solve_) * dt;
       for (std::size_t i = 0; i < pos.size(); ++i)
-        mean_vel_[i] = Vec3{wrap_delta(pos[i].x - at_solve_[i].x, g_.period_x()),
+        mean_vel_[i] = Vec3{wrap_delta(pos[i].x - at_solve_[i].x, image_x_),
                             pos[i].y - at_solve_[i].y,
-                            wrap_delta(pos[i].z - at_solve_[i].z, g_.period_z())} / elapsed;
+                            wrap_delta(pos[i].z - at_solve_[i].z, image_z_)} / elapsed;
       vel = mean_vel_;
     }
     p_inlet = f_.solve(pos, vel);
@@ -127,7 +134,7 @@ void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_in
   t0 = Clock::now();
   bool due = s_.remesh_interval > 0 && since_remesh_ >= s_.remesh_interval;
   if (!due && s_.remesh_displacement > 0.0)
-    due = max_displacement(g_.positions(), at_remesh_, g_.period_x(), g_.period_z()) > s_.remesh_displacement;
+    due = max_displacement(g_.positions(), at_remesh_, image_x_, image_z_) > s_.remesh_displacement;
   t_.other_s += seconds_since(t0);
   if (due) {
     remesh();

@@ -83,7 +83,8 @@ struct BedState {
 };
 BedState measure_bed(const LoopSettings& s, const GranularModel& g);
 
-/// Largest displacement between two position sets, by the minimum image in x and z.
+/// Largest displacement between two position sets, by the minimum image in x and z (a period
+/// <= 0: a walled axis, no image).
 double max_displacement(std::span<const Vec3> a, std::span<const Vec3> b, double period_x,
                         double period_z);
 
@@ -100,6 +101,7 @@ class InjectionLoop {
   LoopSettings s_;
   GranularModel& g_;
   FlowModel& f_;
+  double image_x_, image_z_;  // periods of the periodic axes, 0 for a walled axis
   std::vector<Vec3> force_, torque_, at_remesh_, at_solve_, mean_vel_;
   long since_remesh_ = 0, since_solve_ = 0;
   double sim_time_ = 0.0;

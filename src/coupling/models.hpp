@@ -14,8 +14,8 @@
 
 namespace fluidize::coupling {
 
-/// The particle side: spheres in the box periodic in x and z, bottom at y = 0, gravity on the
-/// buoyant weight (the fluid solves the excess pressure).
+/// The particle side: spheres in the box periodic in x and z (or walled on either axis), bottom at
+/// y = 0, gravity on the buoyant weight (the fluid solves the excess pressure).
 class GranularModel {
  public:
   virtual ~GranularModel() = default;
@@ -23,6 +23,9 @@ class GranularModel {
   [[nodiscard]] virtual double time_step() const = 0;               ///< dt [s]
   [[nodiscard]] virtual double period_x() const = 0;                ///< l [m]
   [[nodiscard]] virtual double period_z() const = 0;                ///< s [m]
+  /// false: walls at x = 0 and x = l instead of a period (positions are not wrapped)
+  [[nodiscard]] virtual bool periodic_x() const { return true; }
+  [[nodiscard]] virtual bool periodic_z() const { return true; }  ///< the same along z
   [[nodiscard]] virtual std::span<const Vec3> positions() const = 0;   ///< centres, wrapped [m]
   [[nodiscard]] virtual std::span<const Vec3> velocities() const = 0;  ///< [m/s]
   [[nodiscard]] virtual std::span<const double> radii() const = 0;     ///< [m]

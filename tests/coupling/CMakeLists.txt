@@ -3,7 +3,7 @@ fluidize_add_test(coupling_tests
   LIBS fluidize_coupling fluidize_measure LABELS "unit;coupling")
 fluidize_add_test(coupling_smoke_tests
   SOURCES test_smoke.cpp
-  LIBS fluidize_coupling LABELS "smoke;coupling")
+  LIBS fluidize_coupling fluidize_io LABELS "smoke;coupling")
 
 # The study smoke run through the command line, and its bad-input path (exit status 2, message
 # naming the file).

@@ -7,8 +7,10 @@
 #include <fstream>
 #include <string>
 
+#include "coupling/adapters.hpp"
 #include "coupling/config.hpp"
 #include "coupling/inject_run.hpp"
+#include "io/packing_file.hpp"
 
 using namespace fluidize;
 using namespace fluidize::coupling;
@@ -16,6 +18,9 @@ using namespace fluidize::coupling;
 namespace {
 
 std::filesystem::path study(const char* f) { return std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/inject" / f; }
+std::filesystem::path experiment(const char* f) {
+  return std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/experiment" / f;
+}
 
 std::filesystem::path out_dir(const char* name) {
   auto d = std::filesystem::path(FLUIDIZE_BINARY_DIR) / "tests/coupling/out" / name;
@@ -102,4 +107,64 @@ TEST(InjectSmoke, SolvingEveryFourthStepKeepsLevelPressures) {
     EXPECT_NEAR(b.summary.levels[i].p_star, a.summary.levels[i].p_star, 0.02 * a.summary.levels[i].p_star)
         << "fluid solved every 4 steps: level p* within 2 % of every-step solving (level " << i << ")";
   EXPECT_LT(b.summary.timings.solves, a.summary.timings.solves / 3) << "about a quarter of the solves";
+}
+
+TEST(InjectSmoke, WalledBoxWithDiscOrificeRuns) {
+  // the experiment's walled box (walls from the packing header) and its 14 mm disc orifice
+  const auto c = load_inject_config(experiment("smoke.toml"));
+  InjectOptions o;
+  o.out = out_dir("walled");
+  o.quiet = true;
+  const auto res = run_inject(c, o);
+  EXPECT_EQ(res.json["walls"], "xz") << "the walled packing gives a walled run";
+  const auto& L = res.summary.levels;
+  ASSERT_EQ(L.size(), 3u) << "three levels";
+  for (const auto& r : L) {
+    EXPECT_TRUE(std::isfinite(r.p_inlet_pa)) << "finite inlet pressure at Q = " << r.Q;
+    EXPECT_GT(r.p_inlet_pa, 0.0) << "positive inlet pressure at Q = " << r.Q;
+  }
+  EXPECT_GT(L[1].p_inlet_pa, L[0].p_inlet_pa) << "more flux, more inlet pressure";
+  EXPECT_LT(res.summary.max_mass_residual, 1e-6) << "mass balance of every solve, walls included";
+}
+
+TEST(InjectSmoke, DemAndPoreWallsHoldTheLayerAndFeelTheFlow) {
+  // the adapters on the walled layer: the DEM walls keep every centre inside (the pore model
+  // refuses a centre beyond a wall), and the pore model's lateral walls feel the flow
+  const Packing p = io::read_packing(experiment("smoke_packing.csv"));
+  ASSERT_FALSE(p.periodic_x || p.periodic_z) << "walled smoke layer";
+  dem::SystemConfig sc;
+  sc.fluid_density = 850.0;
+  sc.contact.friction_deg = 5.0;
+  sc.boundaries.periodic_x = sc.boundaries.periodic_z = false;
+  DemGranular g(p, sc);
+  EXPECT_FALSE(g.periodic_x() || g.periodic_z()) << "the granular model reports its walls";
+  pfv::Injection inlet{pfv::Aperture::disc, 0.5 * p.period_x, 0.5 * p.period_z, 0.014, 0.0};
+  pfv::FlowParams fp;
+  fp.threads = 1;  // as run.threads = 1 in the scenarios
+  PfvFlow f(fp, inlet, {p.period_x, p.period_z, 0.0, false, false});
+  f.remesh(g.positions(), g.radii());
+  f.set_injection(2e-3);  // above the smoke layer's fluidization: the grains over the orifice move
+  std::vector<Vec3> force, torque;
+  for (int k = 0; k < 400; ++k) {
+    if (k % 100 == 0) f.remesh(g.positions(), g.radii());
+    (void)f.solve(g.positions(), g.velocities());
+    f.forces(force, torque);
+    g.set_external(force, torque);
+    g.step();
+  }
+  f.remesh(g.positions(), g.radii());
+  (void)f.solve(g.positions(), g.velocities());
+  f.forces(force, torque);
+  for (const Vec3& x : g.positions()) {
+    ASSERT_GT(x.x, 0.0) << "centre inside the wall x = 0";
+    ASSERT_LT(x.x, p.period_x) << "centre inside the wall x = L";
+    ASSERT_GT(x.z, 0.0) << "centre inside the wall z = 0";
+    ASSERT_LT(x.z, p.period_z) << "centre inside the wall z = S";
+  }
+  const auto& s = f.solver();
+  EXPECT_LT(s.wall_force(pfv::Wall::x0).x, 0.0) << "pressure pushes the wall x = 0 outwards";
+  EXPECT_GT(s.wall_force(pfv::Wall::x1).x, 0.0) << "pressure pushes the wall x = L outwards";
+  EXPECT_LT(s.wall_force(pfv::Wall::z0).z, 0.0) << "pressure pushes the wall z = 0 outwards";
+  EXPECT_GT(s.wall_force(pfv::Wall::z1).z, 0.0) << "pressure pushes the wall z = S outwards";
+  EXPECT_LT(f.mass_residual(), 1e-9) << "mass balance of the last solve";
 }
