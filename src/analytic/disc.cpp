@@ -168,10 +168,15 @@ DiscThresholds DiscModel::thresholds() const {
   // Fluidized where sigma'_0 (y/H - 1) + Q f(y) >= 0  <=>  Q >= g(y) = sigma'_0 (1 - y/H) / f(y).
   constexpr int kN = 200;
   const double g_top = s_.sigma0 / s_.H / top_slope_unit();
-  auto g = [&](double y) { return y >= s_.H ? g_top : s_.sigma0 * (1.0 - y / s_.H) / axis_unit(y); };
+  // At the surface both 1 - y/H and f(y) vanish: a y one rounding below H (H i / kN with
+  // i = kN need not give H back) would divide round-off by round-off, so the top ulps take the
+  // limit g_top.
+  auto g = [&](double y) {
+    return y >= s_.H * (1.0 - 1e-12) ? g_top : s_.sigma0 * (1.0 - y / s_.H) / axis_unit(y);
+  };
   std::vector<double> gs(kN + 1), ys(kN + 1);
   for (int i = 0; i <= kN; ++i) {
-    ys[i] = s_.H * i / kN;
+    ys[i] = i == kN ? s_.H : s_.H * i / kN;
     gs[i] = g(ys[i]);
   }
   auto refine = [&](std::ptrdiff_t i, double sign) {

@@ -72,6 +72,22 @@ TEST(Disc, ThresholdsConsistent) {
   EXPECT_EQ(m.cavity_height(1.001 * t.chimney_Q), s.H) << "chimney reaches the surface";
 }
 
+TEST(Disc, ThresholdsDoNotDependOnTheRoundingOfTheTopHeight) {
+  // H = 0.10935048919953894: H * 200 / 200 is one ulp below H; the surface point must still take
+  // the limit of the criterion there (it once gave a cavity onset at Q = 4.4e-7 m^3/s at y = H)
+  DiscSetup s;
+  s.D = 0.02;
+  s.porosity = 0.423;
+  s.kappa0 = 0.00106861;
+  s.H = 0.10935048919953894;
+  const DiscThresholds t = DiscModel{s}.thresholds();
+  s.H = 0.109;
+  const DiscThresholds t1 = DiscModel{s}.thresholds();
+  EXPECT_EQ(t.cavity_y, 0.0) << "the cavity starts at the orifice";
+  EXPECT_NEAR(t.cavity_Q, t1.cavity_Q, 0.01 * t1.cavity_Q)
+      << "cavity onset continuous in H (H = 0.10935 vs 0.109)";
+}
+
 TEST(Disc, BadInput) {
   DiscSetup s;
   s.d = 0.1;  // wider than the depth 0.08
