@@ -240,6 +240,8 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   j["kappa0_pfv"] = res.kappa0_pfv;
   j["kappa0_kc"] = res.kappa0_kc;
   j["porosity_pfv"] = perm.porosity;
+  j["kappa0_pfv_bulk"] = perm.K_bulk * c.viscosity / (D * D);
+  j["height_equivalent_m"] = perm.height_equivalent;
   j["initial_porosity"] = sum.initial_porosity;
   j["final_porosity"] = sum.final_porosity;
   j["initial_height_m"] = sum.initial_height;

@@ -16,3 +16,10 @@ add_test(NAME inject_cli_bad_input
   COMMAND fluidize inject ${PROJECT_SOURCE_DIR}/studies/inject/no_such.toml --out ${PROJECT_BINARY_DIR}/tests/coupling/out/bad)
 set_tests_properties(inject_cli_bad_input PROPERTIES LABELS "unit;coupling"
   PASS_REGULAR_EXPRESSION "no_such.toml: scenario = .*must be a readable TOML file")
+
+# Smoke variant of the experiment study (walled box, disc orifice, three flow rates): the run
+# script checks every inlet pressure finite and positive, the mass balance and the walls.
+add_test(NAME experiment_smoke
+  COMMAND ${CMAKE_COMMAND} -E env FLUIDIZE_BIN=$<TARGET_FILE:fluidize>
+          ${PROJECT_SOURCE_DIR}/studies/experiment/run ${PROJECT_BINARY_DIR}/smoke/experiment smoke)
+set_tests_properties(experiment_smoke PROPERTIES LABELS "smoke;coupling" TIMEOUT 300)
