@@ -54,8 +54,9 @@ void register_deposit(CLI::App& parent, Action& action) {
   auto o = std::make_shared<Opts>();
   auto* cmd = parent.add_subcommand(
       "deposit",
-      "Gravitational deposition of a random cloud of spheres into a settled layer (periodic x/z, "
-      "bottom plane). Writes packing.csv, summary.json, series.csv (and vtk/ when "
+      "Gravitational deposition of a random cloud of spheres into a settled layer (periodic or "
+      "walled x/z, bottom plane; walls are recorded in the packing header). Writes packing.csv, "
+      "summary.json, series.csv (and vtk/ when "
       "deposit.vtk_interval > 0) in --out.");
   cmd->add_option("scenario", o->scenario, "scenario TOML file (see --help-scenario)");
   cmd->add_option("--out", o->out, "output folder (created)");

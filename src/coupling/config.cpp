@@ -27,6 +27,9 @@ Schema build_schema() {
         string_param("packing.deposit", "", {},
                      "instead of a file: a `fluidize deposit` scenario, relative to this file; the "
                      "layer is deposited first and written to packing.csv in --out")}},
+      {"box", "Lateral boundaries (the layer must have been made in the same box: its packing header's walls=)",
+       {bool_param("box.periodic_x", true, "periodic along x (false: walls at x = 0 and l for the grains and the fluid)"),
+        bool_param("box.periodic_z", true, "periodic along z (false: walls at z = 0 and s for the grains and the fluid)")}},
       {"particles", "Grains (same keys and meaning as in the deposit scenario)",
        {real_param("particles.density", "kg/m^3", 2230.0, 0.0, 1e5, "grain density rho_s", true)}},
       {"contact", "Contact law (same keys as in the deposit scenario)",
@@ -104,6 +107,10 @@ InjectConfig read_inject_config(const io::Scenario& s) {
   if (!c.packing_file.empty() && c.packing_file.is_relative()) c.packing_file = s.dir() / c.packing_file;
   if (!c.deposit_scenario.empty() && c.deposit_scenario.is_relative())
     c.deposit_scenario = s.dir() / c.deposit_scenario;
+
+  c.scenario_file = s.file();
+  c.periodic_x = s.flag("box.periodic_x");
+  c.periodic_z = s.flag("box.periodic_z");
 
   c.density = s.real("particles.density");
   c.young = s.real("contact.young");

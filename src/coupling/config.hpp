@@ -15,9 +15,15 @@
 namespace fluidize::coupling {
 
 struct InjectConfig {
+  std::string scenario_file;  ///< the scenario's file name (for messages about rules found later)
+
   // [packing]
   std::filesystem::path packing_file;  ///< packing.file: fluidize v1 packing, relative to the scenario
   std::filesystem::path deposit_scenario;  ///< packing.deposit: deposit scenario (instead of a file)
+
+  // [box] — must match the box the layer was made in (the packing header's walls=)
+  bool periodic_x = true;  ///< box.periodic_x; false: walls at x = 0 and l (grains and fluid)
+  bool periodic_z = true;  ///< box.periodic_z; false: walls at z = 0 and s (grains and fluid)
 
   // [particles], [contact], [time] — same keys and meaning as in the deposit scenario
   double density = 2230.0;        ///< particles.density ρs [kg/m³]

@@ -101,11 +101,29 @@ class FileObserver final : public LoopObserver {
 
 InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   // --- inputs, checked before any output ------------------------------------------------------
+  // The box: periodic, or walled on the axes of box.periodic_x / box.periodic_z = false, which
+  // must be the box the layer was made in (the packing header's walls=; a deposit scenario's
+  // box): a periodic layer has spheres across x = 0 that walls would cut, a walled one a loose
+  // seam across a period. The DEM walls and the pore model's no-flux walls are the same planes
+  // x = 0, l and z = 0, s.
+  const bool periodic_x = c.periodic_x, periodic_z = c.periodic_z;
+  const std::string scenario = c.scenario_file.empty() ? "scenario" : c.scenario_file;
+  auto same_box = [&](const std::string& layer_file, const char* key, bool value, bool layer, char axis) {
+    if (value == layer) return;
+    throw bad_input(scenario, key, value ? "true" : "false",
+                    fmt::format("must be {}: the layer {} is made {} along {} (a packing header "
+                                "names its walled axes: walls=x, z or xz)",
+                                layer ? "true" : "false", layer_file, layer ? "periodic" : "between walls", axis));
+  };
   // A deposit scenario is validated now (bad input before any output), deposited after the
   // output folder exists.
   std::optional<dem::DepositParams> dep;
-  if (!c.deposit_scenario.empty())
+  if (!c.deposit_scenario.empty()) {
     dep = dem::deposit_params(io::Scenario(c.deposit_scenario, dem::deposit_schema()));
+    const std::string ds = c.deposit_scenario.string();
+    same_box(ds, "box.periodic_x", periodic_x, dep->system.boundaries.periodic_x, 'x');
+    same_box(ds, "box.periodic_z", periodic_z, dep->system.boundaries.periodic_z, 'z');
+  }
   Packing packing;
   std::string pf;
   if (dep) {
@@ -121,10 +139,8 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   }
   if (packing.size() < 4) throw bad_input(pf, "spheres", std::to_string(packing.size()), "must be at least 4");
   const double l = packing.period_x, s = packing.period_z;
-  // The box: periodic, or walled on the axes the packing was made between walls (its header's
-  // walls=; a deposit scenario's box.periodic_x / box.periodic_z). The DEM walls and the pore
-  // model's no-flux walls are the same planes x = 0, l and z = 0, s.
-  const bool periodic_x = packing.periodic_x, periodic_z = packing.periodic_z;
+  same_box(pf, "box.periodic_x", periodic_x, packing.periodic_x, 'x');
+  same_box(pf, "box.periodic_z", periodic_z, packing.periodic_z, 'z');
   const double D = measure::mean_diameter(packing.radii);
   const double width = c.shape == "band" ? c.a_star * l : c.disc_diameter;
   if (c.shape == "disc" && width > std::min(l, s))

@@ -84,6 +84,15 @@ TEST(InjectConfig, StudyScenariosAreValid) {
   const auto a09 = load_inject_config(dir / "paper_a09.toml");
   EXPECT_DOUBLE_EQ(a09.a_star, 0.9);
   EXPECT_EQ(load_inject_config(dir / "paper.toml").level_values().size(), 80u) << "paper cycle: 80 levels";
+  const auto paper = load_inject_config(dir / "paper.toml");
+  EXPECT_TRUE(paper.periodic_x && paper.periodic_z) << "box.periodic_x/z default to the periodic box";
+  const auto exp = std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/experiment";
+  for (const char* f : {"smoke.toml", "upscaled.toml", "real.toml"}) {
+    const auto e = load_inject_config(exp / f);
+    EXPECT_FALSE(e.periodic_x || e.periodic_z) << f << ": the experiment's box is walled in x and z";
+    EXPECT_EQ(e.shape, "disc") << f << ": disc orifice";
+    EXPECT_DOUBLE_EQ(e.disc_diameter, 0.014) << f << ": the 14 mm orifice";
+  }
 }
 
 TEST(InjectConfig, DocsScenarioHoldsTheGeneratedTable) {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "core/error.hpp"
 #include "coupling/adapters.hpp"
 #include "coupling/config.hpp"
 #include "coupling/inject_run.hpp"
@@ -125,6 +126,26 @@ TEST(InjectSmoke, WalledBoxWithDiscOrificeRuns) {
   }
   EXPECT_GT(L[1].p_inlet_pa, L[0].p_inlet_pa) << "more flux, more inlet pressure";
   EXPECT_LT(res.summary.max_mass_residual, 1e-6) << "mass balance of every solve, walls included";
+}
+
+TEST(InjectSmoke, BoxKeysMustMatchTheLayer) {
+  auto c = load_inject_config(experiment("smoke.toml"));
+  c.periodic_x = true;  // the smoke layer was deposited between walls in x and z
+  InjectOptions o;
+  o.out = out_dir("walled_mismatch");
+  o.quiet = true;
+  std::string msg;
+  try {
+    (void)run_inject(c, o);
+  } catch (const InputError& e) {
+    msg = e.what();
+  }
+  EXPECT_EQ(msg, c.scenario_file + ": box.periodic_x = true: must be false: the layer " +
+                     experiment("smoke_packing.csv").string() +
+                     " is made between walls along x (a packing header names its walled axes: "
+                     "walls=x, z or xz)")
+      << "a periodic run on a walled layer is refused, naming the scenario, key, value and rule";
+  EXPECT_FALSE(std::filesystem::exists(o.out)) << "nothing written before the check";
 }
 
 TEST(InjectSmoke, DemAndPoreWallsHoldTheLayerAndFeelTheFlow) {
