@@ -150,6 +150,25 @@ TEST(DemDeposit, SmokeReachesEquilibriumDenseAndWithoutLargeOverlap) {
     ASSERT_GE(r.packing.centers[i].y, r.packing.radii[i] * 0.99) << "no sphere sinks into the bottom";
 }
 
+TEST(DemDeposit, WalledScenariosAndTheirPackingsNameTheWalls) {
+  const std::string root = FLUIDIZE_SOURCE_DIR;
+  for (const char* f : {"/studies/deposit/walled_1000.toml", "/studies/experiment/deposit_smoke.toml",
+                        "/studies/experiment/deposit_upscaled.toml", "/studies/experiment/deposit_real.toml"}) {
+    const DepositParams p = deposit_params(io::Scenario(root + f, deposit_schema()));
+    EXPECT_FALSE(p.system.boundaries.periodic_x || p.system.boundaries.periodic_z) << f << ": walls in x and z";
+  }
+  // the walls travel with the packing: the cloud, the system's packing and the spatial sort keep them
+  DepositParams p = deposit_params(io::Scenario(root + "/studies/experiment/deposit_smoke.toml", deposit_schema()));
+  p.count = 20;
+  const Packing cloud = random_cloud(p);
+  EXPECT_FALSE(cloud.periodic_x || cloud.periodic_z) << "random cloud in the walled box";
+  const System sys(cloud, p.system);
+  Packing out = sys.packing();
+  EXPECT_FALSE(out.periodic_x || out.periodic_z) << "System::packing() names the walls";
+  sort_spatially(out, p.diameter);
+  EXPECT_FALSE(out.periodic_x || out.periodic_z) << "sort_spatially keeps the walls";
+}
+
 TEST(DemDeposit, SlabPorosityOfOneSphereIsExact) {
   Packing p;
   p.period_x = 0.1;
