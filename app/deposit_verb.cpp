@@ -130,8 +130,9 @@ void register_deposit(CLI::App& parent, Action& action) {
   auto o = std::make_shared<ScenarioOptions>();
   auto* cmd = parent.add_subcommand(
       "deposit",
-      "Gravitational deposition of a random cloud of spheres into a settled layer (periodic x/z, "
-      "bottom plane). Writes packing.csv, summary.json, series.csv (and vtk/ when "
+      "Gravitational deposition of a random cloud of spheres into a settled layer (periodic or "
+      "walled x/z, bottom plane; walls are recorded in the packing header). Writes packing.csv, "
+      "summary.json, series.csv (and vtk/ when "
       "deposit.vtk_interval > 0) in --out.");
   add_scenario_options(cmd, *o);
   cmd->callback([o, &action] {

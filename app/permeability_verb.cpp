@@ -68,9 +68,15 @@ BandCheck band_check(pfv::FlowSolver& flow, const Packing& p, double k, double h
 }
 
 
+/// "" for a periodic box, else the walled axes ("x", "z", "xz"), as in the packing header.
+std::string walls_of(const Packing& p) {
+  return std::string(p.periodic_x ? "" : "x") + (p.periodic_z ? "" : "z");
+}
+
 void print_text(const Packing& p, const pfv::PermeabilityResult& r) {
-  fmt::print("spheres {}  pores {}  throats {}  porosity {:.4f}  H {:.4g} m  D {:.4g} m\n", p.size(), r.cells,
-             r.throats, r.porosity, r.height, r.diameter);
+  const std::string walls = walls_of(p);
+  fmt::print("spheres {}  pores {}  throats {}  porosity {:.4f}  H {:.4g} m  D {:.4g} m  {}\n", p.size(), r.cells,
+             r.throats, r.porosity, r.height, r.diameter, walls.empty() ? "periodic box" : "walls in " + walls);
   fmt::print("K = {:.5g} m^2/(Pa s)  kappa0 = K mu/D^2 = {:.5g}  (Kozeny-Carman K = {:.5g})\n", r.K, r.kappa0,
              r.K_kozeny_carman);
   const auto& t = r.timings;
@@ -86,6 +92,7 @@ nlohmann::json summary_json(const Packing& p, const pfv::PermeabilityResult& r, 
   j["cells"] = r.cells;
   j["throats"] = r.throats;
   j["spheres"] = p.size();
+  j["walls"] = walls_of(p);
   j["free_cells"] = r.free_cells;
   j["height_m"] = r.height;
   j["mean_diameter_m"] = r.diameter;
@@ -156,7 +163,9 @@ void register_permeability(CLI::App& parent, Action& action) {
       if (p.size() < 4)
         throw bad_input(o->packing, "spheres", std::to_string(p.size()), "must be >= 4");
       pfv::FlowSolver flow(o->params);
-      flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});  // the one triangulation
+      // the one triangulation, in the packing's box: periodic, or walled on the axes its header
+      // names (walls=); a centred band sees the same problem in both by symmetry
+      flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0, p.periodic_x, p.periodic_z});
       const pfv::PermeabilityResult r = pfv::measure_permeability(flow, p.radii, p.period_x, p.period_z);
       if (!o->vtk.empty()) io::write_network_vtp(std::filesystem::path(o->vtk) / "pore_network.vtp", flow.network());
       BandCheck bc;

@@ -102,6 +102,8 @@ class ParamSource {
   virtual ~ParamSource() = default;
   [[nodiscard]] virtual const ParamValues& values() const = 0;
   [[nodiscard]] virtual InputError error(const std::string& key, const std::string& rule) const = 0;
+  /// The file (or `--set`) that set `key`, for an error found after the scenario is read.
+  [[nodiscard]] virtual std::string origin(const std::string& /*key*/) const { return "scenario"; }
 };
 
 /// A field of a struct outside its spec (ParamTable::check).

@@ -101,7 +101,7 @@ const ParamTable<OutputParams>& output_table() {
 
 const Schema& inject_schema() {
   static const Schema schema = {  // immutable list of the module tables, built once
-      &packing_table(),          &dem::particles_table(), &dem::contact_table(),
+      &packing_table(),          &dem::walls_table(),     &dem::particles_table(), &dem::contact_table(),
       &dem::damping_table(),     &dem::time_table(),      &dem::neighbour_table(),
       &dem::buoyancy_table(),    &pfv::fluid_table(),     &injection_table(),
       &schedule_table(),         &remesh_table(),         &measure_table(),
@@ -140,7 +140,9 @@ InjectConfig read_inject_config(const ParamSource& s) {
   if (c.packing.file.empty() == c.packing.deposit.empty())
     throw s.error("packing.file", "give exactly one of packing.file (a packing) and packing.deposit "
                                   "(a deposit scenario)");
-  c.granular = dem::system_config(s);  // threads from [run] too
+  c.granular = dem::system_config(s);  // threads from [run] too, walls from [box]
+  c.box_origin_x = s.origin("box.periodic_x");
+  c.box_origin_z = s.origin("box.periodic_z");
   pfv::fluid_table().read(s, c.flow);
   run_table().read(s, c.run);
   c.flow.threads = c.run.threads;

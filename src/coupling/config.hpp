@@ -78,7 +78,10 @@ struct OutputParams {
 
 struct InjectConfig {
   PackingSource packing;
-  dem::SystemConfig granular;  ///< engine: grain and fluid density, contact, time step, threads
+  /// Engine: grain and fluid density, contact, time step, threads, and the box's walls
+  /// (box.periodic_x / box.periodic_z, which must be the box the layer was made in).
+  dem::SystemConfig granular;
+  std::string box_origin_x = "scenario", box_origin_z = "scenario";  ///< files that set them
   pfv::FlowParams flow;        ///< pore flow: viscosity, solver, ghost band, threads
   InletParams injection;
   ScheduleParams schedule;

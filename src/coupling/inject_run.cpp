@@ -108,14 +108,33 @@ struct Layer {
   nlohmann::json deposit;    ///< the deposit scenario's record (null for a file)
 };
 
-Layer load_layer(const PackingSource& src, const InjectOptions& opt) {
+/// The box of the scenario (box.periodic_x / box.periodic_z) must be the one the layer was made
+/// in: its packing header's walls=, or its deposit scenario's box. A periodic layer has spheres
+/// across x = 0 that walls would cut, a walled one a loose seam across a period. The DEM walls
+/// and the pore model's no-flux walls are then the same planes x = 0, l and z = 0, s.
+void check_same_box(const InjectConfig& c, const std::string& layer, bool made_x, bool made_z) {
+  auto same = [&](const std::string& origin, const char* key, bool value, bool made, char axis) {
+    if (value == made) return;
+    throw bad_input(origin, key, value ? "true" : "false",
+                    fmt::format("must be {}: the layer {} is made {} along {} (a packing header "
+                                "names its walled axes: walls=x, z or xz)",
+                                made ? "true" : "false", layer, made ? "periodic" : "between walls", axis));
+  };
+  same(c.box_origin_x, "box.periodic_x", c.granular.boundaries.periodic_x, made_x, 'x');
+  same(c.box_origin_z, "box.periodic_z", c.granular.boundaries.periodic_z, made_z, 'z');
+}
+
+Layer load_layer(const InjectConfig& c, const InjectOptions& opt) {
+  const PackingSource& src = c.packing;
   Layer layer;
   if (src.deposit.empty()) {
     layer.packing = io::read_packing(src.file);
     layer.source = src.file.string();
+    check_same_box(c, layer.source, layer.packing.periodic_x, layer.packing.periodic_z);
   } else {
     const io::Scenario sc(src.deposit, dem::deposit_schema());
     const dem::DepositParams dep = dem::deposit_params(sc);
+    check_same_box(c, src.deposit.string(), dep.system.boundaries.periodic_x, dep.system.boundaries.periodic_z);
     layer.deposit = sc.record();
     io::ensure_output_dir(opt.out);
     if (!opt.quiet) fmt::print(stderr, "inject: depositing {} spheres ({})\n", dep.count, src.deposit.string());
@@ -169,9 +188,10 @@ struct Calibration {
   pfv::PermeabilityResult perm;
   double kappa0_kc = 0.0;
 };
-Calibration calibrate(const pfv::FlowParams& fp, const GranularModel& g, double porosity) {
+Calibration calibrate(const pfv::FlowParams& fp, const pfv::FlowBox& box, const GranularModel& g,
+                      double porosity) {
   Calibration cal;
-  cal.perm = pfv::measure_permeability(g.positions(), g.radii(), g.period_x(), g.period_z(), fp);
+  cal.perm = pfv::measure_permeability(g.positions(), g.radii(), box, fp);
   cal.kappa0_kc = kozeny_carman_kappa0(porosity);
   return cal;
 }
@@ -190,6 +210,7 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
   nlohmann::json j;
   j["packing"] = layer.source;
   j["particles"] = res.particles;
+  j["walls"] = std::string(c.granular.boundaries.periodic_x ? "" : "x") + (c.granular.boundaries.periodic_z ? "" : "z");
   j["levels"] = sum.levels.size();
   j["steps"] = t.steps;
   j["dt_s"] = res.dt;
@@ -203,6 +224,9 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
   j["analytic_inlet_slope"] = res.analytic_slope;
   j["kappa0_pfv"] = res.kappa0_pfv;
   j["kappa0_kc"] = res.kappa0_kc;
+  const double D = res.scales.diameter;
+  j["kappa0_pfv_bulk"] = perm.K_bulk * c.flow.viscosity / (D * D);
+  j["height_equivalent_m"] = perm.height_equivalent;
   j["porosity_pfv"] = perm.porosity;
   j["initial_porosity"] = sum.initial_porosity;
   j["final_porosity"] = sum.final_porosity;
@@ -228,7 +252,7 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
 
 InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   // --- inputs, checked before any output ------------------------------------------------------
-  Layer layer = load_layer(c.packing, opt);
+  Layer layer = load_layer(c, opt);
   const Packing& packing = layer.packing;
   const double l = packing.period_x, s = packing.period_z;
   const double D = measure::mean_diameter(packing.radii);
@@ -248,12 +272,14 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   res.dt = granular.time_step();
   const BedState bed0 = measure_bed(ls, granular);
   res.aspect = bed0.height / l;
-  const Calibration cal = calibrate(c.flow, granular, bed0.porosity);
+  // the pore model's box: the periods, or walls on the axes the layer was made walled on
+  const pfv::FlowBox flow_box{l, s, 0.0, c.granular.boundaries.periodic_x, c.granular.boundaries.periodic_z};
+  const Calibration cal = calibrate(c.flow, flow_box, granular, bed0.porosity);
   res.kappa0_pfv = cal.perm.K * c.flow.viscosity / (D * D);  // D of the packing as read
   res.kappa0_kc = cal.kappa0_kc;
   res.scales.kc_factor = res.kappa0_pfv / res.kappa0_kc;
   ls.scales = res.scales;
-  PfvFlow flow(c.flow, inlet, l, s);
+  PfvFlow flow(c.flow, inlet, flow_box);
   if (c.injection.shape == InletShape::band)
     res.analytic_slope = analytic::band_inlet_pressure(
         analytic::make_band(res.aperture_star, std::clamp(res.aspect, 0.02, 50.0), 1.0));

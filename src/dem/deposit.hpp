@@ -43,7 +43,7 @@ struct DepositParams {
 
 /// [particles] count, diameter, spread, seed (the random cloud).
 const ParamTable<DepositParams>& cloud_table();
-/// [box] period_x, period_z, periodic_x, periodic_z, lid, lid_height.
+/// [box] period_x, period_z, lid, lid_height (periodic_x, periodic_z: dem::walls_table()).
 const ParamTable<DepositParams>& box_table();
 /// [deposit] the protocol.
 const ParamTable<DepositParams>& deposit_table();

@@ -26,10 +26,6 @@ const ParamTable<DepositParams>& box_table() {
     return ParamTable<DepositParams>("box", "Box: periodic in x and z by default, bottom plane at y = 0.", d)
         .real("period_x", &DepositParams::period_x, "m", positive(), "width l along x (period or wall distance)")
         .real("period_z", &DepositParams::period_z, "m", positive(), "depth s along z (period or wall distance)")
-        .flag("periodic_x", [](auto& p) -> auto& { return p.system.boundaries.periodic_x; },
-              "periodic along x (false: frictional walls at x = 0 and l)")
-        .flag("periodic_z", [](auto& p) -> auto& { return p.system.boundaries.periodic_z; },
-              "periodic along z (false: frictional walls at z = 0 and s)")
         .flag("lid", [](auto& p) -> auto& { return p.system.boundaries.lid; },
               "frictional lid at y = box.lid_height")
         .real("lid_height", [](auto& p) -> auto& { return p.system.boundaries.lid_height; }, "m", positive(),
@@ -57,7 +53,7 @@ const ParamTable<DepositParams>& deposit_table() {
 }
 
 Schema deposit_schema() {
-  return {&cloud_table(), &particles_table(), &box_table(), &buoyancy_table(), &contact_table(),
+  return {&cloud_table(), &particles_table(), &box_table(), &walls_table(), &buoyancy_table(), &contact_table(),
           &time_table(), &neighbour_table(), &deposit_table(), &run_table()};
 }
 

@@ -58,6 +58,15 @@ const ParamTable<SystemConfig>& neighbour_table() {
   return t;
 }
 
+const ParamTable<Boundaries>& walls_table() {
+  static const auto t = ParamTable<Boundaries>("box", "Lateral boundaries: periodic axes, or frictional walls.")
+      .flag("periodic_x", &Boundaries::periodic_x,
+            "periodic along x (false: walls at x = 0 and l, for the grains and the fluid)")
+      .flag("periodic_z", &Boundaries::periodic_z,
+            "periodic along z (false: walls at z = 0 and s, for the grains and the fluid)");
+  return t;
+}
+
 SystemConfig system_config(const ParamSource& s) {
   SystemConfig c;
   particles_table().read(s, c);
@@ -66,6 +75,7 @@ SystemConfig system_config(const ParamSource& s) {
   damping_table().read(s, c);
   time_table().read(s, c);
   neighbour_table().read(s, c);
+  walls_table().read(s, c.boundaries);
   RunParams run;
   run_table().read(s, run);
   c.threads = run.threads;

@@ -5,6 +5,7 @@
 //               local_damping (the damping of a coupled run; the deposition has its own)
 //   [time]      dt_factor
 //   [neighbour] skin
+//   [box]       periodic_x, periodic_z (Boundaries: periodic axes, or frictional walls)
 // Every verb that builds a System from a scenario composes these same tables; System's
 // constructor validates a configuration filled in code against them too.
 #pragma once
@@ -23,6 +24,10 @@ const ParamTable<ContactParams>& contact_table();
 const ParamTable<SystemConfig>& damping_table();
 const ParamTable<SystemConfig>& time_table();
 const ParamTable<SystemConfig>& neighbour_table();
+/// [box] periodic_x, periodic_z: which horizontal axes are periodic (the others have walls at 0
+/// and at the period). Shared by deposit (where the box is made) and inject (which must use the
+/// box its layer was made in).
+const ParamTable<Boundaries>& walls_table();
 
 /// Engine configuration from a scenario composed of the tables above (those absent from its
 /// schema keep SystemConfig's defaults) and [run] threads. Rule: fluid.density below

@@ -49,7 +49,7 @@ class Scenario final : public ParamSource {
   /// True when a file or `--set` sets `key` (false when it takes the default).
   [[nodiscard]] bool given(const std::string& key) const { return origin_.count(key) != 0; }
   /// The file (or "--set") that set `key`; the scenario file itself for a default.
-  [[nodiscard]] std::string origin(const std::string& key) const;
+  [[nodiscard]] std::string origin(const std::string& key) const override;
   /// The scenario file, as named by the caller.
   [[nodiscard]] const std::string& file() const { return file_; }
   /// Every file read: the scenario file first, then the file it extends, and so on.

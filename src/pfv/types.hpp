@@ -55,7 +55,7 @@ enum class Aperture {
   none,     ///< no injection (Q ignored)
   uniform,  ///< the whole bottom (permeability measurement)
   band,     ///< |x - x0| < width/2 over the whole depth (periodic in x)
-  disc,     ///< (x - x0)^2 + (z - z0)^2 < (width/2)^2 (periodic images considered)
+  disc,     ///< (x - x0)^2 + (z - z0)^2 < (width/2)^2 (images across the periodic axes counted)
 };
 
 /// Injected flux through the bottom, distributed over the bottom pores in proportion to the

@@ -3,7 +3,7 @@ fluidize_add_test(coupling_tests
   LIBS fluidize_coupling fluidize_measure LABELS "unit;coupling")
 fluidize_add_test(coupling_smoke_tests
   SOURCES test_smoke.cpp
-  LIBS fluidize_coupling LABELS "smoke;coupling")
+  LIBS fluidize_coupling fluidize_io LABELS "smoke;coupling")
 
 # The study smoke run through the command line, and its bad-input path (exit status 2, message
 # naming the file).
@@ -16,3 +16,10 @@ add_test(NAME inject_cli_bad_input
   COMMAND fluidize inject ${PROJECT_SOURCE_DIR}/studies/inject/no_such.toml --out ${PROJECT_BINARY_DIR}/tests/coupling/out/bad)
 set_tests_properties(inject_cli_bad_input PROPERTIES LABELS "unit;coupling"
   PASS_REGULAR_EXPRESSION "no_such.toml: scenario = .*must be a readable TOML file")
+
+# Smoke variant of the experiment study (walled box, disc orifice, three flow rates): the run
+# script checks every inlet pressure finite and positive, the mass balance and the walls.
+add_test(NAME experiment_smoke
+  COMMAND ${CMAKE_COMMAND} -E env FLUIDIZE_BIN=$<TARGET_FILE:fluidize>
+          ${PROJECT_SOURCE_DIR}/studies/experiment/run ${PROJECT_BINARY_DIR}/smoke/experiment smoke)
+set_tests_properties(experiment_smoke PROPERTIES LABELS "smoke;coupling" TIMEOUT 300)

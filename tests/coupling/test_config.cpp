@@ -87,6 +87,15 @@ TEST(InjectConfig, StudyScenariosAreValid) {
   const auto a09 = load_inject_config(dir / "paper_a09.toml");
   EXPECT_DOUBLE_EQ(a09.injection.a_star, 0.9);
   EXPECT_EQ(load_inject_config(dir / "paper.toml").level_values().size(), 80u) << "paper cycle: 80 levels";
+  const auto paper = load_inject_config(dir / "paper.toml");
+  EXPECT_TRUE(paper.granular.boundaries.periodic_x && paper.granular.boundaries.periodic_z) << "box.periodic_x/z default to the periodic box";
+  const auto exp = std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/experiment";
+  for (const char* f : {"smoke.toml", "upscaled.toml", "real.toml"}) {
+    const auto e = load_inject_config(exp / f);
+    EXPECT_FALSE(e.granular.boundaries.periodic_x || e.granular.boundaries.periodic_z) << f << ": the experiment's box is walled in x and z";
+    EXPECT_EQ(e.injection.shape, InletShape::disc) << f << ": disc orifice";
+    EXPECT_DOUBLE_EQ(e.injection.diameter, 0.014) << f << ": the 14 mm orifice";
+  }
 }
 
 TEST(InjectConfig, DocsScenarioHoldsTheGeneratedTable) {
@@ -109,7 +118,9 @@ TEST(InjectConfig, StudyScenariosMergeToTheirFormerValues) {
   // default -> pfv's. The tolerance is read by the pcg solver only, and every study uses cholmod.
   const std::map<std::string, std::pair<double, double>> unified = {{"fluid.pcg_tolerance", {1e-8, 1e-10}}};
   // Keys the old inject scenario did not have, with the value its run used (SystemConfig's skin).
-  const std::map<std::string, nlohmann::json> implicit = {{"neighbour.skin", 0.1}};
+  // keys the former runs used implicitly (the walled box came after the reference table)
+  const std::map<std::string, nlohmann::json> implicit = {
+      {"neighbour.skin", 0.1}, {"box.periodic_x", true}, {"box.periodic_z", true}};
   int files = 0, composed = 0;
   for (const auto& [name, diff] : ref["scenarios"].items()) {
     const io::Scenario sc(dir / name, inject_schema());

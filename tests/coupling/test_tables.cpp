@@ -26,6 +26,7 @@ namespace {
 std::vector<const ParamSection*> all_tables() {
   return {&dem::particles_table(), &dem::buoyancy_table(), &dem::contact_table(), &dem::damping_table(),
           &dem::time_table(),      &dem::neighbour_table(), &dem::cloud_table(),  &dem::box_table(),
+          &dem::walls_table(),
           &dem::deposit_table(),   &pfv::fluid_table(),     &pfv::model_table(),  &coupling::packing_table(),
           &coupling::injection_table(), &coupling::schedule_table(), &coupling::remesh_table(),
           &coupling::measure_table(),   &coupling::output_table(),   &run_table()};
@@ -129,7 +130,7 @@ TEST(ParamTables, DriftedKeysHaveOneDefaultAndOneRange) {
   }
   EXPECT_NE(scenario_message("[fluid]\npcg_tolerance = 1.0\n").find(spec(i, "fluid.pcg_tolerance").rule()),
             std::string::npos);
-  Packing two{0.1, 0.1, {{0.02, 0.02, 0.02}, {0.06, 0.02, 0.06}}, {0.01, 0.01}};
+  Packing two{0.1, 0.1, true, true, {{0.02, 0.02, 0.02}, {0.06, 0.02, 0.06}}, {0.01, 0.01}};
   dem::SystemConfig sc_bad;
   sc_bad.contact.young = 2e12;  // above the old inject cap 1e12, accepted by both now
   EXPECT_NO_THROW(dem::System(two, sc_bad)) << "contact.young has no arbitrary cap";
