@@ -57,6 +57,13 @@ const ParamTable<ScheduleParams>& schedule_table() {
                 "steady mode: no decision before this time")
           .real("max_duration", [](auto& p) -> auto& { return p.hold.max_duration; }, "s", positive(),
                 "steady mode: cap on the level time (level flagged steady = 0)")
+          .real("sem_bound", [](auto& p) -> auto& { return p.hold.sem_bound; }, "-", non_negative(),
+                "steady mode: a level still unsteady at max_duration (bubbling) is held on in whole periods "
+                "until the standard error of its mean p* is at most this (0 = off)")
+          .real("sem_max_duration", [](auto& p) -> auto& { return p.hold.sem_max_duration; }, "s", positive(),
+                "steady mode, sem_bound > 0: cap of such an extended level")
+          .integer("sem_min_batches", [](auto& p) -> auto& { return p.hold.sem_min_batches; }, closed(2, 1000),
+                   "steady mode, sem_bound > 0: whole periods (batches) at least in that standard error")
           .real("settle", &ScheduleParams::settle, "s", non_negative(), "zero-flux time before the first level");
   return t;
 }
@@ -129,6 +136,9 @@ void check_schedule(const ParamSource& s, const ScheduleParams& c) {
     if (h.min_duration > h.max_duration)
       throw s.error("schedule.min_duration",
                     fmt::format("must be <= schedule.max_duration = {} s", format_number(h.max_duration)));
+    if (h.sem_bound > 0.0 && h.sem_max_duration < h.max_duration)
+      throw s.error("schedule.sem_max_duration",
+                    fmt::format("must be >= schedule.max_duration = {} s", format_number(h.max_duration)));
   }
 }
 

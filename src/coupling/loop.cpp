@@ -227,13 +227,16 @@ RunSummary InjectionLoop::run(LoopObserver& obs) {
     const auto t0 = Clock::now();
     const BedState bed = measure_bed(s_, g_);
     t_.other_s += seconds_since(t0);
-    const WindowStats w = clock.last_window();
+    const WindowStats w = clock.level_stats();
     LevelRecord r;
     r.q_star = s_.scales.q_star(Q);
     r.Q = Q;
     r.p_inlet_pa = w.mean;
     r.p_star = s_.scales.p_star(w.mean);
     r.p_star_std = w.std / s_.scales.sigma0;
+    r.p_star_sem = std::isfinite(w.sem) ? w.sem / s_.scales.sigma0 : 0.0;
+    r.oscillation_period_s = w.period;
+    r.extended = w.extended;
     r.porosity = bed.porosity;
     r.height = bed.height;
     r.qk_star = s_.scales.qk_star(Q, bed.porosity);

@@ -5,7 +5,8 @@ namespace fluidize::coupling {
 const std::vector<std::string>& level_columns() {
   static const std::vector<std::string> c = {
       "q_star", "Q",        "p_star",  "p_star_std", "p_inlet_pa", "qk_star", "height",
-      "porosity", "steady", "sim_time_s", "wall_time_s", "level", "direction", "steps", "qk_pfv_star"};
+      "porosity", "steady", "sim_time_s", "wall_time_s", "level", "direction", "steps", "qk_pfv_star",
+      "p_star_sem", "oscillation_period_s", "extended"};
   return c;
 }
 
@@ -20,7 +21,8 @@ LevelsWriter::LevelsWriter(const std::filesystem::path& path) : csv_(path, level
 void LevelsWriter::add(const LevelRecord& r) {
   csv_.row({r.q_star, r.Q, r.p_star, r.p_star_std, r.p_inlet_pa, r.qk_star, r.height, r.porosity,
             r.steady ? 1.0 : 0.0, r.sim_time_s, r.wall_time_s, static_cast<double>(r.level),
-            static_cast<double>(r.direction), static_cast<double>(r.steps), r.qk_pfv_star});
+            static_cast<double>(r.direction), static_cast<double>(r.steps), r.qk_pfv_star,
+            r.p_star_sem, r.oscillation_period_s, r.extended ? 1.0 : 0.0});
   csv_.checkpoint();
 }
 

@@ -6,7 +6,11 @@
 //   height [m], porosity (mean over the band above the inlet), steady (1 steady, 0 capped),
 //   sim_time_s (simulated time at the end of the level), wall_time_s (since the run started),
 //   then level (index), direction (+1 up, −1 down, 0 flat), steps (DEM steps so far),
-//   qk_pfv_star (q*_k with the PFV permeability of the initial packing, Scales::kc_factor).
+//   qk_pfv_star (q*_k with the PFV permeability of the initial packing, Scales::kc_factor),
+//   p_star_sem (standard error of p*: four batches of the last window, or the whole-period
+//   batches of a level held on for it, coupling/schedule.hpp), oscillation_period_s (period of
+//   the inlet pressure in the level, 0 when none was found), extended (1 when held beyond
+//   schedule.max_duration until p_star_sem <= schedule.sem_bound).
 // series.csv — one row every output.series_interval steps:
 //   time_s, level, Q, q_star, p_inlet_pa, p_star, height, kinetic_energy_j.
 #pragma once
@@ -27,6 +31,9 @@ struct LevelRecord {
   int level = 0, direction = 0;
   long steps = 0;
   double qk_pfv_star = 0.0;
+  double p_star_sem = 0.0;        ///< standard error of p* (batch means)
+  double oscillation_period_s = 0.0;  ///< period of the inlet pressure found in the level [s] (0: none)
+  bool extended = false;          ///< held beyond schedule.max_duration for its standard error
 };
 
 struct SeriesRecord {

@@ -11,6 +11,15 @@
 // steady), not before `min_duration`, and at the latest at `max_duration` (the level is then
 // flagged as capped). The level's p* and its standard
 // deviation are those of the samples of the last window.
+//
+// Oscillating levels (bubbling in the chimney, period ~0.5 s, longer than a window): with
+// `sem_bound` > 0, a steady-mode level that reaches its cap without being steady is held on, in
+// whole periods, until the standard error of its mean is at most `sem_bound` σ'0, or until
+// `sem_max_duration`. The period T is read from the crossings of the mean (with a hysteresis of
+// half a standard deviation, so that noise does not count); the samples after `min_duration` are
+// cut into batches of max(window, T) ending at the last sample, and the standard error is that of
+// the batch means (at least `sem_min_batches` of them): the usual batch-means estimate of a
+// correlated signal's mean. The level's p* is then the mean over those whole batches.
 #pragma once
 
 #include <cstddef>
@@ -32,18 +41,34 @@ struct HoldSpec {
   double tolerance = 0.005;   ///< Steady mode: change of the windowed mean, in units of σ'0
   double min_duration = 0.1;  ///< Steady mode: no decision before this time [s]
   double max_duration = 1.0;  ///< Steady mode: cap [s]
+  /// Steady mode: hold a level still unsteady at the cap until the standard error of its mean
+  /// is at most this, in units of σ'0 (0 = off: the level ends at the cap).
+  double sem_bound = 0.0;
+  double sem_max_duration = 3.0;  ///< cap of such an extended level [s], >= max_duration
+  int sem_min_batches = 4;        ///< batches (whole periods) at least in that estimate
 
   /// Throws std::invalid_argument on an inconsistent spec (non-positive window, window longer
   /// than the duration or the cap, min > max).
   void check() const;
 };
 
-/// Statistics of the last window of a level.
+/// Statistics of the last window of a level (or of its whole batches when it was extended).
 struct WindowStats {
   double mean = 0.0;     ///< mean of the samples in the last window
   double std = 0.0;      ///< population standard deviation of those samples
   std::size_t count = 0;
+  double sem = 0.0;      ///< standard error of the mean (batch means; see the top of this file)
+  double period = 0.0;   ///< oscillation period found [s] (0: none)
+  int batches = 0;       ///< batches of that estimate
+  bool extended = false; ///< the level was held beyond max_duration for its standard error
 };
+
+/// Batch-means estimate over the samples (t, p) with t >= t0: the oscillation period from the
+/// crossings of the mean (hysteresis half a standard deviation), batches of max(min_batch,
+/// period) ending at the last sample, their mean, the standard error of the batch means and the
+/// population standard deviation of the samples they cover. Fewer than two batches: sem = inf.
+/// A "period" whose half periods hold fewer than ten samples on average is noise: period 0.
+WindowStats batch_stats(const std::vector<std::pair<double, double>>& samples, double t0, double min_batch);
 
 /// Watches the inlet pressure of one level and says when the level ends.
 class LevelClock {
@@ -57,8 +82,11 @@ class LevelClock {
   [[nodiscard]] bool done() const { return done_; }
   /// True when the steady criterion held at the end (in duration mode: evaluated at the end).
   [[nodiscard]] bool steady() const { return steady_; }
-  /// Mean and standard deviation over the last window (all samples if fewer).
+  /// Mean and standard deviation over the last window (all samples if fewer), with the standard
+  /// error of that window's mean from four batches.
   [[nodiscard]] WindowStats last_window() const;
+  /// What the level reports: last_window(), or the whole-batch statistics of an extended level.
+  [[nodiscard]] WindowStats level_stats() const;
   /// Time of the last sample.
   [[nodiscard]] double time() const { return t_last_; }
   /// Time still to go at most (for the ETA): cap or duration minus the time so far.
@@ -69,6 +97,9 @@ class LevelClock {
   HoldSpec spec_;
   double scale_;
   std::deque<std::pair<double, double>> samples_;  // (t, p), covering the last two windows
+  std::vector<std::pair<double, double>> history_;  // (t, p) after min_duration (sem_bound > 0)
+  double next_check_ = 0.0;                         // time of the next standard-error check
+  WindowStats extended_;                            // stats of an extended level
   double t_last_ = 0.0;
   double ok_since_ = -1.0;  // time from which the criterion held continuously (< 0: not holding)
   bool done_ = false, steady_ = false;

@@ -98,3 +98,101 @@ TEST(Schedule, InconsistentHoldRejected) {
   h.max_duration = 1.0;
   EXPECT_THROW(LevelClock(h, 1.0), std::invalid_argument) << "max_duration < 2 windows";
 }
+
+// --- oscillating levels: batch means over whole periods (schedule.sem_bound) ----------------------
+
+namespace {
+/// Deterministic noise in [-1, 1] (a fixed LCG, so the test is exact run to run).
+struct Lcg {
+  unsigned long long s = 12345;
+  double next() {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(s >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+  }
+};
+}  // namespace
+
+TEST(Schedule, BatchStatsFindsThePeriodAndTheMean) {
+  // p = 1 + 0.1 sin(2 pi t / T) + small noise, T = 0.5 s, sampled every 1 ms over 3 s
+  const double T = 0.5;
+  Lcg r;
+  std::vector<std::pair<double, double>> s;
+  for (int k = 0; k <= 3000; ++k) {
+    const double t = k * 1e-3;
+    s.emplace_back(t, 1.0 + 0.1 * std::sin(2 * M_PI * t / T) + 0.005 * r.next());
+  }
+  const WindowStats w = batch_stats(s, 0.0, 0.05);
+  EXPECT_NEAR(w.period, T, 0.02 * T) << "period from the hysteresis crossings of the mean";
+  EXPECT_EQ(w.batches, 6) << "3 s in batches of one period";
+  EXPECT_NEAR(w.mean, 1.0, 1e-3) << "mean over whole periods of 1 + 0.1 sin";
+  // whole periods of a sine have the same mean: the standard error is that of the noise only
+  EXPECT_LT(w.sem, 2e-3) << "batch-means standard error over whole periods";
+  EXPECT_NEAR(w.std, 0.1 / std::sqrt(2.0), 5e-3) << "population std of A sin: A / sqrt(2)";
+}
+
+TEST(Schedule, BatchStatsOfNoiseMatchesTheStandardError) {
+  // uniform white noise of half-width 1: std 1/sqrt(3); the mean of N samples has sem std/sqrt(N)
+  Lcg r;
+  std::vector<std::pair<double, double>> s;
+  for (int k = 1; k <= 40000; ++k) s.emplace_back(k * 1e-4, r.next());
+  const WindowStats w = batch_stats(s, 0.0, 0.2);  // 20 batches of 2000 samples
+  EXPECT_EQ(w.period, 0.0) << "white noise crosses its mean every few samples: no oscillation";
+  const double expect = 1.0 / std::sqrt(3.0) / std::sqrt(40000.0);
+  EXPECT_NEAR(w.sem, expect, 0.5 * expect) << "batch-means sem of white noise ~ sigma / sqrt(N)";
+  EXPECT_NEAR(w.std, 1.0 / std::sqrt(3.0), 0.01) << "std of U(-1, 1)";
+}
+
+TEST(Schedule, OscillatingLevelIsHeldInWholePeriodsUntilItsMeanIsKnown) {
+  HoldSpec h;
+  h.window = 0.04;
+  h.tolerance = 0.005;
+  h.min_duration = 0.08;
+  h.max_duration = 0.3;
+  h.sem_bound = 0.01;
+  h.sem_max_duration = 5.0;
+  h.sem_min_batches = 4;
+  const double sigma0 = 100.0, T = 0.5, dt = 1e-3;
+  Lcg r;
+  LevelClock c(h, sigma0);
+  int n = 0;
+  while (!c.done()) {
+    const double t = ++n * dt;
+    c.add(t, sigma0 * (1.0 + 0.2 * std::sin(2 * M_PI * t / T) + 0.02 * r.next()));
+  }
+  const WindowStats w = c.level_stats();
+  EXPECT_TRUE(w.extended) << "unsteady at the 0.3 s cap: held on";
+  EXPECT_FALSE(c.steady()) << "an oscillating level is not flagged steady";
+  EXPECT_GE(w.batches, 4) << "at least sem_min_batches whole periods";
+  EXPECT_NEAR(w.period, T, 0.05 * T) << "the bubbling period";
+  EXPECT_LE(w.sem, h.sem_bound * sigma0) << "held until sem <= sem_bound sigma'0";
+  EXPECT_NEAR(c.time(), h.min_duration + 4 * T, 0.1) << "ends once 4 periods after min_duration are in";
+  EXPECT_NEAR(w.mean / sigma0, 1.0, 3 * h.sem_bound) << "mean over whole periods, not a window sample";
+  // without the bound the same signal ends at the cap with a window's mean
+  h.sem_bound = 0.0;
+  LevelClock d(h, sigma0);
+  n = 0;
+  while (!d.done()) {
+    const double t = ++n * dt;
+    d.add(t, sigma0 * (1.0 + 0.2 * std::sin(2 * M_PI * t / T)));
+  }
+  EXPECT_NEAR(d.time(), 0.3, dt) << "capped at max_duration when sem_bound = 0";
+  EXPECT_FALSE(d.level_stats().extended);
+}
+
+TEST(Schedule, ExtendedLevelStopsAtItsOwnCap) {
+  HoldSpec h;
+  h.window = 0.04;
+  h.min_duration = 0.08;
+  h.max_duration = 0.3;
+  h.sem_bound = 1e-9;  // unreachable
+  h.sem_max_duration = 1.2;
+  LevelClock c(h, 1.0);
+  int n = 0;
+  while (!c.done()) {
+    const double t = ++n * 1e-3;
+    c.add(t, std::sin(2 * M_PI * t / 0.25) + 0.3 * std::sin(2 * M_PI * t / 0.37));
+  }
+  EXPECT_NEAR(c.time(), 1.2, 2e-3) << "sem_max_duration caps the extension";
+  EXPECT_TRUE(c.level_stats().extended);
+  EXPECT_TRUE(std::isfinite(c.level_stats().mean));
+}
