@@ -1,7 +1,8 @@
 # pfv: pore-scale finite-volume flow on the regular triangulation. The only module that includes
 # CGAL (triangulation.cpp) and CHOLMOD + METIS (solver.cpp); its public headers are flow.hpp,
-# params.hpp (its parameter tables) and types.hpp (the plain types those share with the internal
-# files). analytic gives the Kozeny-Carman comparison of measure_permeability.
+# tessellation.hpp (power cells), params.hpp (its parameter tables) and types.hpp (the plain types
+# those share with the internal files). analytic gives the Kozeny-Carman comparison of
+# measure_permeability.
 find_package(CGAL 5.5 REQUIRED)
 find_library(FLUIDIZE_CHOLMOD_LIB cholmod REQUIRED)
 find_path(FLUIDIZE_CHOLMOD_INCLUDE cholmod.h PATHS /usr/include/suitesparse REQUIRED)
@@ -14,6 +15,7 @@ add_library(fluidize_pfv
   params.cpp
   geometry.cpp
   solver.cpp
+  tessellation.cpp
   triangulation.cpp
 )
 target_include_directories(fluidize_pfv PUBLIC ${PROJECT_SOURCE_DIR}/src)
