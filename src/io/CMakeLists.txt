@@ -3,6 +3,7 @@ add_library(fluidize_io
   csv.cpp
   packing_file.cpp
   scenario.cpp
+  snapshot.cpp
   vtk.cpp
 )
 target_link_libraries(fluidize_io

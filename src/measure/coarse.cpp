@@ -1,0 +1,152 @@
+#include "measure/coarse.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace fluidize::measure {
+
+namespace {
+
+constexpr double kCutoff = 5.0;  // kernel cut at 5 w (tail mass 6e-7 before renormalisation)
+
+/// Mass of the unit Gaussian centred at c with deviation w on [a, b].
+double gauss_mass(double a, double b, double c, double w) {
+  const double s = 1.0 / (std::sqrt(2.0) * w);
+  return 0.5 * (std::erf((b - c) * s) - std::erf((a - c) * s));
+}
+
+}  // namespace
+
+GridSpec make_grid(double period_x, double depth, double y_top, double spacing) {
+  if (!(period_x > 0) || !(depth > 0) || !(y_top > 0) || !(spacing > 0))
+    throw std::invalid_argument("make_grid: period, depth, top and spacing must be > 0");
+  GridSpec g;
+  g.period_x = period_x;
+  g.depth = depth;
+  g.y_top = y_top;
+  g.nx = std::max(1, static_cast<int>(std::lround(period_x / spacing)));
+  g.hx = period_x / g.nx;
+  g.hy = spacing;
+  g.ny = std::max(1, static_cast<int>(std::ceil(y_top / spacing - 1e-9)));
+  return g;
+}
+
+CoarseGrainer::CoarseGrainer(const GridSpec& grid, double width, std::span<const Vec3> points)
+    : grid_(grid) {
+  if (!(width > 0)) throw std::invalid_argument("CoarseGrainer: kernel width must be > 0");
+  if (grid.nx < 1 || grid.ny < 1 || !(grid.hx > 0) || !(grid.hy > 0) || !(grid.depth > 0) || !(grid.y_top > 0))
+    throw std::invalid_argument("CoarseGrainer: bad grid");
+  const std::size_t n = points.size();
+  i0_.resize(n);
+  ni_.resize(n);
+  j0_.resize(n);
+  nj_.resize(n);
+  start_.resize(n);
+  ystart_.resize(n);
+  const double cut = kCutoff * width;
+  const double l = grid.period_x;
+  // columns: at most the whole period (a kernel wider than the box wraps onto itself: the
+  // weights of the images are summed into the nx columns)
+  for (std::size_t p = 0; p < n; ++p) {
+    double x = points[p].x - l * std::floor(points[p].x / l);
+    const double y = std::clamp(points[p].y, 0.0, grid.y_top);
+    // x: cells overlapping [x - cut, x + cut], unwrapped index range
+    const int ia = static_cast<int>(std::floor((x - cut) / grid.hx));
+    const int ib = static_cast<int>(std::floor((x + cut) / grid.hx));
+    start_[p] = wx_.size();
+    const int span_cells = std::min(ib - ia + 1, grid.nx);
+    std::vector<double> acc(static_cast<std::size_t>(span_cells), 0.0);
+    double total = 0.0;
+    for (int i = ia; i <= ib; ++i) {
+      const double m = gauss_mass(std::max(i * grid.hx, x - cut), std::min((i + 1) * grid.hx, x + cut), x, width);
+      acc[static_cast<std::size_t>((i - ia) % span_cells)] += m;
+      total += m;
+    }
+    for (double& a : acc) wx_.push_back(a / total);
+    i0_[p] = ((ia % grid.nx) + grid.nx) % grid.nx;
+    ni_[p] = span_cells;
+    // y: rows overlapping [max(0, y - cut), min(y_top, y + cut)]; the kernel's parts beyond the
+    // bottom wall and the top plane are reflected back into the domain (images at -y and at
+    // 2 y_top - y), then the weights are scaled to sum to one (the reflected images' own tails)
+    const double ya = std::max(0.0, y - cut), yb = std::min(grid.y_top, y + cut);
+    const int ja = std::clamp(static_cast<int>(std::floor(ya / grid.hy)), 0, grid.ny - 1);
+    const int jb = std::clamp(static_cast<int>(std::floor(yb / grid.hy)), 0, grid.ny - 1);
+    ystart_[p] = wy_.size();
+    double ytotal = 0.0;
+    const bool low = y < cut, high = grid.y_top - y < cut;
+    for (int j = ja; j <= jb; ++j) {
+      const double lo = std::max(j * grid.hy, ya), hi = std::min((j + 1) * grid.hy, yb);
+      double m = 0.0;
+      if (hi > lo) {
+        m = gauss_mass(lo, hi, y, width);
+        if (low) m += gauss_mass(lo, hi, -y, width);
+        if (high) m += gauss_mass(lo, hi, 2.0 * grid.y_top - y, width);
+      }
+      wy_.push_back(m);
+      ytotal += m;
+    }
+    for (std::size_t q = ystart_[p]; q < wy_.size(); ++q) wy_[q] = ytotal > 0 ? wy_[q] / ytotal : 0.0;
+    j0_[p] = ja;
+    nj_[p] = jb - ja + 1;
+  }
+}
+
+template <typename F>
+void CoarseGrainer::each_weight(F&& f) const {
+  const int nx = grid_.nx;
+  for (std::size_t p = 0; p < start_.size(); ++p) {
+    const double* wx = wx_.data() + start_[p];
+    const double* wy = wy_.data() + ystart_[p];
+    for (int jj = 0; jj < nj_[p]; ++jj) {
+      const double wyj = wy[jj];
+      if (wyj == 0.0) continue;
+      const std::size_t row = static_cast<std::size_t>(j0_[p] + jj) * static_cast<std::size_t>(nx);
+      int i = i0_[p];
+      for (int ii = 0; ii < ni_[p]; ++ii) {
+        f(p, row + static_cast<std::size_t>(i), wx[ii] * wyj);
+        if (++i == nx) i = 0;
+      }
+    }
+  }
+}
+
+std::vector<double> CoarseGrainer::density(std::span<const double> values, int k) const {
+  const std::size_t nc = grid_.cells();
+  if (k < 1 || values.size() != start_.size() * static_cast<std::size_t>(k))
+    throw std::invalid_argument("CoarseGrainer::density: values must hold k per point");
+  std::vector<double> out(nc * static_cast<std::size_t>(k), 0.0);
+  const auto uk = static_cast<std::size_t>(k);
+  each_weight([&](std::size_t p, std::size_t c, double w) {
+    const double* v = values.data() + p * uk;
+    for (std::size_t f = 0; f < uk; ++f) out[f * nc + c] += w * v[f];
+  });
+  const double inv = 1.0 / (grid_.hx * grid_.hy * grid_.depth);
+  for (double& x : out) x *= inv;
+  return out;
+}
+
+std::vector<double> CoarseGrainer::ratio(std::span<const double> weights, std::span<const double> values,
+                                         int k, double empty, std::vector<double>* weight_density) const {
+  const std::size_t nc = grid_.cells();
+  if (k < 1 || weights.size() != start_.size() || values.size() != start_.size() * static_cast<std::size_t>(k))
+    throw std::invalid_argument("CoarseGrainer::ratio: one weight and k values per point");
+  const auto uk = static_cast<std::size_t>(k);
+  std::vector<double> num(nc * uk, 0.0), den(nc, 0.0);
+  each_weight([&](std::size_t p, std::size_t c, double w) {
+    const double aw = weights[p] * w;
+    den[c] += aw;
+    const double* v = values.data() + p * uk;
+    for (std::size_t f = 0; f < uk; ++f) num[f * nc + c] += aw * v[f];
+  });
+  for (std::size_t c = 0; c < nc; ++c)
+    for (std::size_t f = 0; f < uk; ++f) num[f * nc + c] = den[c] > 0.0 ? num[f * nc + c] / den[c] : empty;
+  if (weight_density) {
+    const double inv = 1.0 / (grid_.hx * grid_.hy * grid_.depth);
+    for (double& x : den) x *= inv;
+    *weight_density = std::move(den);
+  }
+  return num;
+}
+
+}  // namespace fluidize::measure

@@ -1,0 +1,301 @@
+#include "measure/level.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "analytic/band.hpp"
+#include "analytic/regime.hpp"
+#include "core/constants.hpp"
+#include "core/error.hpp"
+#include "io/csv.hpp"
+#include "measure/bed.hpp"
+#include "pfv/types.hpp"
+
+namespace fluidize::measure {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double wrap_unit(double v) { return v - std::round(v); }
+
+/// Inlet region of the pressure comparison: within a/2 + kInletReach D of the inlet centre line
+/// on the bottom (periodic in x); the rest of the layer is the far field.
+constexpr double kInletReach = 3.0;
+
+}  // namespace
+
+const ParamTable<MeasureParams>& measure_table() {
+  static const auto t =
+      ParamTable<MeasureParams>("measure", "Level-end measures (src/measure/level.hpp, docs/measure.md).")
+          .real("kernel_width", &MeasureParams::kernel_width, "D", open_closed(0, 100),
+                "standard deviation w of the Gaussian coarse-graining kernel")
+          .real("grid_spacing", &MeasureParams::grid_spacing, "D", open_closed(0, 100), "cell size of the (x, y) maps")
+          .real("fluidized_threshold", &MeasureParams::threshold, "-", open(0, 1),
+                "fluidized where sigma'_yy / sigma'_yy,0 < threshold (paper: 0.1)")
+          .real("chimney_margin", &MeasureParams::chimney_margin, "D", closed(0, 100),
+                "rows within this of the bed top are not evaluated by the ratio criterion")
+          .real("bubble_rise", &MeasureParams::bubble_rise, "-", open_closed(0, 1),
+                "bubbling: the column porosity peak climbs at least this fraction of H")
+          .real("bubble_slack", &MeasureParams::bubble_slack, "D", closed(0, 100),
+                "bubbling: largest fall of the peak height tolerated during a rise")
+          .real("bubble_p_std", &MeasureParams::bubble_p_std, "-", closed(0, 10),
+                "bubbling: least standard deviation of p* over the second half of the level's series rows");
+  return t;
+}
+
+void validate(const MeasureParams& p, const std::string& where) {
+  if (const auto v = measure_table().check(p)) throw bad_input(where, v->key, v->value, v->rule);
+  if (!(p.ghost_band >= 1.0 && p.ghost_band <= pfv::kGhostBandMax))
+    throw bad_input(where, "ghost_band", format_number(p.ghost_band),
+                    fmt::format("must be in [1, {}]", format_number(pfv::kGhostBandMax)));
+}
+
+const GridField* LevelMeasures::field(const std::string& name) const {
+  for (const auto& f : fields)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, const MeasureParams& p) {
+  const std::size_t n = s.spheres();
+  if (n < 4 || s.radius.size() != n) throw std::invalid_argument("measure_level: fewer than 4 spheres");
+  LevelMeasures m;
+  m.level = s.level;
+  m.q_star = s.q_star;
+  m.p_star = s.p_star;
+  m.height = s.height > 0 ? s.height : s.top;
+  m.x0 = s.x0;
+  const double l = s.period_x, depth = s.period_z;
+  const double D = s.diameter > 0 ? s.diameter : mean_diameter(s.radius);
+  const double H = m.height;
+
+  // --- particles ----------------------------------------------------------------------------
+  const auto t0 = Clock::now();
+  const ContactArrays contacts{s.contact_i, s.contact_j, s.contact_force, s.contact_point};
+  m.particles = particle_fields(s.position, s.radius, contacts, l, depth, s.top, p.ghost_band);
+  m.cells_s = seconds_since(t0);
+  const auto& pf = m.particles;
+
+  // --- maps -----------------------------------------------------------------------------------
+  const auto t1 = Clock::now();
+  m.grid = make_grid(l, depth, pf.top, p.grid_spacing * D);
+  const GridSpec& g = m.grid;
+  const std::size_t nc = g.cells();
+  const double w = p.kernel_width * D;
+  const CoarseGrainer cg(g, w, s.position);
+  std::vector<double> vol(n), mass(n), por(n), vel_in(n * 3);
+  const bool averaged = s.velocity_window_s > 0 && s.mean_velocity.size() == n && s.mean_speed.size() == n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = s.radius[i];
+    vol[i] = 4.0 / 3.0 * kPi * r * r * r;
+    mass[i] = vol[i];  // one density: mass weights are volume weights
+    por[i] = pf.porosity[i];
+    const Vec3 v = averaged ? s.mean_velocity[i] : s.velocity[i];
+    vel_in[i * 3 + 0] = v.x;
+    vel_in[i * 3 + 1] = v.y;
+    vel_in[i * 3 + 2] = averaged ? s.mean_speed[i] : norm(s.velocity[i]);
+  }
+  const std::vector<double> solid_cg = cg.density(vol, 1);
+  // stress: the contact moments along their half-branches (particles.hpp)
+  const BranchMoments bm = branch_moments(s.position, contacts, l, depth);
+  std::vector<double> mom(bm.point.size() * 4);
+  for (std::size_t k = 0; k < bm.point.size(); ++k) {
+    const Sym3& M = bm.moment[k];
+    mom[k * 4 + 0] = M.xx;
+    mom[k * 4 + 1] = M.yy;
+    mom[k * 4 + 2] = M.zz;
+    mom[k * 4 + 3] = M.xy;
+  }
+  std::vector<double> dens(nc * 4, 0.0);
+  if (!bm.point.empty()) dens = CoarseGrainer(g, w, bm.point).density(mom, 4);
+  const std::vector<double> lag = cg.ratio(pf.cell_volume, por, 1, 1.0);
+  const std::vector<double> vel = cg.ratio(mass, vel_in, 3, 0.0);
+  auto slice = [&](const std::vector<double>& a, std::size_t f) {
+    return std::vector<double>(a.begin() + static_cast<std::ptrdiff_t>(f * nc),
+                               a.begin() + static_cast<std::ptrdiff_t>((f + 1) * nc));
+  };
+  std::vector<double> solid = solid_cg;
+  std::vector<double> porosity(nc);
+  for (std::size_t c = 0; c < nc; ++c) porosity[c] = 1.0 - solid[c];
+  std::vector<double> syy = slice(dens, 1), sstar(nc);
+  for (std::size_t c = 0; c < nc; ++c) sstar[c] = s.sigma0 > 0 ? syy[c] / s.sigma0 : 0.0;
+
+  // pore pressure, and the closed form at the pore centres (same weights: the comparison is not
+  // biased by the smoothing of the steep field near the inlet)
+  m.band = s.shape == "band" && s.width > 0;
+  const double astar = std::clamp(s.width / l, 1e-6, 1.0);
+  const double aspect = std::clamp(H / l, 0.02, 50.0);
+  const std::size_t np = s.pores();
+  std::vector<double> pw(s.pore_volume), pv(np * 2, 0.0);
+  analytic::Band unit{};
+  if (m.band) {
+    unit = analytic::make_band(astar, aspect, 1.0, "snapshot");
+    m.analytic_qk = std::max(0.0, s.qk_pfv_star);
+    m.p_inlet_analytic = m.analytic_qk * analytic::band_inlet_pressure(unit);
+  }
+  for (std::size_t k = 0; k < np; ++k) {
+    pv[2 * k] = s.sigma0 > 0 ? s.pore_pressure[k] / s.sigma0 : 0.0;
+    if (m.band && m.analytic_qk > 0) {
+      const double xs = wrap_unit((s.pore_center[k].x - s.x0) / l);
+      const double ys = std::clamp(s.pore_center[k].y / H, 0.0, 1.0);
+      pv[2 * k + 1] = m.analytic_qk * analytic::band_pressure(unit, xs, ys);
+    }
+  }
+  std::vector<double> pore_fields;
+  if (np > 0) {
+    const CoarseGrainer cgp(g, w, s.pore_center);
+    pore_fields = cgp.ratio(pw, pv, 2, 0.0);
+  } else {
+    pore_fields.assign(2 * nc, 0.0);
+  }
+  std::vector<double> pstar = slice(pore_fields, 0), pan = slice(pore_fields, 1);
+  std::vector<double> pressure(nc);
+  for (std::size_t c = 0; c < nc; ++c) pressure[c] = pstar[c] * s.sigma0;
+
+  m.fields = {
+      {"solid_fraction", "-", solid},
+      {"porosity", "-", porosity},
+      {"porosity_laguerre", "-", lag},
+      {"sigma_xx", "Pa", slice(dens, 0)},
+      {"sigma_yy", "Pa", syy},
+      {"sigma_zz", "Pa", slice(dens, 2)},
+      {"sigma_xy", "Pa", slice(dens, 3)},
+      {"sigma_star", "-", sstar},
+      {"velocity_x", "m/s", slice(vel, 0)},
+      {"velocity_y", "m/s", slice(vel, 1)},
+      {"speed", "m/s", slice(vel, 2)},
+      {"pressure", "Pa", pressure},
+      {"p_star", "-", pstar},
+  };
+
+  // --- fluidized zone against the start of the run ---------------------------------------------
+  if (reference) {
+    ZoneParams zp;
+    zp.threshold = p.threshold;
+    zp.margin = p.chimney_margin * D;
+    zp.x0 = s.x0;
+    zp.width = s.width;
+    zp.height = H;
+    m.zone = fluidized_zone(g, syy, reference->grid, reference->sigma_yy, zp);
+    m.has_reference = true;
+    std::vector<double> flu(nc), con(nc);
+    for (std::size_t c = 0; c < nc; ++c) {
+      flu[c] = m.zone.fluidized[c];
+      con[c] = m.zone.connected[c];
+    }
+    m.fields.push_back({"sigma_ratio", "-", m.zone.ratio});
+    m.fields.push_back({"fluidized", "-", flu});
+    m.fields.push_back({"connected", "-", con});
+  }
+
+  // --- closed form (band) --------------------------------------------------------------------
+  if (m.band) {
+    std::vector<double> err(nc, 0.0), san(nc, 0.0);
+    std::vector<double> xs(static_cast<std::size_t>(g.nx)), ys;
+    for (int i = 0; i < g.nx; ++i) xs[static_cast<std::size_t>(i)] = wrap_unit((g.x_centre(i) - s.x0) / l);
+    int rows = 0;
+    for (int j = 0; j < g.ny && g.y_centre(j) <= H; ++j) {
+      ys.push_back(g.y_centre(j) / H);
+      rows = j + 1;
+    }
+    const std::vector<double> f = rows > 0 ? analytic::band_pressure_grid(unit, xs, ys) : std::vector<double>{};
+    double far_sum = 0.0, inlet_max = 0.0;
+    std::size_t far_n = 0;
+    const double reach = 0.5 * s.width + kInletReach * D;
+    for (int j = 0; j < rows; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t c = g.index(i, j);
+        const double ystar = ys[static_cast<std::size_t>(j)];
+        san[c] = (1.0 - ystar) - m.analytic_qk * f[static_cast<std::size_t>(j) * xs.size() + static_cast<std::size_t>(i)];
+        if (!(m.p_inlet_analytic > 0)) continue;
+        err[c] = (pstar[c] - pan[c]) / m.p_inlet_analytic;
+        const double dx = xs[static_cast<std::size_t>(i)] * l, dy = g.y_centre(j);
+        if (std::hypot(dx, dy) <= reach) {
+          inlet_max = std::max(inlet_max, std::abs(err[c]));
+        } else {
+          far_sum += std::abs(err[c]);
+          ++far_n;
+        }
+      }
+    m.p_error_inlet_max = inlet_max;
+    m.p_error_far_mean = far_n ? far_sum / static_cast<double>(far_n) : 0.0;
+    m.fields.push_back({"p_analytic_star", "-", pan});
+    m.fields.push_back({"p_error", "-", err});
+    m.fields.push_back({"sigma_star_analytic", "-", san});
+    m.cavity_analytic = analytic::band_cavity_height(analytic::make_band(astar, aspect, m.analytic_qk, "snapshot"));
+    const double qk0 = s.kappa0_pfv > 0 ? s.q_star / s.kappa0_pfv : 0.0;
+    m.cavity_analytic_k0 = analytic::band_cavity_height(analytic::make_band(astar, aspect, qk0, "snapshot"));
+  }
+  m.grid_s = seconds_since(t1);
+
+  // --- scalars ------------------------------------------------------------------------------------
+  const double rw = s.region_width > 0 ? std::min(s.region_width, l) : std::min(std::max(s.width, D), l);
+  const double y_lo = s.exclude_bottom, y_hi = std::max(y_lo + D, H - s.exclude_top);
+  m.porosity_laguerre = cell_porosity_in_band(s.position, s.radius, pf.cell_volume, l, s.x0, rw, y_lo, y_hi);
+  if (!std::isfinite(m.porosity_laguerre)) m.porosity_laguerre = 0.0;
+  m.porosity_bulk = cell_porosity_in_band(s.position, s.radius, pf.cell_volume, l, 0.5 * l, l, y_lo,
+                                          std::max(y_lo + D, H - p.chimney_margin * D));
+  if (!std::isfinite(m.porosity_bulk)) m.porosity_bulk = 0.0;
+  m.column = column_porosity_peak(s.position, s.radius, l, depth, s.x0, rw, y_lo, y_hi, D);
+  return m;
+}
+
+Reference reference_of(const LevelMeasures& start) {
+  Reference r;
+  r.grid = start.grid;
+  const GridField* f = start.field("sigma_yy");
+  if (!f) throw std::logic_error("reference_of: no sigma_yy map");
+  r.sigma_yy = f->values;
+  return r;
+}
+
+void write_fields_csv(const std::filesystem::path& path, const LevelMeasures& m) {
+  std::vector<std::string> head = {"i", "j", "x", "y", "x_star", "y_star"};
+  for (const auto& f : m.fields) head.push_back(f.name);
+  io::CsvWriter csv(path, head);
+  const GridSpec& g = m.grid;
+  std::vector<double> row(head.size());
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const std::size_t c = g.index(i, j);
+      row[0] = i;
+      row[1] = j;
+      row[2] = g.x_centre(i);
+      row[3] = g.y_centre(j);
+      row[4] = wrap_unit((g.x_centre(i) - m.x0) / g.period_x);
+      row[5] = m.height > 0 ? g.y_centre(j) / m.height : 0.0;
+      for (std::size_t f = 0; f < m.fields.size(); ++f) row[6 + f] = m.fields[f].values[c];
+      csv.row(row);
+    }
+  csv.close();
+}
+
+const std::vector<std::string>& summary_columns() {
+  static const std::vector<std::string> c = {
+      "level", "q_star", "direction", "p_star", "p_star_std", "qk_pfv_star", "height", "porosity",
+      "porosity_laguerre", "porosity_bulk", "cavity_height", "regime", "bubbling", "bubble_rises", "fluidized_fraction",
+      "column_peak_height", "column_peak_porosity", "cavity_analytic", "cavity_analytic_k0",
+      "p_error_inlet_max", "p_error_far_mean", "time_s"};
+  return c;
+}
+
+std::vector<double> summary_row(const LevelMeasures& m, const io::Snapshot& s, int rises, bool bubbling) {
+  return {static_cast<double>(s.level), s.q_star, static_cast<double>(s.direction), s.p_star, s.p_star_std,
+          s.qk_pfv_star, m.height, s.porosity, m.porosity_laguerre, m.porosity_bulk, m.zone.cavity_ratio,
+          static_cast<double>(static_cast<int>(m.zone.regime)), bubbling ? 1.0 : 0.0, static_cast<double>(rises),
+          m.zone.fluidized_fraction, m.column.height, m.column.porosity, m.cavity_analytic, m.cavity_analytic_k0,
+          m.p_error_inlet_max, m.p_error_far_mean, s.time_s};
+}
+
+}  // namespace fluidize::measure

@@ -1,0 +1,160 @@
+#include "measure/reading.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "measure/bed.hpp"
+
+namespace fluidize::measure {
+
+const char* regime_name(Regime r) {
+  switch (r) {
+    case Regime::static_expansion: return "static/expansion";
+    case Regime::cavity: return "cavity";
+    case Regime::chimney: return "chimney";
+  }
+  return "?";
+}
+
+FluidizedZone fluidized_zone(const GridSpec& grid, std::span<const double> sigma_yy,
+                             const GridSpec& grid0, std::span<const double> sigma_yy0,
+                             const ZoneParams& p) {
+  if (grid.nx != grid0.nx || std::abs(grid.hx - grid0.hx) > 1e-12 * grid.hx ||
+      std::abs(grid.hy - grid0.hy) > 1e-12 * grid.hy)
+    throw std::invalid_argument("fluidized_zone: the grid and the reference grid differ in columns or rows");
+  if (sigma_yy.size() != grid.cells() || sigma_yy0.size() != grid0.cells())
+    throw std::invalid_argument("fluidized_zone: field sizes differ from their grids");
+  FluidizedZone z;
+  const std::size_t nc = grid.cells();
+  z.fluidized.assign(nc, 2);
+  z.connected.assign(nc, 0);
+  z.ratio.assign(nc, 0.0);
+  const double y_eval = p.height - p.margin;
+  int rows = 0;
+  for (int j = 0; j < grid.ny && j < grid0.ny; ++j)
+    if (grid.y_centre(j) <= y_eval) rows = j + 1;
+  z.evaluated_rows = rows;
+  std::size_t nflu = 0, neval = 0;
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < grid.nx; ++i) {
+      const std::size_t c = grid.index(i, j);
+      const double s0 = sigma_yy0[grid0.index(i, j)];
+      z.ratio[c] = s0 > 0.0 ? sigma_yy[c] / s0 : 0.0;
+      const bool f = s0 > 0.0 ? z.ratio[c] < p.threshold : false;
+      z.fluidized[c] = f ? 1 : 0;
+      ++neval;
+      if (f) ++nflu;
+    }
+  z.fluidized_fraction = neval ? static_cast<double>(nflu) / static_cast<double>(neval) : 0.0;
+  if (rows == 0) return z;
+  // seeds: fluidized bottom-row cells whose centre lies in the aperture (periodic in x)
+  std::vector<std::size_t> stack;
+  for (int i = 0; i < grid.nx; ++i) {
+    double dx = grid.x_centre(i) - p.x0;
+    dx -= grid.period_x * std::round(dx / grid.period_x);
+    const std::size_t c = grid.index(i, 0);
+    if (std::abs(dx) <= 0.5 * std::max(p.width, grid.hx) && z.fluidized[c] == 1) {
+      z.connected[c] = 1;
+      stack.push_back(c);
+    }
+  }
+  int top_row = -1;
+  while (!stack.empty()) {
+    const std::size_t c = stack.back();
+    stack.pop_back();
+    const int i = static_cast<int>(c % static_cast<std::size_t>(grid.nx));
+    const int j = static_cast<int>(c / static_cast<std::size_t>(grid.nx));
+    top_row = std::max(top_row, j);
+    const int nb[4][2] = {{(i + 1) % grid.nx, j}, {(i + grid.nx - 1) % grid.nx, j}, {i, j + 1}, {i, j - 1}};
+    for (const auto& q : nb) {
+      if (q[1] < 0 || q[1] >= rows) continue;
+      const std::size_t d = grid.index(q[0], q[1]);
+      if (z.fluidized[d] == 1 && !z.connected[d]) {
+        z.connected[d] = 1;
+        stack.push_back(d);
+      }
+    }
+  }
+  if (top_row < 0) {
+    z.regime = Regime::static_expansion;
+  } else if (top_row == rows - 1) {
+    z.regime = Regime::chimney;
+    z.cavity_height = p.height;
+  } else {
+    z.regime = Regime::cavity;
+    z.cavity_height = grid.y_centre(top_row);
+  }
+  z.cavity_ratio = p.height > 0 ? z.cavity_height / p.height : 0.0;
+  return z;
+}
+
+ColumnPeak column_porosity_peak(std::span<const Vec3> centers, std::span<const double> radii,
+                                double period_x, double period_z, double x0, double width,
+                                double y_lo, double y_hi, double bin) {
+  ColumnPeak out;
+  if (!(bin > 0) || !(y_hi > y_lo) || !(width > 0)) return out;
+  const int nb = std::max(1, static_cast<int>(std::floor((y_hi - y_lo) / bin)));
+  const double h = (y_hi - y_lo) / nb;
+  const double w = std::min(width, period_x);
+  std::vector<double> solid(static_cast<std::size_t>(nb), 0.0);
+  const double half = 0.5 * w;
+  for (std::size_t i = 0; i < centers.size(); ++i) {
+    const double r = radii[i];
+    const Vec3& c = centers[i];
+    if (c.y + r <= y_lo || c.y - r >= y_hi) continue;
+    double dx = c.x - x0;
+    dx -= period_x * std::floor(dx / period_x + 0.5);
+    for (int k = -1; k <= 1; ++k) {
+      const double xc = dx + k * period_x;
+      if (xc + r <= -half || xc - r >= half) continue;
+      const int b0 = std::clamp(static_cast<int>(std::floor((c.y - r - y_lo) / h)), 0, nb - 1);
+      const int b1 = std::clamp(static_cast<int>(std::floor((c.y + r - y_lo) / h)), 0, nb - 1);
+      for (int b = b0; b <= b1; ++b)
+        solid[static_cast<std::size_t>(b)] +=
+            sphere_slab_volume({xc, c.y, 0.0}, r, -half, half, y_lo + b * h, y_lo + (b + 1) * h);
+    }
+  }
+  const double vol = w * period_z * h;
+  out.porosity = -1.0;
+  for (int b = 0; b < nb; ++b) {
+    const double n = 1.0 - solid[static_cast<std::size_t>(b)] / vol;
+    if (n > out.porosity) {
+      out.porosity = n;
+      out.height = y_lo + (b + 0.5) * h;
+    }
+  }
+  return out;
+}
+
+int count_rises(std::span<const double> heights, double rise, double slack) {
+  // A rise: the height climbs `rise` above the lowest value since the last fall, never falling
+  // more than `slack` below its running maximum on the way. After a counted rise, the next one
+  // needs a fall first (a bubble reaching the surface, the next appearing below).
+  int rises = 0;
+  if (heights.empty()) return 0;
+  double lo = heights[0], hi = heights[0];
+  bool counted = false;
+  for (std::size_t k = 1; k < heights.size(); ++k) {
+    const double h = heights[k];
+    if (h < hi - slack) {
+      lo = h;
+      hi = h;
+      counted = false;
+      continue;
+    }
+    hi = std::max(hi, h);
+    if (!counted && hi - lo >= rise) {
+      ++rises;
+      counted = true;
+    }
+  }
+  return rises;
+}
+
+bool is_bubbling(Regime regime, int rises, double p_star_std, const BubbleParams& p) {
+  return regime == Regime::chimney && rises >= p.min_rises && p_star_std >= p.min_p_std;
+}
+
+}  // namespace fluidize::measure

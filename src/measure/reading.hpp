@@ -1,0 +1,79 @@
+// The paper's reading of a level: fluidized zone, cavity height, regime, bubbling; and the cheap
+// column measure that `inject` records in series.csv to see bubbles rise.
+//
+// Fluidized zone (the paper's criterion, section "Numerical simulations"): a grid cell is fluidized
+// where the coarse-grained vertical effective stress has dropped below `threshold` (paper: 0.1)
+// times its value in the static state at the start of the run, σ'_yy < threshold σ'_yy,0, at the
+// same place. Near the free surface σ'_yy,0 itself goes to zero and the ratio means nothing, so
+// rows above H − margin (H the level's bed height) are not evaluated.
+// Cavity height H_c: the highest cell centre of the fluidized cells connected (4-neighbour,
+// periodic in x) to a fluidized cell of the bottom row inside the aperture. When that connected
+// zone reaches the last evaluated row, the fluidized zone joins the inlet to the surface layer:
+// a chimney, H_c = H. Regime: static/expansion (no fluidized cell at the inlet, H_c = 0), cavity
+// (0 < H_c < H), chimney (H_c = H).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/vec3.hpp"
+#include "measure/coarse.hpp"
+
+namespace fluidize::measure {
+
+enum class Regime : int { static_expansion = 0, cavity = 1, chimney = 2 };
+const char* regime_name(Regime r);
+
+struct ZoneParams {
+  double threshold = 0.1;  ///< fluidized where σ'_yy / σ'_yy,0 < threshold
+  double margin = 0.0;     ///< rows with centre above H − margin are not evaluated [m]
+  double x0 = 0.0;         ///< aperture centre [m]
+  double width = 0.0;      ///< aperture width (band) or diameter (disc) [m]
+  double height = 0.0;     ///< bed height H of the level [m]
+};
+
+struct FluidizedZone {
+  std::vector<std::uint8_t> fluidized;  ///< per cell: 1 fluidized, 0 not, 2 not evaluated
+  std::vector<std::uint8_t> connected;  ///< per cell: 1 in the zone connected to the inlet
+  std::vector<double> ratio;            ///< σ'_yy / σ'_yy,0 per cell (0 where σ'_yy,0 <= 0)
+  double cavity_height = 0.0;           ///< H_c [m]
+  double cavity_ratio = 0.0;            ///< H_c / H
+  Regime regime = Regime::static_expansion;
+  int evaluated_rows = 0;               ///< rows below H − margin
+  double fluidized_fraction = 0.0;      ///< share of the evaluated cells that are fluidized
+};
+
+/// `sigma_yy` on `grid`; `sigma_yy0` on `grid0` (the start of the run; same columns and row
+/// height, possibly fewer rows: cells above its rows are not evaluated). Throws
+/// std::invalid_argument when the grids do not share columns and rows or the sizes disagree.
+FluidizedZone fluidized_zone(const GridSpec& grid, std::span<const double> sigma_yy,
+                             const GridSpec& grid0, std::span<const double> sigma_yy0,
+                             const ZoneParams& params);
+
+/// Porosity profile of the column above the inlet (band |x − x0| ≤ width/2, whole depth), in
+/// slabs of height `bin` from y_lo up to y_hi (exact sphere volumes in each slab), and its largest
+/// value: the high-porosity region whose rise marks bubbling.
+struct ColumnPeak {
+  double height = 0.0;    ///< centre of the slab of largest porosity [m]
+  double porosity = 0.0;  ///< its porosity
+};
+ColumnPeak column_porosity_peak(std::span<const Vec3> centers, std::span<const double> radii,
+                                double period_x, double period_z, double x0, double width,
+                                double y_lo, double y_hi, double bin);
+
+/// Bubbling within a level, from the series of the column peak height (time order): a "rise" is
+/// a run of samples along which the peak climbs by at least `rise` [m] without falling back by
+/// more than `slack` [m]; a level bubbles when it shows at least `min_rises` rises and its inlet
+/// pressure fluctuates (p_star_std >= `min_p_std`).
+struct BubbleParams {
+  double rise = 0.0;       ///< [m]
+  double slack = 0.0;      ///< [m]
+  int min_rises = 1;
+  double min_p_std = 0.0;  ///< in units of σ'0
+};
+int count_rises(std::span<const double> heights, double rise, double slack);
+bool is_bubbling(Regime regime, int rises, double p_star_std, const BubbleParams& p);
+
+}  // namespace fluidize::measure

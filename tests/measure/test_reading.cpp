@@ -1,0 +1,123 @@
+// The paper's reading on synthetic maps: fluidized zone, cavity height, regimes, bubble rises,
+// the column porosity peak.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/constants.hpp"
+#include "measure/reading.hpp"
+
+namespace fluidize::measure {
+namespace {
+
+// 20 columns x 24 rows of 0.01 m over a 0.2 m period; reference sigma'_yy,0 = 1 everywhere.
+GridSpec grid() { return make_grid(0.2, 0.05, 0.24, 0.01); }
+
+ZoneParams zone_params() {
+  ZoneParams z;
+  z.threshold = 0.1;
+  z.margin = 0.02;  // rows with centre above 0.20 - 0.02 = 0.18 are not evaluated
+  z.x0 = 0.105;     // inlet over columns 9-11 (centres 0.095, 0.105, 0.115)
+  z.width = 0.03;
+  z.height = 0.20;
+  return z;
+}
+
+TEST(FluidizedZone, StaticLayerHasNoCavity) {
+  const GridSpec g = grid();
+  const std::vector<double> s0(g.cells(), 1.0), s(g.cells(), 0.8);
+  const auto z = fluidized_zone(g, s, g, s0, zone_params());
+  EXPECT_EQ(z.regime, Regime::static_expansion) << "no cell below 0.1 sigma'_yy,0";
+  EXPECT_EQ(z.cavity_height, 0.0) << "H_c = 0";
+  EXPECT_EQ(z.evaluated_rows, 18) << "rows with centre <= H - margin = 0.18 m";
+  EXPECT_NEAR(z.ratio[g.index(3, 3)], 0.8, 1e-15) << "ratio sigma'_yy / sigma'_yy,0";
+}
+
+TEST(FluidizedZone, CavityAboveTheInletAndADetachedPocket) {
+  const GridSpec g = grid();
+  const std::vector<double> s0(g.cells(), 1.0);
+  std::vector<double> s(g.cells(), 1.0);
+  for (int j = 0; j <= 6; ++j) s[g.index(10, j)] = 0.05;  // a column over the inlet, rows 0..6
+  s[g.index(9, 4)] = 0.05;                                // a side cell attached to it
+  for (int j = 10; j <= 16; ++j) s[g.index(2, j)] = 0.0;  // a pocket far from the inlet
+  const auto z = fluidized_zone(g, s, g, s0, zone_params());
+  EXPECT_EQ(z.regime, Regime::cavity) << "fluidized zone attached to the inlet, below the top";
+  EXPECT_NEAR(z.cavity_height, g.y_centre(6), 1e-15) << "H_c = centre of the highest connected cell";
+  EXPECT_NEAR(z.cavity_ratio, g.y_centre(6) / 0.20, 1e-15) << "H_c / H";
+  EXPECT_EQ(z.connected[g.index(9, 4)], 1) << "4-neighbour connection";
+  EXPECT_EQ(z.connected[g.index(2, 12)], 0) << "the detached pocket is fluidized but not connected";
+  EXPECT_EQ(z.fluidized[g.index(2, 12)], 1) << "the pocket is fluidized";
+}
+
+TEST(FluidizedZone, ZoneReachingTheSurfaceLayerIsAChimney) {
+  const GridSpec g = grid();
+  const std::vector<double> s0(g.cells(), 1.0);
+  std::vector<double> s(g.cells(), 1.0);
+  // a path from the inlet that wraps across x = 0 before climbing: periodic connectivity
+  for (int i = 10; i < 20; ++i) s[g.index(i, 0)] = 0.0;
+  for (int i = 0; i <= 1; ++i) s[g.index(i, 0)] = 0.0;
+  for (int j = 0; j < 18; ++j) s[g.index(1, j)] = 0.0;
+  const auto z = fluidized_zone(g, s, g, s0, zone_params());
+  EXPECT_EQ(z.regime, Regime::chimney) << "connected zone reaches the last evaluated row";
+  EXPECT_EQ(z.cavity_ratio, 1.0) << "H_c = H for a chimney";
+}
+
+TEST(FluidizedZone, UnevaluatedRowsAndZeroReferenceAreNotFluidized) {
+  const GridSpec g = grid();
+  std::vector<double> s0(g.cells(), 1.0);
+  const std::vector<double> s(g.cells(), 0.0);
+  s0[g.index(10, 0)] = 0.0;  // no reference stress at the inlet cell
+  const auto z = fluidized_zone(g, s, g, s0, zone_params());
+  EXPECT_EQ(z.fluidized[g.index(10, 0)], 0) << "sigma'_yy,0 = 0: not fluidized";
+  EXPECT_EQ(z.fluidized[g.index(5, 20)], 2) << "row above H - margin: not evaluated";
+  EXPECT_EQ(z.regime, Regime::chimney) << "everything else is fluidized";
+  const GridSpec other = make_grid(0.2, 0.05, 0.24, 0.02);
+  EXPECT_THROW(fluidized_zone(g, s, other, std::vector<double>(other.cells(), 1.0), zone_params()),
+               std::invalid_argument) << "grids with other rows";
+}
+
+TEST(Bubbles, RisesOfASawtooth) {
+  // three bubbles: the peak climbs 0.02 -> 0.16 m, jumps back, climbs again...
+  std::vector<double> h;
+  for (int b = 0; b < 3; ++b)
+    for (int k = 0; k <= 14; ++k) h.push_back(0.02 + 0.01 * k + (k % 2 ? 0.003 : 0.0));
+  EXPECT_EQ(count_rises(h, 0.05, 0.01), 3) << "three rises of 0.14 m with 3 mm jitter";
+  EXPECT_EQ(count_rises(h, 0.2, 0.01), 0) << "no rise of 0.2 m";
+  const std::vector<double> flat(40, 0.1);
+  EXPECT_EQ(count_rises(flat, 0.05, 0.01), 0) << "a steady peak does not rise";
+  std::vector<double> noise;
+  for (int k = 0; k < 60; ++k) noise.push_back(0.1 + (k % 2 ? 0.02 : -0.02));
+  EXPECT_EQ(count_rises(noise, 0.05, 0.01), 0) << "jitter of 0.04 m, below the rise, is no rise";
+  BubbleParams bp;
+  bp.min_rises = 1;
+  bp.min_p_std = 0.01;
+  EXPECT_TRUE(is_bubbling(Regime::chimney, 2, 0.02, bp)) << "chimney, rises and fluctuations";
+  EXPECT_FALSE(is_bubbling(Regime::cavity, 2, 0.02, bp)) << "a cavity does not bubble";
+  EXPECT_FALSE(is_bubbling(Regime::chimney, 2, 0.001, bp)) << "steady inlet pressure";
+}
+
+TEST(ColumnPeak, HoleInALatticeIsThePeak) {
+  // simple cubic lattice a = 0.01 m, r = 0.004 m, band x in [0.03, 0.07]; spheres of the band
+  // removed at rows 4 and 5 (y = 0.045, 0.055): the slab [0.04, 0.06] of the band is empty
+  const double a = 0.01, r = 0.004;
+  std::vector<Vec3> c;
+  std::vector<double> rad;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 12; ++j)
+      for (int k = 0; k < 4; ++k) {
+        const Vec3 x{(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a};
+        if ((j == 4 || j == 5) && x.x > 0.03 && x.x < 0.07) continue;
+        c.push_back(x);
+        rad.push_back(r);
+      }
+  const auto peak = column_porosity_peak(c, rad, 0.1, 0.04, 0.05, 0.04, 0.0, 0.12, 0.02);
+  EXPECT_NEAR(peak.porosity, 1.0, 1e-12) << "no solid in the slab [0.04, 0.06] of the band";
+  EXPECT_NEAR(peak.height, 0.05, 1e-12) << "peak at the centre of the empty slab";
+  const auto full = column_porosity_peak(c, rad, 0.1, 0.04, 0.05, 0.04, 0.0, 0.04, 0.02);
+  const double n_sc = 1.0 - 4.0 / 3.0 * kPi * r * r * r / (a * a * a);
+  EXPECT_NEAR(full.porosity, n_sc, 1e-9) << "lattice slab porosity 1 - (4/3) pi r^3 / a^3";
+}
+
+}  // namespace
+}  // namespace fluidize::measure
