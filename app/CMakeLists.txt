@@ -9,6 +9,7 @@ add_executable(fluidize
   permeability_verb.cpp
   bench_pfv_verb.cpp
   inject_verb.cpp
+  measure_verb.cpp
 )
 target_link_libraries(fluidize PRIVATE
   fluidize_core fluidize_io fluidize_analytic fluidize_dem fluidize_pfv fluidize_measure

@@ -21,6 +21,7 @@ void register_analytic(CLI::App& parent, Action& action);
 void register_deposit(CLI::App& parent, Action& action);
 void register_permeability(CLI::App& parent, Action& action);
 void register_inject(CLI::App& parent, Action& action);
+void register_measure(CLI::App& parent, Action& action);
 void register_bench_dem(CLI::App& bench, Action& action);
 void register_bench_pfv(CLI::App& bench, Action& action);
 

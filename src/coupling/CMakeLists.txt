@@ -5,6 +5,7 @@ add_library(fluidize_coupling
   inject_run.cpp
   loop.cpp
   records.cpp
+  run_measures.cpp
   schedule.cpp
 )
 target_link_libraries(fluidize_coupling

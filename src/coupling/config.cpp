@@ -82,7 +82,7 @@ const ParamTable<RemeshParams>& remesh_table() {
 
 const ParamTable<MeasureParams>& measure_table() {
   static const auto t =
-      ParamTable<MeasureParams>("measure", "Porosity and height measurements.")
+      ParamTable<MeasureParams>("measure", "Porosity and height measurements, and the level-end measures (docs/measure.md).")
           .real("region_width", &MeasureParams::region_width, "m", non_negative(),
                 "width of the porosity band above the inlet (0 = inlet width)")
           .real("exclude_bottom", &MeasureParams::exclude_bottom, "D", closed(0, 100),
@@ -90,7 +90,12 @@ const ParamTable<MeasureParams>& measure_table() {
           .real("exclude_top", &MeasureParams::exclude_top, "D", closed(0, 100),
                 "layer left out of the porosity band below the bed top")
           .real("height_column", &MeasureParams::height_column, "D", open_closed(0, 1000),
-                "column size of the bed-height measure (mean of column tops)");
+                "column size of the bed-height measure (mean of column tops)")
+          .flag("fields", &MeasureParams::fields,
+                "at each level end: Laguerre porosity, effective stress, maps, cavity height, regime "
+                "(levels.csv columns, measure/fields_NNNN.csv)")
+          .flag("snapshots", &MeasureParams::snapshots,
+                "write snapshots/start.snap and snapshots/level_NNNN.snap for `fluidize measure`");
   return t;
 }
 
@@ -112,7 +117,7 @@ const Schema& inject_schema() {
       &dem::damping_table(),     &dem::time_table(),      &dem::neighbour_table(),
       &dem::buoyancy_table(),    &pfv::fluid_table(),     &injection_table(),
       &schedule_table(),         &remesh_table(),         &measure_table(),
-      &output_table(),           &run_table()};
+      &measure::measure_table(), &output_table(),         &run_table()};
   return schema;
 }
 
@@ -169,6 +174,8 @@ InjectConfig read_inject_config(const ParamSource& s) {
     throw s.error("remesh.interval", "must be > 0 when remesh.max_displacement = 0 (some remesh trigger is needed)");
 
   measure_table().read(s, c.measure);
+  measure::measure_table().read(s, c.reading);
+  c.reading.ghost_band = c.flow.ghost_band;
   output_table().read(s, c.output);
   return c;
 }

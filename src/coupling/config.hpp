@@ -15,6 +15,7 @@
 #include "core/run.hpp"
 #include "coupling/schedule.hpp"
 #include "dem/system.hpp"
+#include "measure/level.hpp"
 #include "pfv/types.hpp"
 
 namespace fluidize::coupling {
@@ -60,12 +61,15 @@ struct RemeshParams {
   long fluid_interval = 1;        ///< DEM steps per pressure solve
 };
 
-/// [measure]: porosity and height measurements of the run.
+/// [measure]: porosity and height measurements of the run, and whether the level-end measures
+/// (measure/level.hpp, whose own keys are measure::measure_table()) and snapshots are made.
 struct MeasureParams {
   double region_width = 0.0;    ///< porosity band width [m] (0 = inlet width)
   double exclude_bottom = 1.0;  ///< layer left out at the bottom [D]
   double exclude_top = 1.0;     ///< layer left out below the bed top [D]
   double height_column = 2.0;   ///< column size of the height measure [D]
+  bool fields = true;           ///< level-end maps, cavity height, regime (docs/measure.md)
+  bool snapshots = true;        ///< snapshots/ for `fluidize measure`
 };
 
 /// [output]: what is written in --out.
@@ -87,6 +91,7 @@ struct InjectConfig {
   ScheduleParams schedule;
   RemeshParams remesh;
   MeasureParams measure;
+  measure::MeasureParams reading;  ///< the level-end measures' parameters ([measure], measure module)
   OutputParams output;
   RunParams run;
 

@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "coupling/adapters.hpp"
+#include "coupling/run_measures.hpp"
 #include "dem/deposit.hpp"
 #include "io/atomic_file.hpp"
 #include "io/scenario.hpp"
@@ -26,7 +27,7 @@ namespace {
 class FileObserver final : public LoopObserver {
  public:
   FileObserver(const std::filesystem::path& out, long vtk_levels, bool vtk_network, bool quiet,
-               int nlevels)
+               int nlevels, RunMeasures& measures)
       : out_(out),
         levels_(out / "levels.csv"),
         series_(out / "series.csv"),
@@ -35,17 +36,26 @@ class FileObserver final : public LoopObserver {
         vtk_levels_(vtk_levels),
         vtk_network_(vtk_network),
         progress_("inject", "levels", quiet),
-        nlevels_(nlevels) {}
+        nlevels_(nlevels),
+        measures_(measures) {}
 
-  void on_series(const SeriesRecord& r) override { series_.add(r); }
+  void on_series(const SeriesRecord& r) override {
+    SeriesRecord row = r;
+    measures_.on_series(row);
+    series_.add(row);
+  }
+
+  void on_start(const GranularModel&, const FlowModel&) override { measures_.on_start(); }
 
   void on_level(const LevelRecord& r, const GranularModel& g, const FlowModel& f,
                 std::span<const Vec3> fluid_force) override {
-    levels_.add(r);
+    LevelRecord row = r;
+    const measure::ParticleFields* pf = measures_.on_level(row, fluid_force);
+    levels_.add(row);
     series_.checkpoint();
     if (vtk_levels_ > 0 && (r.level % vtk_levels_ == 0 || r.level + 1 == nlevels_)) {
       const std::string pname = fmt::format("particles_{:04}.vtp", r.level);
-      write_particles(out_ / pname, g, fluid_force, r.sim_time_s);
+      write_particles(out_ / pname, g, fluid_force, r.sim_time_s, pf);
       particles_pvd_.add(r.sim_time_s, pname);
       if (vtk_network_) {
         const std::string nname = fmt::format("network_{:04}.vtp", r.level);
@@ -62,6 +72,7 @@ class FileObserver final : public LoopObserver {
   }
 
   void finish(const std::string& text) {
+    measures_.close();
     levels_.close();
     series_.close();
     progress_.finish(text);
@@ -69,7 +80,8 @@ class FileObserver final : public LoopObserver {
 
  private:
   static void write_particles(const std::filesystem::path& file, const GranularModel& g,
-                              std::span<const Vec3> fluid_force, double time) {
+                              std::span<const Vec3> fluid_force, double time,
+                              const measure::ParticleFields* pf) {
     io::VtkPolyData d;
     const auto pos = g.positions();
     d.points.assign(pos.begin(), pos.end());
@@ -82,6 +94,8 @@ class FileObserver final : public LoopObserver {
       ff.values.insert(ff.values.end(), {x.x, x.y, x.z});
     }
     d.point_data = {r, v, ff};
+    if (pf)  // per-particle Laguerre porosity and Love-Weber stress (measure.fields)
+      for (auto& a : measure::particle_vtk_arrays(*pf)) d.point_data.push_back(std::move(a));
     d.field_data.emplace_back("time", time);
     io::write_vtp(file, d);
   }
@@ -94,6 +108,7 @@ class FileObserver final : public LoopObserver {
   bool vtk_network_;
   Progress progress_;
   int nlevels_;
+  RunMeasures& measures_;
 };
 
 }  // namespace
@@ -285,13 +300,34 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
         analytic::make_band(res.aperture_star, std::clamp(res.aspect, 0.02, 50.0), 1.0));
 
   // --- run ------------------------------------------------------------------------------------
+  RunInfo info;
+  info.scales = res.scales;
+  info.density = c.granular.density;
+  info.fluid_density = c.granular.fluid_density;
+  info.gravity = c.granular.gravity;
+  info.kappa0_pfv = res.kappa0_pfv;
+  info.shape = c.injection.shape == InletShape::band ? "band" : "disc";
+  info.x0 = inlet.x0;
+  info.z0 = inlet.z0;
+  info.width = inlet.width;
+  info.region_width = ls.region_width;
+  info.exclude_bottom = ls.exclude_bottom;
+  info.exclude_top = ls.exclude_top;
+  info.height_column = ls.height_column;
+  info.velocity_window = c.schedule.hold.window;
+  RunMeasures measures(opt.out, c, info, granular, flow);
   FileObserver obs(opt.out, c.output.vtk_levels, c.output.vtk_network, opt.quiet,
-                   static_cast<int>(ls.levels_Q.size()));
+                   static_cast<int>(ls.levels_Q.size()), measures);
   InjectionLoop loop(ls, granular, flow);
   res.summary = loop.run(obs);
 
   // --- summary --------------------------------------------------------------------------------
   res.json = summary_json(res, layer, c, cal.perm, flow, opt);
+  if (c.measure.fields) {
+    res.json["cavity_onset_q_star"] = measures.cavity_onset_q();
+    res.json["chimney_q_star"] = measures.chimney_q();
+  }
+  res.json["measure_s"] = measures.measure_seconds();
   io::write_json_atomic(opt.out / "summary.json", res.json);
   obs.finish(fmt::format("{} levels, {} steps, peak p* = {:.3f} at q* = {:.3e}", res.summary.levels.size(),
                          res.summary.timings.steps, res.json["peak_p_star"].get<double>(),

@@ -170,6 +170,7 @@ RunSummary InjectionLoop::run(LoopObserver& obs) {
   for (long k = 0; k < settle_steps; ++k) do_step(0.0, -1, obs, p_inlet);
 
   const BedState initial = measure_bed(s_, g_);
+  obs.on_start(g_, f_);
   sum.initial_porosity = initial.porosity;
   sum.initial_height = initial.height;
 

@@ -62,6 +62,8 @@ class LoopObserver {
  public:
   virtual ~LoopObserver() = default;
   virtual void on_series(const SeriesRecord& /*r*/) {}
+  /// The static state at the start: after the settle (schedule.settle), before the first level.
+  virtual void on_start(const GranularModel& /*g*/, const FlowModel& /*f*/) {}
   /// End of a level; `fluid_force` is the force array applied to the particles.
   virtual void on_level(const LevelRecord& /*r*/, const GranularModel& /*g*/, const FlowModel& /*f*/,
                         std::span<const Vec3> /*fluid_force*/) {}

@@ -6,13 +6,15 @@ const std::vector<std::string>& level_columns() {
   static const std::vector<std::string> c = {
       "q_star", "Q",        "p_star",  "p_star_std", "p_inlet_pa", "qk_star", "height",
       "porosity", "steady", "sim_time_s", "wall_time_s", "level", "direction", "steps", "qk_pfv_star",
-      "p_star_sem", "oscillation_period_s", "extended"};
+      "p_star_sem", "oscillation_period_s", "extended",
+      "porosity_laguerre", "cavity_height", "regime", "bubbling"};
   return c;
 }
 
 const std::vector<std::string>& series_columns() {
   static const std::vector<std::string> c = {"time_s", "level", "Q", "q_star", "p_inlet_pa",
-                                             "p_star", "height", "kinetic_energy_j"};
+                                             "p_star", "height", "kinetic_energy_j",
+                                             "column_peak_height", "column_peak_porosity"};
   return c;
 }
 
@@ -22,7 +24,8 @@ void LevelsWriter::add(const LevelRecord& r) {
   csv_.row({r.q_star, r.Q, r.p_star, r.p_star_std, r.p_inlet_pa, r.qk_star, r.height, r.porosity,
             r.steady ? 1.0 : 0.0, r.sim_time_s, r.wall_time_s, static_cast<double>(r.level),
             static_cast<double>(r.direction), static_cast<double>(r.steps), r.qk_pfv_star,
-            r.p_star_sem, r.oscillation_period_s, r.extended ? 1.0 : 0.0});
+            r.p_star_sem, r.oscillation_period_s, r.extended ? 1.0 : 0.0,
+            r.porosity_laguerre, r.cavity_height, static_cast<double>(r.regime), static_cast<double>(r.bubbling)});
   csv_.checkpoint();
 }
 
@@ -30,7 +33,7 @@ SeriesWriter::SeriesWriter(const std::filesystem::path& path) : csv_(path, serie
 
 void SeriesWriter::add(const SeriesRecord& r) {
   csv_.row({r.time_s, static_cast<double>(r.level), r.Q, r.q_star, r.p_inlet_pa, r.p_star, r.height,
-            r.kinetic_energy_j});
+            r.kinetic_energy_j, r.column_peak_height, r.column_peak_porosity});
 }
 
 int level_direction(double previous, double value) {

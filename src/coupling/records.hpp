@@ -10,9 +10,14 @@
 //   p_star_sem (standard error of p*: four batches of the last window, or the whole-period
 //   batches of a level held on for it, coupling/schedule.hpp), oscillation_period_s (period of
 //   the inlet pressure in the level, 0 when none was found), extended (1 when held beyond
-//   schedule.max_duration until p_star_sem <= schedule.sem_bound).
+//   schedule.max_duration until p_star_sem <= schedule.sem_bound),
+//   then the level-end measures (measure.fields; -1 when off): porosity_laguerre (Laguerre cell
+//   porosity of the particles in the band above the inlet, beside the slab `porosity`),
+//   cavity_height (H_c / H), regime (0 static/expansion, 1 cavity, 2 chimney), bubbling (0/1).
 // series.csv — one row every output.series_interval steps:
-//   time_s, level, Q, q_star, p_inlet_pa, p_star, height, kinetic_energy_j.
+//   time_s, level, Q, q_star, p_inlet_pa, p_star, height, kinetic_energy_j, then column_peak_height
+//   [m] and column_peak_porosity: the slab of largest porosity in the band above the inlet (slabs
+//   of one D; -1 when measure.fields is off), whose rise marks bubbles.
 #pragma once
 
 #include <filesystem>
@@ -34,12 +39,15 @@ struct LevelRecord {
   double p_star_sem = 0.0;        ///< standard error of p* (batch means)
   double oscillation_period_s = 0.0;  ///< period of the inlet pressure found in the level [s] (0: none)
   bool extended = false;          ///< held beyond schedule.max_duration for its standard error
+  double porosity_laguerre = -1.0, cavity_height = -1.0;
+  int regime = -1, bubbling = -1;
 };
 
 struct SeriesRecord {
   double time_s = 0.0;
   int level = 0;
   double Q = 0.0, q_star = 0.0, p_inlet_pa = 0.0, p_star = 0.0, height = 0.0, kinetic_energy_j = 0.0;
+  double column_peak_height = -1.0, column_peak_porosity = -1.0;
 };
 
 /// Column names, in order.

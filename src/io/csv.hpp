@@ -30,4 +30,17 @@ class CsvWriter {
   std::size_t rows_ = 0;
 };
 
+/// A CSV file read back: its header and one column of numbers per header name.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> columns;
+  [[nodiscard]] std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
+  /// The column of that name, or nullptr.
+  [[nodiscard]] const std::vector<double>* column(const std::string& name) const;
+};
+
+/// Reads a CSV with a header row and numeric cells (what CsvWriter writes). Throws InputError
+/// naming the file, the line and the cell on a missing file, a short row or a non-number.
+CsvTable read_csv(const std::filesystem::path& path);
+
 }  // namespace fluidize::io

@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "core/params.hpp"
+#include "io/csv.hpp"
 #include "io/snapshot.hpp"
+#include "io/vtk.hpp"
 #include "measure/coarse.hpp"
 #include "measure/particles.hpp"
 #include "measure/reading.hpp"
@@ -27,7 +29,8 @@ struct MeasureParams {
   double bubble_rise = 0.25;    ///< a bubble rise climbs at least this fraction of H [-]
   double bubble_slack = 1.0;    ///< ... without falling back by more than this [D]
   double bubble_p_std = 0.005;  ///< and the level's p_star_std is at least this [σ'0]
-  double ghost_band = 2.5;      ///< ghost band of the power cells [max diameters]
+  double ghost_band = 2.5;      ///< ghost band of the power cells [max diameters] (widened when
+                                ///< too narrow; inject passes fluid.ghost_band)
 };
 
 /// The [measure] keys of these fields (core/params.hpp): key, unit, default, range, meaning.
@@ -89,5 +92,27 @@ void write_fields_csv(const std::filesystem::path& path, const LevelMeasures& m)
 /// Columns of the per-level summary table (measure.csv), and one row of it.
 const std::vector<std::string>& summary_columns();
 std::vector<double> summary_row(const LevelMeasures& m, const io::Snapshot& s, int rises, bool bubbling);
+
+/// measure.csv, one row per measured level, each row visible on disk once added.
+class SummaryWriter {
+ public:
+  explicit SummaryWriter(const std::filesystem::path& path) : csv_(path, summary_columns()) {}
+  void add(const LevelMeasures& m, const io::Snapshot& s, int rises, bool bubbling) {
+    csv_.row(summary_row(m, s, rises, bubbling));
+    csv_.checkpoint();
+  }
+  void close() { csv_.close(); }
+
+ private:
+  io::CsvWriter csv_;
+};
+
+/// Per-particle arrays for a particle VTK file: porosity, cell_volume [m^3], stress (the
+/// symmetric σ' as 9 components, Pa) and sigma_yy [Pa].
+std::vector<io::VtkArray> particle_vtk_arrays(const ParticleFields& f);
+
+/// A particle VTK file of a snapshot with its measures (position, radius, velocity, mean
+/// velocity and speed, fluid force, then particle_vtk_arrays).
+void write_particles_vtk(const std::filesystem::path& path, const io::Snapshot& s, const ParticleFields& f);
 
 }  // namespace fluidize::measure

@@ -3,10 +3,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
+#include "measure/level.hpp"
 #include "coupling/config.hpp"
 #include "io/scenario.hpp"
 
@@ -106,6 +108,16 @@ TEST(InjectConfig, DocsScenarioHoldsTheGeneratedTable) {
       << "docs/scenario.md must contain `fluidize inject --help-scenario` verbatim (regenerate it)";
 }
 
+/// A [measure] key of the level-end measures (issue 11), or nullptr.
+const ParamSpec* added_measure_key(const std::string& key) {
+  static const std::set<std::string> flags = {"measure.fields", "measure.snapshots"};
+  for (const ParamSection* t : {static_cast<const ParamSection*>(&measure::measure_table()),
+                                static_cast<const ParamSection*>(&measure_table())})
+    for (const auto& p : t->params())
+      if (p.key == key && (t == &measure::measure_table() || flags.count(key))) return &p;
+  return nullptr;
+}
+
 TEST(InjectConfig, StudyScenariosMergeToTheirFormerValues) {
   // The study files were collapsed into bases and overrides (extends); each must still merge to
   // the values its standalone copy had (tests/coupling/data/study_scenarios_e6fd6fd.json: origin
@@ -141,6 +153,12 @@ TEST(InjectConfig, StudyScenariosMergeToTheirFormerValues) {
     }
     for (const auto& [key, v] : values.items())
       if (!ref["defaults"].contains(key)) {
+        // the level-end measures came after the reference table (issue 11): their defaults
+        if (const ParamSpec* m = added_measure_key(key)) {
+          if (v.is_boolean()) EXPECT_EQ(v.get<bool>(), m->def != 0.0) << name << ": " << key << " = its default";
+          else EXPECT_EQ(v.get<double>(), m->def) << name << ": " << key << " = its default";
+          continue;
+        }
         ASSERT_TRUE(implicit.count(key)) << name << ": new key " << key << " has no former value";
         EXPECT_EQ(v, implicit.at(key)) << name << ": " << key << " = the value the former run used";
       }

@@ -10,6 +10,7 @@
 
 #include "analytic/disc.hpp"
 #include "core/run.hpp"
+#include "measure/level.hpp"
 #include "coupling/config.hpp"
 #include "dem/deposit.hpp"
 #include "dem/params.hpp"
@@ -29,7 +30,8 @@ std::vector<const ParamSection*> all_tables() {
           &dem::walls_table(),
           &dem::deposit_table(),   &pfv::fluid_table(),     &pfv::model_table(),  &coupling::packing_table(),
           &coupling::injection_table(), &coupling::schedule_table(), &coupling::remesh_table(),
-          &coupling::measure_table(),   &coupling::output_table(),   &run_table()};
+          &coupling::measure_table(),   &measure::measure_table(),   &coupling::output_table(),
+          &run_table()};
 }
 
 std::map<std::string, Schema> verbs() {

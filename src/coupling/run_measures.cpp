@@ -1,0 +1,198 @@
+#include "coupling/run_measures.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/constants.hpp"
+#include "dem/system.hpp"
+#include "measure/bed.hpp"
+#include "measure/reading.hpp"
+
+namespace fluidize::coupling {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void put_contacts(io::Snapshot& s, const std::vector<dem::ContactForce>& cs) {
+  s.contact_i.reserve(cs.size());
+  for (const auto& c : cs) {
+    s.contact_i.push_back(c.i);
+    s.contact_j.push_back(c.j);
+    s.contact_force.push_back(c.force);
+    s.contact_branch.push_back(c.branch);
+    s.contact_point.push_back(c.point);
+  }
+}
+
+}  // namespace
+
+RunMeasures::RunMeasures(const std::filesystem::path& out, const InjectConfig& c, RunInfo info,
+                         const DemGranular& granular, const PfvFlow& flow)
+    : out_(out),
+      fields_(c.measure.fields),
+      snapshots_(c.measure.snapshots),
+      params_(c.reading),
+      info_(std::move(info)),
+      granular_(granular),
+      flow_(flow) {
+  if (snapshots_) std::filesystem::create_directories(out_ / "snapshots");
+  if (fields_) {
+    std::filesystem::create_directories(out_ / "measure");
+    summary_ = std::make_unique<measure::SummaryWriter>(out_ / "measure" / "measure.csv");
+  }
+}
+
+io::Snapshot RunMeasures::snapshot(int level, std::span<const Vec3> fluid_force) const {
+  io::Snapshot s;
+  s.level = level;
+  const auto pos = granular_.positions();
+  const auto rad = granular_.radii();
+  const auto vel = granular_.velocities();
+  s.position.assign(pos.begin(), pos.end());
+  s.radius.assign(rad.begin(), rad.end());
+  s.velocity.assign(vel.begin(), vel.end());
+  if (mean_v_.size() == pos.size()) {
+    s.mean_velocity = mean_v_;
+    s.mean_speed = mean_s_;
+    s.velocity_window_s = info_.velocity_window;
+  } else {  // no sample yet: the instantaneous values
+    s.mean_velocity = s.velocity;
+    for (const auto& v : s.velocity) s.mean_speed.push_back(norm(v));
+    s.velocity_window_s = 0.0;
+  }
+  s.fluid_force.assign(pos.size(), Vec3{});
+  std::copy(fluid_force.begin(), fluid_force.begin() + static_cast<std::ptrdiff_t>(std::min(fluid_force.size(), pos.size())),
+            s.fluid_force.begin());
+  const dem::System& sys = granular_.system();
+  if (sys.steps() > 0) {
+    put_contacts(s, sys.contacts());
+  } else {
+    // no step yet (no settle): the contacts of the layer from one probe step on a copy
+    dem::System probe(sys.packing(), sys.config());
+    probe.step();
+    put_contacts(s, probe.contacts());
+  }
+  const pfv::PoreNetwork net = flow_.solver().network();
+  s.pore_center = net.pore_center;
+  s.pore_volume = net.pore_volume;
+  s.pore_pressure = net.pore_pressure;
+  s.pore_kind.assign(net.pore_kind.begin(), net.pore_kind.end());
+  s.period_x = granular_.period_x();
+  s.period_z = granular_.period_z();
+  s.top = flow_.solver().top();
+  s.sigma0 = info_.scales.sigma0;
+  s.diameter = info_.scales.diameter;
+  s.viscosity = info_.scales.viscosity;
+  s.density = info_.density;
+  s.fluid_density = info_.fluid_density;
+  s.gravity = info_.gravity;
+  s.kappa0_pfv = info_.kappa0_pfv;
+  s.shape = info_.shape;
+  s.x0 = info_.x0;
+  s.z0 = info_.z0;
+  s.width = info_.width;
+  s.region_width = info_.region_width;
+  s.exclude_bottom = info_.exclude_bottom;
+  s.exclude_top = info_.exclude_top;
+  s.height = measure::bed_height(pos, rad, s.period_x, s.period_z, info_.height_column);
+  return s;
+}
+
+void RunMeasures::on_series(SeriesRecord& r) {
+  if (!fields_ && !snapshots_) return;
+  const auto t0 = Clock::now();
+  const auto vel = granular_.velocities();
+  if (mean_v_.size() != vel.size()) {
+    mean_v_.assign(vel.begin(), vel.end());
+    mean_s_.resize(vel.size());
+    for (std::size_t i = 0; i < vel.size(); ++i) mean_s_[i] = norm(vel[i]);
+  } else {
+    const double a = info_.velocity_window > 0 ? 1.0 - std::exp(-(r.time_s - last_sample_) / info_.velocity_window) : 1.0;
+    for (std::size_t i = 0; i < vel.size(); ++i) {
+      mean_v_[i] += a * (vel[i] - mean_v_[i]);
+      mean_s_[i] += a * (norm(vel[i]) - mean_s_[i]);
+    }
+  }
+  last_sample_ = r.time_s;
+  if (fields_) {
+    const double D = info_.scales.diameter;
+    const double y_lo = info_.exclude_bottom, y_hi = std::max(y_lo + D, r.height - info_.exclude_top);
+    const auto peak = measure::column_porosity_peak(granular_.positions(), granular_.radii(), granular_.period_x(),
+                                                    granular_.period_z(), info_.x0, info_.region_width, y_lo, y_hi, D);
+    r.column_peak_height = peak.height;
+    r.column_peak_porosity = peak.porosity;
+    if (r.level != level_of_heights_) {
+      level_heights_.clear();
+      level_of_heights_ = r.level;
+    }
+    level_heights_.push_back(peak.height);
+  }
+  seconds_ += seconds_since(t0);
+}
+
+void RunMeasures::on_start() {
+  if (!fields_ && !snapshots_) return;
+  const auto t0 = Clock::now();
+  const io::Snapshot s = snapshot(-1, {});
+  if (snapshots_) io::write_snapshot(out_ / "snapshots" / "start.snap", s);
+  if (fields_) {
+    const measure::LevelMeasures m = measure::measure_level(s, nullptr, params_);
+    reference_ = measure::reference_of(m);
+    measure::write_fields_csv(out_ / "measure" / "fields_start.csv", m);
+  }
+  seconds_ += seconds_since(t0);
+}
+
+const measure::ParticleFields* RunMeasures::on_level(LevelRecord& r, std::span<const Vec3> fluid_force) {
+  if (!fields_ && !snapshots_) return nullptr;
+  const auto t0 = Clock::now();
+  io::Snapshot s = snapshot(r.level, fluid_force);
+  s.direction = r.direction;
+  s.time_s = r.sim_time_s;
+  s.q_star = r.q_star;
+  s.Q = r.Q;
+  s.p_star = r.p_star;
+  s.p_inlet_pa = r.p_inlet_pa;
+  s.p_star_std = r.p_star_std;
+  s.qk_star = r.qk_star;
+  s.qk_pfv_star = r.qk_pfv_star;
+  s.porosity = r.porosity;
+  if (snapshots_) io::write_snapshot(out_ / "snapshots" / fmt::format("level_{:04}.snap", r.level), s);
+  const measure::ParticleFields* out = nullptr;
+  if (fields_) {
+    last_ = measure::measure_level(s, reference_ ? &*reference_ : nullptr, params_);
+    const int rises = r.level == level_of_heights_
+                          ? measure::count_rises(level_heights_, params_.bubble_rise * last_.height,
+                                                 params_.bubble_slack * info_.scales.diameter)
+                          : 0;
+    measure::BubbleParams bp;
+    bp.min_p_std = params_.bubble_p_std;
+    const bool bubbling = last_.has_reference && measure::is_bubbling(last_.zone.regime, rises, r.p_star_std, bp);
+    r.porosity_laguerre = last_.porosity_laguerre;
+    r.cavity_height = last_.has_reference ? last_.zone.cavity_ratio : -1.0;
+    r.regime = last_.has_reference ? static_cast<int>(last_.zone.regime) : -1;
+    r.bubbling = last_.has_reference ? (bubbling ? 1 : 0) : -1;
+    measure::write_fields_csv(out_ / "measure" / fmt::format("fields_{:04}.csv", r.level), last_);
+    summary_->add(last_, s, rises, bubbling);
+    if (r.direction > 0 && last_.has_reference) {
+      if (cavity_q_ == 0.0 && last_.zone.regime != measure::Regime::static_expansion) cavity_q_ = r.q_star;
+      if (chimney_q_ == 0.0 && last_.zone.regime == measure::Regime::chimney) chimney_q_ = r.q_star;
+    }
+    out = &last_.particles;
+  }
+  seconds_ += seconds_since(t0);
+  return out;
+}
+
+void RunMeasures::close() {
+  if (summary_) summary_->close();
+}
+
+}  // namespace fluidize::coupling
