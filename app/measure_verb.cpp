@@ -155,15 +155,18 @@ void register_measure(CLI::App& parent, Action& action) {
       std::sort(chosen.begin(), chosen.end());
       chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
       measure::validate(o->params, "option");
-      // series.csv: the column porosity peak of each level, for bubbling
-      std::map<int, std::vector<double>> peaks;
+      // series.csv: the column porosity peak and p* of each level, for bubbling
+      std::map<int, std::vector<double>> peaks, pseries;
       if (fs::exists(run / "series.csv")) {
         const io::CsvTable se = io::read_csv(run / "series.csv");
         const auto* lev = se.column("level");
         const auto* h = se.column("column_peak_height");
+        const auto* ps = se.column("p_star");
         if (lev && h)
           for (std::size_t r = 0; r < se.rows(); ++r)
             if ((*h)[r] >= 0) peaks[static_cast<int>((*lev)[r])].push_back((*h)[r]);
+        if (lev && ps)
+          for (std::size_t r = 0; r < se.rows(); ++r) pseries[static_cast<int>((*lev)[r])].push_back((*ps)[r]);
       }
       const fs::path out = o->out.empty() ? run / "measure" : fs::path(o->out);
       io::ensure_output_dir(out);
@@ -189,11 +192,13 @@ void register_measure(CLI::App& parent, Action& action) {
                                                                    params.bubble_slack * s.diameter);
         measure::BubbleParams bp;
         bp.min_p_std = params.bubble_p_std;
-        const bool bubbling = measure::is_bubbling(m.zone.regime, rises, s.p_star_std, bp);
+        const auto pit = pseries.find(lev);
+        const double fluct = pit == pseries.end() ? 0.0 : measure::level_fluctuation(pit->second);
+        const bool bubbling = measure::is_bubbling(m.zone.regime, rises, fluct, bp);
         const std::string tag = fmt::format("{:04}", lev);
         measure::write_fields_csv(out / ("fields_" + tag + ".csv"), m);
         measure::write_particles_vtk(out / ("particles_" + tag + ".vtp"), s, m.particles);
-        summary.add(m, s, rises, bubbling);
+        summary.add(m, s, rises, fluct, bubbling);
         if (s.direction > 0) {
           if (cavity_q == 0.0 && m.zone.regime != measure::Regime::static_expansion) cavity_q = s.q_star;
           if (chimney_q == 0.0 && m.zone.regime == measure::Regime::chimney) chimney_q = s.q_star;
@@ -211,6 +216,8 @@ void register_measure(CLI::App& parent, Action& action) {
                           {"regime", measure::regime_name(m.zone.regime)},
                           {"cavity_height", m.zone.cavity_ratio},
                           {"bubbling", bubbling},
+                          {"bubble_rises", rises},
+                          {"p_fluctuation", fluct},
                           {"porosity_laguerre", m.porosity_laguerre},
                           {"porosity_bulk", m.porosity_bulk}});
         ++done;

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "core/constants.hpp"
 #include "dem/system.hpp"
+#include "io/atomic_file.hpp"
 #include "measure/bed.hpp"
 #include "measure/reading.hpp"
 
@@ -58,11 +60,14 @@ io::Snapshot RunMeasures::snapshot(int level, std::span<const Vec3> fluid_force)
   s.position.assign(pos.begin(), pos.end());
   s.radius.assign(rad.begin(), rad.end());
   s.velocity.assign(vel.begin(), vel.end());
-  if (mean_v_.size() == pos.size()) {
+  const bool averaged = mean_v_.size() == pos.size();
+  if (averaged) {
     s.mean_velocity = mean_v_;
     s.mean_speed = mean_s_;
+    s.mean_moment_diag = mean_md_;
+    s.mean_moment_off = mean_mo_;
     s.velocity_window_s = info_.velocity_window;
-  } else {  // no sample yet: the instantaneous values
+  } else {  // no sample yet: the instantaneous values (moments below, from the contacts)
     s.mean_velocity = s.velocity;
     for (const auto& v : s.velocity) s.mean_speed.push_back(norm(v));
     s.velocity_window_s = 0.0;
@@ -78,6 +83,13 @@ io::Snapshot RunMeasures::snapshot(int level, std::span<const Vec3> fluid_force)
     dem::System probe(sys.packing(), sys.config());
     probe.step();
     put_contacts(s, probe.contacts());
+  }
+  if (!averaged) {
+    const measure::ContactArrays ca{s.contact_i, s.contact_j, s.contact_force, s.contact_point};
+    for (const auto& m : measure::stress_moments(s.position, ca, granular_.period_x(), granular_.period_z())) {
+      s.mean_moment_diag.push_back({m.xx, m.yy, m.zz});
+      s.mean_moment_off.push_back({m.xy, m.xz, m.yz});
+    }
   }
   const pfv::PoreNetwork net = flow_.solver().network();
   s.pore_center = net.pore_center;
@@ -109,15 +121,35 @@ void RunMeasures::on_series(SeriesRecord& r) {
   if (!fields_ && !snapshots_) return;
   const auto t0 = Clock::now();
   const auto vel = granular_.velocities();
+  // the contact stress moments of this sample
+  const std::vector<dem::ContactForce> cs = granular_.system().contacts();
+  std::vector<std::int32_t> ci(cs.size()), cj(cs.size());
+  std::vector<Vec3> cf(cs.size()), cp(cs.size());
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    ci[k] = cs[k].i;
+    cj[k] = cs[k].j;
+    cf[k] = cs[k].force;
+    cp[k] = cs[k].point;
+  }
+  const auto mom = measure::stress_moments(granular_.positions(), {ci, cj, cf, cp}, granular_.period_x(),
+                                           granular_.period_z());
   if (mean_v_.size() != vel.size()) {
     mean_v_.assign(vel.begin(), vel.end());
     mean_s_.resize(vel.size());
-    for (std::size_t i = 0; i < vel.size(); ++i) mean_s_[i] = norm(vel[i]);
+    mean_md_.resize(vel.size());
+    mean_mo_.resize(vel.size());
+    for (std::size_t i = 0; i < vel.size(); ++i) {
+      mean_s_[i] = norm(vel[i]);
+      mean_md_[i] = {mom[i].xx, mom[i].yy, mom[i].zz};
+      mean_mo_[i] = {mom[i].xy, mom[i].xz, mom[i].yz};
+    }
   } else {
     const double a = info_.velocity_window > 0 ? 1.0 - std::exp(-(r.time_s - last_sample_) / info_.velocity_window) : 1.0;
     for (std::size_t i = 0; i < vel.size(); ++i) {
       mean_v_[i] += a * (vel[i] - mean_v_[i]);
       mean_s_[i] += a * (norm(vel[i]) - mean_s_[i]);
+      mean_md_[i] += a * (Vec3{mom[i].xx, mom[i].yy, mom[i].zz} - mean_md_[i]);
+      mean_mo_[i] += a * (Vec3{mom[i].xy, mom[i].xz, mom[i].yz} - mean_mo_[i]);
     }
   }
   last_sample_ = r.time_s;
@@ -130,9 +162,11 @@ void RunMeasures::on_series(SeriesRecord& r) {
     r.column_peak_porosity = peak.porosity;
     if (r.level != level_of_heights_) {
       level_heights_.clear();
+      level_p_.clear();
       level_of_heights_ = r.level;
     }
     level_heights_.push_back(peak.height);
+    level_p_.push_back(r.p_star);
   }
   seconds_ += seconds_since(t0);
 }
@@ -168,19 +202,20 @@ const measure::ParticleFields* RunMeasures::on_level(LevelRecord& r, std::span<c
   const measure::ParticleFields* out = nullptr;
   if (fields_) {
     last_ = measure::measure_level(s, reference_ ? &*reference_ : nullptr, params_);
-    const int rises = r.level == level_of_heights_
-                          ? measure::count_rises(level_heights_, params_.bubble_rise * last_.height,
-                                                 params_.bubble_slack * info_.scales.diameter)
-                          : 0;
+    const bool mine = r.level == level_of_heights_;
+    const int rises = mine ? measure::count_rises(level_heights_, params_.bubble_rise * last_.height,
+                                                  params_.bubble_slack * info_.scales.diameter)
+                           : 0;
+    const double fluct = mine ? measure::level_fluctuation(level_p_) : 0.0;
     measure::BubbleParams bp;
     bp.min_p_std = params_.bubble_p_std;
-    const bool bubbling = last_.has_reference && measure::is_bubbling(last_.zone.regime, rises, r.p_star_std, bp);
+    const bool bubbling = last_.has_reference && measure::is_bubbling(last_.zone.regime, rises, fluct, bp);
     r.porosity_laguerre = last_.porosity_laguerre;
     r.cavity_height = last_.has_reference ? last_.zone.cavity_ratio : -1.0;
     r.regime = last_.has_reference ? static_cast<int>(last_.zone.regime) : -1;
     r.bubbling = last_.has_reference ? (bubbling ? 1 : 0) : -1;
     measure::write_fields_csv(out_ / "measure" / fmt::format("fields_{:04}.csv", r.level), last_);
-    summary_->add(last_, s, rises, bubbling);
+    summary_->add(last_, s, rises, fluct, bubbling);
     if (r.direction > 0 && last_.has_reference) {
       if (cavity_q_ == 0.0 && last_.zone.regime != measure::Regime::static_expansion) cavity_q_ = r.q_star;
       if (chimney_q_ == 0.0 && last_.zone.regime == measure::Regime::chimney) chimney_q_ = r.q_star;
@@ -192,7 +227,19 @@ const measure::ParticleFields* RunMeasures::on_level(LevelRecord& r, std::span<c
 }
 
 void RunMeasures::close() {
-  if (summary_) summary_->close();
+  if (!summary_) return;
+  summary_->close();
+  // the parameters and the run's regime thresholds, as `fluidize measure` writes them
+  nlohmann::json j;
+  j["source"] = "inject (measure.fields)";
+  j["cavity_onset_q_star"] = cavity_q_;
+  j["chimney_q_star"] = chimney_q_;
+  j["kernel_width_d"] = params_.kernel_width;
+  j["grid_spacing_d"] = params_.grid_spacing;
+  j["threshold"] = params_.threshold;
+  j["chimney_margin_d"] = params_.chimney_margin;
+  j["measure_s"] = seconds_;
+  io::write_json_atomic(out_ / "measure" / "measure.json", j);
 }
 
 }  // namespace fluidize::coupling

@@ -5,8 +5,8 @@
 //          (when the run has no settle, the contacts come from one probe step on a copy of the
 //          layer, so the run itself is unchanged), measure/fields_start.csv;
 //   series (every output.series_interval steps): exponential moving averages of every grain's
-//          velocity and speed (time constant schedule.window), the column porosity peak above the
-//          inlet for series.csv;
+//          velocity, speed and contact stress moment (time constant schedule.window), the column
+//          porosity peak above the inlet for series.csv;
 //   level end: snapshots/level_NNNN.snap, measure/fields_NNNN.csv, a row of measure/measure.csv,
 //          and the new levels.csv columns (porosity_laguerre, cavity_height, regime, bubbling).
 #pragma once
@@ -65,10 +65,10 @@ class RunMeasures {
   RunInfo info_;
   const DemGranular& granular_;
   const PfvFlow& flow_;
-  std::vector<Vec3> mean_v_;
+  std::vector<Vec3> mean_v_, mean_md_, mean_mo_;  // velocity, stress moment (diag, off-diag)
   std::vector<double> mean_s_;
   double last_sample_ = -1.0;
-  std::vector<double> level_heights_;
+  std::vector<double> level_heights_, level_p_;
   int level_of_heights_ = -2;
   std::optional<measure::Reference> reference_;
   std::unique_ptr<measure::SummaryWriter> summary_;

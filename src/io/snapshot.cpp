@@ -60,6 +60,8 @@ void each_array(S& s, F&& f) {
   f("mean_velocity", s.mean_velocity);
   f("mean_speed", s.mean_speed);
   f("fluid_force", s.fluid_force);
+  f("mean_moment_diag", s.mean_moment_diag);
+  f("mean_moment_off", s.mean_moment_off);
   f("contact_i", s.contact_i);
   f("contact_j", s.contact_j);
   f("contact_force", s.contact_force);

@@ -17,7 +17,9 @@
 // Arrays (N spheres, M contacts, P pores; SI units):
 //   position [N,3] m (wrapped into the periods), radius [N] m, velocity [N,3] m/s (mid-step),
 //   mean_velocity [N,3] m/s and mean_speed [N] m/s (exponential moving averages over
-//   velocity_window_s), fluid_force [N,3] N;
+//   velocity_window_s), mean_moment_diag / mean_moment_off [N,3] N m (the same average of the
+//   particle's contact stress moment M = -sum sym(f x (x_c - x_i)): xx, yy, zz / xy, xz, yz),
+//   fluid_force [N,3] N;
 //   contact_i, contact_j [M] (j >= 0 another sphere with j > i; j < 0 a wall: -1 bottom, -2 lid,
 //   -3/-4 walls x = 0 / x = l, -5/-6 walls z = 0 / z = s), contact_force [M,3] N (force ON i),
 //   contact_branch [M,3] m (centre of j's image nearest i minus centre of i; for a wall, from the
@@ -69,6 +71,7 @@ struct Snapshot {
   double region_width = 0.0, exclude_bottom = 0.0, exclude_top = 0.0;
   // --- particles -------------------------------------------------------------------------------
   std::vector<Vec3> position, velocity, mean_velocity, fluid_force;
+  std::vector<Vec3> mean_moment_diag, mean_moment_off;
   std::vector<double> radius, mean_speed;
   // --- contacts --------------------------------------------------------------------------------
   std::vector<std::int32_t> contact_i, contact_j;

@@ -10,11 +10,6 @@ namespace {
 
 constexpr double kCutoff = 5.0;  // kernel cut at 5 w (tail mass 6e-7 before renormalisation)
 
-/// Mass of the unit Gaussian centred at c with deviation w on [a, b].
-double gauss_mass(double a, double b, double c, double w) {
-  const double s = 1.0 / (std::sqrt(2.0) * w);
-  return 0.5 * (std::erf((b - c) * s) - std::erf((a - c) * s));
-}
 
 }  // namespace
 
@@ -46,24 +41,31 @@ CoarseGrainer::CoarseGrainer(const GridSpec& grid, double width, std::span<const
   ystart_.resize(n);
   const double cut = kCutoff * width;
   const double l = grid.period_x;
-  // columns: at most the whole period (a kernel wider than the box wraps onto itself: the
-  // weights of the images are summed into the nx columns)
+  const double s = 1.0 / (std::sqrt(2.0) * width);
+  wx_.reserve(n * static_cast<std::size_t>(std::min(grid.nx, static_cast<int>(2 * cut / grid.hx) + 2)));
+  wy_.reserve(n * static_cast<std::size_t>(std::min(grid.ny, static_cast<int>(2 * cut / grid.hy) + 2)));
+  std::vector<double> ex, ey;  // erf at the cell edges of one point
   for (std::size_t p = 0; p < n; ++p) {
-    double x = points[p].x - l * std::floor(points[p].x / l);
+    const double x = points[p].x - l * std::floor(points[p].x / l);
     const double y = std::clamp(points[p].y, 0.0, grid.y_top);
-    // x: cells overlapping [x - cut, x + cut], unwrapped index range
+    // x: cells overlapping [x - cut, x + cut] (unwrapped indices ia..ib), the Gaussian mass of
+    // each from erf at its edges; a kernel wider than the period folds onto the nx columns
     const int ia = static_cast<int>(std::floor((x - cut) / grid.hx));
     const int ib = static_cast<int>(std::floor((x + cut) / grid.hx));
-    start_[p] = wx_.size();
     const int span_cells = std::min(ib - ia + 1, grid.nx);
-    std::vector<double> acc(static_cast<std::size_t>(span_cells), 0.0);
+    ex.resize(static_cast<std::size_t>(ib - ia + 2));
+    for (int k = 0; k <= ib - ia + 1; ++k)
+      ex[static_cast<std::size_t>(k)] = std::erf((std::clamp((ia + k) * grid.hx, x - cut, x + cut) - x) * s);
+    start_[p] = wx_.size();
+    wx_.resize(wx_.size() + static_cast<std::size_t>(span_cells), 0.0);
+    double* wx = wx_.data() + start_[p];
     double total = 0.0;
-    for (int i = ia; i <= ib; ++i) {
-      const double m = gauss_mass(std::max(i * grid.hx, x - cut), std::min((i + 1) * grid.hx, x + cut), x, width);
-      acc[static_cast<std::size_t>((i - ia) % span_cells)] += m;
+    for (int k = 0; k <= ib - ia; ++k) {
+      const double m = ex[static_cast<std::size_t>(k) + 1] - ex[static_cast<std::size_t>(k)];
+      wx[k % span_cells] += m;
       total += m;
     }
-    for (double& a : acc) wx_.push_back(a / total);
+    for (int k = 0; k < span_cells; ++k) wx[k] /= total;
     i0_[p] = ((ia % grid.nx) + grid.nx) % grid.nx;
     ni_[p] = span_cells;
     // y: rows overlapping [max(0, y - cut), min(y_top, y + cut)]; the kernel's parts beyond the
@@ -72,17 +74,19 @@ CoarseGrainer::CoarseGrainer(const GridSpec& grid, double width, std::span<const
     const double ya = std::max(0.0, y - cut), yb = std::min(grid.y_top, y + cut);
     const int ja = std::clamp(static_cast<int>(std::floor(ya / grid.hy)), 0, grid.ny - 1);
     const int jb = std::clamp(static_cast<int>(std::floor(yb / grid.hy)), 0, grid.ny - 1);
+    const bool low = y < cut, high = grid.y_top - y < cut;
+    ey.resize(static_cast<std::size_t>(jb - ja + 2));
+    for (int k = 0; k <= jb - ja + 1; ++k) {
+      const double e = std::clamp((ja + k) * grid.hy, ya, yb);
+      double v = std::erf((e - y) * s);
+      if (low) v += std::erf((e + y) * s);
+      if (high) v += std::erf((e - (2.0 * grid.y_top - y)) * s);
+      ey[static_cast<std::size_t>(k)] = v;
+    }
     ystart_[p] = wy_.size();
     double ytotal = 0.0;
-    const bool low = y < cut, high = grid.y_top - y < cut;
-    for (int j = ja; j <= jb; ++j) {
-      const double lo = std::max(j * grid.hy, ya), hi = std::min((j + 1) * grid.hy, yb);
-      double m = 0.0;
-      if (hi > lo) {
-        m = gauss_mass(lo, hi, y, width);
-        if (low) m += gauss_mass(lo, hi, -y, width);
-        if (high) m += gauss_mass(lo, hi, 2.0 * grid.y_top - y, width);
-      }
+    for (int k = 0; k <= jb - ja; ++k) {
+      const double m = ey[static_cast<std::size_t>(k) + 1] - ey[static_cast<std::size_t>(k)];
       wy_.push_back(m);
       ytotal += m;
     }

@@ -129,6 +129,14 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
   std::vector<double> porosity(nc);
   for (std::size_t c = 0; c < nc; ++c) porosity[c] = 1.0 - solid[c];
   std::vector<double> syy = slice(dens, 1), sstar(nc);
+  // the time-averaged sigma'_yy of the fluidized zone: the particles' mean stress moments
+  // (snapshot mean_moment_*; the instantaneous ones when absent) at their centres. The same
+  // estimate for the start of the run and for the level, so that their ratio is unbiased near
+  // the walls; smoother in time than one instant of the contact network.
+  std::vector<double> myy(n);
+  const bool mean_m = s.mean_moment_diag.size() == n;
+  for (std::size_t i = 0; i < n; ++i) myy[i] = mean_m ? s.mean_moment_diag[i].y : pf.moment[i].yy;
+  const std::vector<double> syy_mean = cg.density(myy, 1);
   for (std::size_t c = 0; c < nc; ++c) sstar[c] = s.sigma0 > 0 ? syy[c] / s.sigma0 : 0.0;
 
   // pore pressure, and the closed form at the pore centres (same weights: the comparison is not
@@ -144,12 +152,31 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
     m.analytic_qk = std::max(0.0, s.qk_pfv_star);
     m.p_inlet_analytic = m.analytic_qk * analytic::band_inlet_pressure(unit);
   }
+  // the closed form at the pores: bilinear interpolation in a tensor table (kTableX x kTableY
+  // nodes over x* in [-1/2, 1/2), y* in [0, 1], separable evaluation): within 1e-3 of the inlet
+  // pressure everywhere (measured against point evaluations), 20 ms instead of 0.1 s
+  std::vector<double> table;
+  constexpr int kTableX = 256, kTableY = 128;
+  if (m.band && m.analytic_qk > 0) {
+    std::vector<double> tx(kTableX), ty(kTableY + 1);
+    for (int i = 0; i < kTableX; ++i) tx[static_cast<std::size_t>(i)] = -0.5 + static_cast<double>(i) / kTableX;
+    for (int j = 0; j <= kTableY; ++j) ty[static_cast<std::size_t>(j)] = static_cast<double>(j) / kTableY;
+    table = analytic::band_pressure_grid(unit, tx, ty);
+  }
+  auto analytic_at = [&](double xs, double ys) {
+    const double fx = (xs + 0.5) * kTableX, fy = ys * kTableY;
+    const int i = std::clamp(static_cast<int>(std::floor(fx)), 0, kTableX - 1);
+    const int j = std::clamp(static_cast<int>(std::floor(fy)), 0, kTableY - 1);
+    const double u = fx - i, v = fy - j;
+    const auto at = [&](int a, int b) { return table[static_cast<std::size_t>(b) * kTableX + static_cast<std::size_t>(a % kTableX)]; };
+    return (1 - u) * (1 - v) * at(i, j) + u * (1 - v) * at(i + 1, j) + (1 - u) * v * at(i, j + 1) + u * v * at(i + 1, j + 1);
+  };
   for (std::size_t k = 0; k < np; ++k) {
     pv[2 * k] = s.sigma0 > 0 ? s.pore_pressure[k] / s.sigma0 : 0.0;
-    if (m.band && m.analytic_qk > 0) {
+    if (!table.empty()) {
       const double xs = wrap_unit((s.pore_center[k].x - s.x0) / l);
       const double ys = std::clamp(s.pore_center[k].y / H, 0.0, 1.0);
-      pv[2 * k + 1] = m.analytic_qk * analytic::band_pressure(unit, xs, ys);
+      pv[2 * k + 1] = m.analytic_qk * analytic_at(xs, ys);
     }
   }
   std::vector<double> pore_fields;
@@ -172,6 +199,7 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
       {"sigma_zz", "Pa", slice(dens, 2)},
       {"sigma_xy", "Pa", slice(dens, 3)},
       {"sigma_star", "-", sstar},
+      {"sigma_yy_mean", "Pa", syy_mean},
       {"velocity_x", "m/s", slice(vel, 0)},
       {"velocity_y", "m/s", slice(vel, 1)},
       {"speed", "m/s", slice(vel, 2)},
@@ -187,16 +215,19 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
     zp.x0 = s.x0;
     zp.width = s.width;
     zp.height = H;
-    m.zone = fluidized_zone(g, syy, reference->grid, reference->sigma_yy, zp);
+    zp.sigma0 = s.sigma0;
+    m.zone = fluidized_zone(g, syy_mean, reference->grid, reference->sigma_yy, zp);
     m.has_reference = true;
-    std::vector<double> flu(nc), con(nc);
+    std::vector<double> flu(nc), con(nc), chi(nc);
     for (std::size_t c = 0; c < nc; ++c) {
       flu[c] = m.zone.fluidized[c];
       con[c] = m.zone.connected[c];
+      chi[c] = m.zone.chimney[c];
     }
     m.fields.push_back({"sigma_ratio", "-", m.zone.ratio});
     m.fields.push_back({"fluidized", "-", flu});
     m.fields.push_back({"connected", "-", con});
+    m.fields.push_back({"chimney_path", "-", chi});
   }
 
   // --- closed form (band) --------------------------------------------------------------------
@@ -254,8 +285,8 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
 Reference reference_of(const LevelMeasures& start) {
   Reference r;
   r.grid = start.grid;
-  const GridField* f = start.field("sigma_yy");
-  if (!f) throw std::logic_error("reference_of: no sigma_yy map");
+  const GridField* f = start.field("sigma_yy_mean");
+  if (!f) throw std::logic_error("reference_of: no sigma_yy_mean map");
   r.sigma_yy = f->values;
   return r;
 }
@@ -283,15 +314,16 @@ void write_fields_csv(const std::filesystem::path& path, const LevelMeasures& m)
 
 const std::vector<std::string>& summary_columns() {
   static const std::vector<std::string> c = {
-      "level", "q_star", "direction", "p_star", "p_star_std", "qk_pfv_star", "height", "porosity",
+      "level", "q_star", "direction", "p_star", "p_star_std", "p_fluctuation", "qk_pfv_star", "height", "porosity",
       "porosity_laguerre", "porosity_bulk", "cavity_height", "regime", "bubbling", "bubble_rises", "fluidized_fraction",
       "column_peak_height", "column_peak_porosity", "cavity_analytic", "cavity_analytic_k0",
       "p_error_inlet_max", "p_error_far_mean", "time_s"};
   return c;
 }
 
-std::vector<double> summary_row(const LevelMeasures& m, const io::Snapshot& s, int rises, bool bubbling) {
-  return {static_cast<double>(s.level), s.q_star, static_cast<double>(s.direction), s.p_star, s.p_star_std,
+std::vector<double> summary_row(const LevelMeasures& m, const io::Snapshot& s, int rises, double fluctuation,
+                                bool bubbling) {
+  return {static_cast<double>(s.level), s.q_star, static_cast<double>(s.direction), s.p_star, s.p_star_std, fluctuation,
           s.qk_pfv_star, m.height, s.porosity, m.porosity_laguerre, m.porosity_bulk, m.zone.cavity_ratio,
           static_cast<double>(static_cast<int>(m.zone.regime)), bubbling ? 1.0 : 0.0, static_cast<double>(rises),
           m.zone.fluidized_fraction, m.column.height, m.column.porosity, m.cavity_analytic, m.cavity_analytic_k0,

@@ -28,7 +28,7 @@ struct MeasureParams {
   double chimney_margin = 2.0;  ///< rows within this of the bed top are not evaluated [D]
   double bubble_rise = 0.25;    ///< a bubble rise climbs at least this fraction of H [-]
   double bubble_slack = 1.0;    ///< ... without falling back by more than this [D]
-  double bubble_p_std = 0.005;  ///< and the level's p_star_std is at least this [σ'0]
+  double bubble_p_std = 0.01;   ///< and p* fluctuates by at least this over the level [σ'0]
   double ghost_band = 2.5;      ///< ghost band of the power cells [max diameters] (widened when
                                 ///< too narrow; inject passes fluid.ghost_band)
 };
@@ -46,7 +46,8 @@ struct GridField {
   std::vector<double> values;  ///< per cell (GridSpec::index)
 };
 
-/// σ'_yy of the start of the run on its grid: the reference of the fluidized zone.
+/// The time-averaged σ'_yy map (sigma_yy_mean) of the start of the run: the reference of the
+/// fluidized zone.
 struct Reference {
   GridSpec grid;
   std::vector<double> sigma_yy;
@@ -91,14 +92,15 @@ void write_fields_csv(const std::filesystem::path& path, const LevelMeasures& m)
 
 /// Columns of the per-level summary table (measure.csv), and one row of it.
 const std::vector<std::string>& summary_columns();
-std::vector<double> summary_row(const LevelMeasures& m, const io::Snapshot& s, int rises, bool bubbling);
+std::vector<double> summary_row(const LevelMeasures& m, const io::Snapshot& s, int rises, double fluctuation,
+                                bool bubbling);
 
 /// measure.csv, one row per measured level, each row visible on disk once added.
 class SummaryWriter {
  public:
   explicit SummaryWriter(const std::filesystem::path& path) : csv_(path, summary_columns()) {}
-  void add(const LevelMeasures& m, const io::Snapshot& s, int rises, bool bubbling) {
-    csv_.row(summary_row(m, s, rises, bubbling));
+  void add(const LevelMeasures& m, const io::Snapshot& s, int rises, double fluctuation, bool bubbling) {
+    csv_.row(summary_row(m, s, rises, fluctuation, bubbling));
     csv_.checkpoint();
   }
   void close() { csv_.close(); }

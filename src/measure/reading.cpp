@@ -60,26 +60,46 @@ FluidizedZone fluidized_zone(const GridSpec& grid, std::span<const double> sigma
       stack.push_back(c);
     }
   }
-  int top_row = -1;
-  while (!stack.empty()) {
-    const std::size_t c = stack.back();
-    stack.pop_back();
-    const int i = static_cast<int>(c % static_cast<std::size_t>(grid.nx));
-    const int j = static_cast<int>(c / static_cast<std::size_t>(grid.nx));
-    top_row = std::max(top_row, j);
-    const int nb[4][2] = {{(i + 1) % grid.nx, j}, {(i + grid.nx - 1) % grid.nx, j}, {i, j + 1}, {i, j - 1}};
-    for (const auto& q : nb) {
-      if (q[1] < 0 || q[1] >= rows) continue;
-      const std::size_t d = grid.index(q[0], q[1]);
-      if (z.fluidized[d] == 1 && !z.connected[d]) {
-        z.connected[d] = 1;
-        stack.push_back(d);
+  std::vector<std::size_t> seeds = stack;
+  auto flood = [&](std::vector<std::uint8_t>& mark, int nrows, auto&& open) {
+    int top = -1;
+    while (!stack.empty()) {
+      const std::size_t c = stack.back();
+      stack.pop_back();
+      const int i = static_cast<int>(c % static_cast<std::size_t>(grid.nx));
+      const int j = static_cast<int>(c / static_cast<std::size_t>(grid.nx));
+      top = std::max(top, j);
+      const int nb[4][2] = {{(i + 1) % grid.nx, j}, {(i + grid.nx - 1) % grid.nx, j}, {i, j + 1}, {i, j - 1}};
+      for (const auto& q : nb) {
+        if (q[1] < 0 || q[1] >= nrows) continue;
+        const std::size_t d = grid.index(q[0], q[1]);
+        if (!mark[d] && open(d)) {
+          mark[d] = 1;
+          stack.push_back(d);
+        }
       }
     }
+    return top;
+  };
+  const int top_row = flood(z.connected, rows, [&](std::size_t d) { return z.fluidized[d] == 1; });
+  // chimney test: fluidized or sigma'_yy < threshold sigma'0, over the rows of the bed
+  z.chimney.assign(nc, 0);
+  int bed_rows = 0;
+  for (int j = 0; j < grid.ny; ++j)
+    if (grid.y_centre(j) <= p.height) bed_rows = j + 1;
+  bool chimney = false;
+  if (p.sigma0 > 0 && top_row >= 0 && bed_rows > 0) {
+    for (std::size_t c : seeds) z.chimney[c] = 1;
+    stack = seeds;
+    const double weak = p.threshold * p.sigma0;
+    const int top_chimney = flood(z.chimney, bed_rows, [&](std::size_t d) {
+      return z.fluidized[d] == 1 || sigma_yy[d] < weak;
+    });
+    chimney = top_chimney == bed_rows - 1;
   }
   if (top_row < 0) {
     z.regime = Regime::static_expansion;
-  } else if (top_row == rows - 1) {
+  } else if (chimney) {
     z.regime = Regime::chimney;
     z.cavity_height = p.height;
   } else {
@@ -153,8 +173,19 @@ int count_rises(std::span<const double> heights, double rise, double slack) {
   return rises;
 }
 
-bool is_bubbling(Regime regime, int rises, double p_star_std, const BubbleParams& p) {
-  return regime == Regime::chimney && rises >= p.min_rises && p_star_std >= p.min_p_std;
+double level_fluctuation(std::span<const double> values) {
+  const std::size_t n = values.size(), a = n / 2;
+  if (n - a < 2) return 0.0;
+  double m = 0.0;
+  for (std::size_t k = a; k < n; ++k) m += values[k];
+  m /= static_cast<double>(n - a);
+  double v = 0.0;
+  for (std::size_t k = a; k < n; ++k) v += (values[k] - m) * (values[k] - m);
+  return std::sqrt(v / static_cast<double>(n - a));
+}
+
+bool is_bubbling(Regime regime, int rises, double p_fluctuation, const BubbleParams& p) {
+  return regime == Regime::chimney && rises >= p.min_rises && p_fluctuation >= p.min_p_std;
 }
 
 }  // namespace fluidize::measure

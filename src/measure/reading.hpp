@@ -7,10 +7,14 @@
 // same place. Near the free surface σ'_yy,0 itself goes to zero and the ratio means nothing, so
 // rows above H − margin (H the level's bed height) are not evaluated.
 // Cavity height H_c: the highest cell centre of the fluidized cells connected (4-neighbour,
-// periodic in x) to a fluidized cell of the bottom row inside the aperture. When that connected
-// zone reaches the last evaluated row, the fluidized zone joins the inlet to the surface layer:
-// a chimney, H_c = H. Regime: static/expansion (no fluidized cell at the inlet, H_c = 0), cavity
-// (0 < H_c < H), chimney (H_c = H).
+// periodic in x) to a fluidized cell of the bottom row inside the aperture.
+// Chimney: the paper's statement "σ'* < 0.1 in every point located vertically between the free
+// surface and the inlet", with σ'* = σ'_yy / σ'0 normalised by the bottom reference σ'0 (which
+// also holds in the surface layer of a static bed, where the ratio to σ'_yy,0 means nothing):
+// the cells that are fluidized or have σ'_yy < threshold σ'0 connect the inlet's fluidized
+// cells to the top row of the bed (the last row with its centre below H). Then H_c = H.
+// Regime: static/expansion (no fluidized cell at the inlet, H_c = 0), cavity (0 < H_c < H),
+// chimney (H_c = H).
 #pragma once
 
 #include <cstdint>
@@ -32,11 +36,13 @@ struct ZoneParams {
   double x0 = 0.0;         ///< aperture centre [m]
   double width = 0.0;      ///< aperture width (band) or diameter (disc) [m]
   double height = 0.0;     ///< bed height H of the level [m]
+  double sigma0 = 0.0;     ///< σ'0 [Pa] of the chimney criterion (0: no chimney test)
 };
 
 struct FluidizedZone {
   std::vector<std::uint8_t> fluidized;  ///< per cell: 1 fluidized, 0 not, 2 not evaluated
   std::vector<std::uint8_t> connected;  ///< per cell: 1 in the zone connected to the inlet
+  std::vector<std::uint8_t> chimney;    ///< per cell: 1 on the chimney test's zone from the inlet
   std::vector<double> ratio;            ///< σ'_yy / σ'_yy,0 per cell (0 where σ'_yy,0 <= 0)
   double cavity_height = 0.0;           ///< H_c [m]
   double cavity_ratio = 0.0;            ///< H_c / H
@@ -65,8 +71,9 @@ ColumnPeak column_porosity_peak(std::span<const Vec3> centers, std::span<const d
 
 /// Bubbling within a level, from the series of the column peak height (time order): a "rise" is
 /// a run of samples along which the peak climbs by at least `rise` [m] without falling back by
-/// more than `slack` [m]; a level bubbles when it shows at least `min_rises` rises and its inlet
-/// pressure fluctuates (p_star_std >= `min_p_std`).
+/// more than `slack` [m]; a chimney level bubbles when it shows at least `min_rises` rises and its
+/// inlet pressure fluctuates: the standard deviation of p* over the second half of the level's
+/// series samples (level_fluctuation) is at least `min_p_std`.
 struct BubbleParams {
   double rise = 0.0;       ///< [m]
   double slack = 0.0;      ///< [m]
@@ -74,6 +81,8 @@ struct BubbleParams {
   double min_p_std = 0.0;  ///< in units of σ'0
 };
 int count_rises(std::span<const double> heights, double rise, double slack);
-bool is_bubbling(Regime regime, int rises, double p_star_std, const BubbleParams& p);
+/// Standard deviation of the second half of `values` (0 for fewer than 2 values there).
+double level_fluctuation(std::span<const double> values);
+bool is_bubbling(Regime regime, int rises, double p_fluctuation, const BubbleParams& p);
 
 }  // namespace fluidize::measure

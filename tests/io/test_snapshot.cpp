@@ -43,6 +43,8 @@ io::Snapshot sample() {
     s.velocity.push_back({1e-3 * i, -2e-3, 0.0});
     s.mean_velocity.push_back({0.0, 1e-4 * i, 0.0});
     s.mean_speed.push_back(3e-3 * i);
+    s.mean_moment_diag.push_back({1e-3 * i, 2e-3, 0.0});
+    s.mean_moment_off.push_back({0.0, -1e-4 * i, 0.0});
     s.fluid_force.push_back({0.0, 0.01 * i, 0.0});
   }
   s.contact_i = {0, 1, 3};
@@ -81,6 +83,7 @@ TEST(Snapshot, RoundTripIsExact) {
   EXPECT_EQ(r.pore_kind[2], 2) << "int arrays";
   EXPECT_EQ(r.radius[4], s.radius[4]) << "scalar arrays";
   EXPECT_EQ(r.mean_speed[3], s.mean_speed[3]) << "mean speed";
+  EXPECT_EQ(r.mean_moment_off[4].y, s.mean_moment_off[4].y) << "mean stress moment";
   for (const auto& e : fs::directory_iterator(path.parent_path()))
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << "no temporary left: " << e.path();
 }

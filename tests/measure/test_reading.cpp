@@ -20,8 +20,15 @@ ZoneParams zone_params() {
   z.margin = 0.02;  // rows with centre above 0.20 - 0.02 = 0.18 are not evaluated
   z.x0 = 0.105;     // inlet over columns 9-11 (centres 0.095, 0.105, 0.115)
   z.width = 0.03;
-  z.height = 0.20;
+  z.height = 0.20;   // the bed: rows 0-19 (centres up to 0.195 m)
+  z.sigma0 = 1.0;    // chimney test: sigma'_yy < 0.1 sigma'0 = 0.1
   return z;
+}
+
+/// The static surface band of a layer: sigma'_yy below 0.1 sigma'0 in the two top rows of the bed.
+void surface_band(const GridSpec& g, std::vector<double>& s) {
+  for (int j = 18; j < 20; ++j)
+    for (int i = 0; i < g.nx; ++i) s[g.index(i, j)] = 0.05;
 }
 
 TEST(FluidizedZone, StaticLayerHasNoCavity) {
@@ -41,8 +48,9 @@ TEST(FluidizedZone, CavityAboveTheInletAndADetachedPocket) {
   for (int j = 0; j <= 6; ++j) s[g.index(10, j)] = 0.05;  // a column over the inlet, rows 0..6
   s[g.index(9, 4)] = 0.05;                                // a side cell attached to it
   for (int j = 10; j <= 16; ++j) s[g.index(2, j)] = 0.0;  // a pocket far from the inlet
+  surface_band(g, s);
   const auto z = fluidized_zone(g, s, g, s0, zone_params());
-  EXPECT_EQ(z.regime, Regime::cavity) << "fluidized zone attached to the inlet, below the top";
+  EXPECT_EQ(z.regime, Regime::cavity) << "fluidized zone attached to the inlet, loaded layer above it";
   EXPECT_NEAR(z.cavity_height, g.y_centre(6), 1e-15) << "H_c = centre of the highest connected cell";
   EXPECT_NEAR(z.cavity_ratio, g.y_centre(6) / 0.20, 1e-15) << "H_c / H";
   EXPECT_EQ(z.connected[g.index(9, 4)], 1) << "4-neighbour connection";
@@ -58,9 +66,30 @@ TEST(FluidizedZone, ZoneReachingTheSurfaceLayerIsAChimney) {
   for (int i = 10; i < 20; ++i) s[g.index(i, 0)] = 0.0;
   for (int i = 0; i <= 1; ++i) s[g.index(i, 0)] = 0.0;
   for (int j = 0; j < 18; ++j) s[g.index(1, j)] = 0.0;
+  surface_band(g, s);
   const auto z = fluidized_zone(g, s, g, s0, zone_params());
-  EXPECT_EQ(z.regime, Regime::chimney) << "connected zone reaches the last evaluated row";
+  EXPECT_EQ(z.regime, Regime::chimney) << "connected zone joins the surface band (sigma'_yy < 0.1 sigma'0)";
   EXPECT_EQ(z.cavity_ratio, 1.0) << "H_c = H for a chimney";
+  ZoneParams off = zone_params();
+  off.sigma0 = 0.0;
+  EXPECT_EQ(fluidized_zone(g, s, g, s0, off).regime, Regime::cavity) << "without sigma'0 no chimney test";
+}
+
+TEST(FluidizedZone, UnloadedColumnAboveACavityIsAChimney) {
+  // sigma'_yy,0 small in the upper layer (0.2): a column carrying 0.08 there is not fluidized by
+  // the ratio (0.4) but is below 0.1 sigma'0: the paper's sigma'* < 0.1 from inlet to surface
+  const GridSpec g = grid();
+  std::vector<double> s0(g.cells(), 1.0), s(g.cells(), 1.0);
+  for (int j = 10; j < 24; ++j)
+    for (int i = 0; i < g.nx; ++i) s0[g.index(i, j)] = 0.2;
+  for (int j = 0; j <= 6; ++j) s[g.index(10, j)] = 0.05;
+  for (int j = 7; j < 20; ++j) s[g.index(10, j)] = 0.08;
+  const auto z = fluidized_zone(g, s, g, s0, zone_params());
+  EXPECT_EQ(z.fluidized[g.index(10, 12)], 0) << "ratio 0.08 / 0.2 = 0.4: not fluidized";
+  EXPECT_EQ(z.regime, Regime::chimney) << "sigma'_yy < 0.1 sigma'0 all the way up";
+  EXPECT_EQ(z.chimney[g.index(10, 19)], 1) << "the chimney path reaches the top row of the bed";
+  s[g.index(10, 15)] = 0.5;  // one loaded cell on the way
+  EXPECT_EQ(fluidized_zone(g, s, g, s0, zone_params()).regime, Regime::cavity) << "a loaded cell breaks the path";
 }
 
 TEST(FluidizedZone, UnevaluatedRowsAndZeroReferenceAreNotFluidized) {
@@ -92,6 +121,9 @@ TEST(Bubbles, RisesOfASawtooth) {
   BubbleParams bp;
   bp.min_rises = 1;
   bp.min_p_std = 0.01;
+  EXPECT_NEAR(level_fluctuation(std::vector<double>{9.0, -9.0, 5.0, -5.0, 1.0, 3.0, 1.0, 3.0}), 1.0, 1e-15)
+      << "standard deviation of the second half (1, 3, 1, 3)";
+  EXPECT_EQ(level_fluctuation(std::vector<double>{1.0, 2.0}), 0.0) << "too few samples";
   EXPECT_TRUE(is_bubbling(Regime::chimney, 2, 0.02, bp)) << "chimney, rises and fluctuations";
   EXPECT_FALSE(is_bubbling(Regime::cavity, 2, 0.02, bp)) << "a cavity does not bubble";
   EXPECT_FALSE(is_bubbling(Regime::chimney, 2, 0.001, bp)) << "steady inlet pressure";
