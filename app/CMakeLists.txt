@@ -8,6 +8,7 @@ add_executable(fluidize
   bench_dem_verb.cpp
   permeability_verb.cpp
   bench_pfv_verb.cpp
+  bench_measure_verb.cpp
   inject_verb.cpp
   measure_verb.cpp
 )

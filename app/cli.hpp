@@ -24,6 +24,7 @@ void register_inject(CLI::App& parent, Action& action);
 void register_measure(CLI::App& parent, Action& action);
 void register_bench_dem(CLI::App& bench, Action& action);
 void register_bench_pfv(CLI::App& bench, Action& action);
+void register_bench_measure(CLI::App& bench, Action& action);
 
 /// Number validators. `open_lo`/`open_hi` exclude the end; the error names the value and the
 /// interval, e.g. "value 1.5 must be in (0, 1]"; CLI11 prefixes the option name. NaN and inf are

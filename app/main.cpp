@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   bench->require_subcommand(0, 1);  // main reports a missing verb; CLI11 then names unknown options
   app::register_bench_dem(*bench, action);
   app::register_bench_pfv(*bench, action);
+  app::register_bench_measure(*bench, action);
 
   try {
     app.parse(argc, argv);
