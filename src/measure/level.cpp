@@ -137,6 +137,8 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
   const bool mean_m = s.mean_moment_diag.size() == n;
   for (std::size_t i = 0; i < n; ++i) myy[i] = mean_m ? s.mean_moment_diag[i].y : pf.moment[i].yy;
   const std::vector<double> syy_mean = cg.density(myy, 1);
+  std::vector<double> sstar_mean(nc);
+  for (std::size_t c = 0; c < nc; ++c) sstar_mean[c] = s.sigma0 > 0 ? syy_mean[c] / s.sigma0 : 0.0;
   for (std::size_t c = 0; c < nc; ++c) sstar[c] = s.sigma0 > 0 ? syy[c] / s.sigma0 : 0.0;
 
   // pore pressure, and the closed form at the pore centres (same weights: the comparison is not
@@ -200,6 +202,7 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
       {"sigma_xy", "Pa", slice(dens, 3)},
       {"sigma_star", "-", sstar},
       {"sigma_yy_mean", "Pa", syy_mean},
+      {"sigma_star_mean", "-", sstar_mean},
       {"velocity_x", "m/s", slice(vel, 0)},
       {"velocity_y", "m/s", slice(vel, 1)},
       {"speed", "m/s", slice(vel, 2)},
@@ -232,7 +235,8 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
 
   // --- closed form (band) --------------------------------------------------------------------
   if (m.band) {
-    std::vector<double> err(nc, 0.0), san(nc, 0.0);
+    std::vector<double> err(nc, 0.0), san(nc, 0.0), san0(nc, 0.0);
+    const double qk0 = s.kappa0_pfv > 0 ? s.q_star / s.kappa0_pfv : 0.0;  // q*_k with the initial K
     std::vector<double> xs(static_cast<std::size_t>(g.nx)), ys;
     for (int i = 0; i < g.nx; ++i) xs[static_cast<std::size_t>(i)] = wrap_unit((g.x_centre(i) - s.x0) / l);
     int rows = 0;
@@ -248,7 +252,9 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
       for (int i = 0; i < g.nx; ++i) {
         const std::size_t c = g.index(i, j);
         const double ystar = ys[static_cast<std::size_t>(j)];
-        san[c] = (1.0 - ystar) - m.analytic_qk * f[static_cast<std::size_t>(j) * xs.size() + static_cast<std::size_t>(i)];
+        const double fu = f[static_cast<std::size_t>(j) * xs.size() + static_cast<std::size_t>(i)];
+        san[c] = (1.0 - ystar) - m.analytic_qk * fu;
+        san0[c] = (1.0 - ystar) - qk0 * fu;
         if (!(m.p_inlet_analytic > 0)) continue;
         err[c] = (pstar[c] - pan[c]) / m.p_inlet_analytic;
         const double dx = xs[static_cast<std::size_t>(i)] * l, dy = g.y_centre(j);
@@ -264,8 +270,8 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
     m.fields.push_back({"p_analytic_star", "-", pan});
     m.fields.push_back({"p_error", "-", err});
     m.fields.push_back({"sigma_star_analytic", "-", san});
+    m.fields.push_back({"sigma_star_analytic_k0", "-", san0});
     m.cavity_analytic = analytic::band_cavity_height(analytic::make_band(astar, aspect, m.analytic_qk, "snapshot"));
-    const double qk0 = s.kappa0_pfv > 0 ? s.q_star / s.kappa0_pfv : 0.0;
     m.cavity_analytic_k0 = analytic::band_cavity_height(analytic::make_band(astar, aspect, qk0, "snapshot"));
   }
   m.grid_s = seconds_since(t1);

@@ -26,7 +26,7 @@ struct MeasureParams {
   double grid_spacing = 0.5;    ///< grid cell size [D], > 0
   double threshold = 0.1;       ///< fluidized where σ'_yy/σ'_yy,0 < threshold (paper: 0.1)
   double chimney_margin = 2.0;  ///< rows within this of the bed top are not evaluated [D]
-  double bubble_rise = 0.25;    ///< a bubble rise climbs at least this fraction of H [-]
+  double bubble_rise = 0.1;     ///< a bubble rise climbs at least this fraction of H [-]
   double bubble_slack = 1.0;    ///< ... without falling back by more than this [D]
   double bubble_p_std = 0.01;   ///< and p* fluctuates by at least this over the level [σ'0]
   double ghost_band = 2.5;      ///< ghost band of the power cells [max diameters] (widened when

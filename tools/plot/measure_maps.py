@@ -105,7 +105,7 @@ def porosity_panel(ax, f, h0, vmin, vmax, title):
     xe, ye = f.edges(h0)
     n = np.ma.masked_where(~f.in_bed(), f["porosity_laguerre"])
     m = ax.pcolormesh(xe, ye, n, vmin=vmin, vmax=vmax, cmap="viridis", shading="flat")
-    ax.set_title(title, fontsize=8)
+    ax.set_title(textwrap.fill(title, 90), fontsize=8)
     ax.set_aspect(h0 / (f.hx * f.nx))
     ax.set_xlabel("x* = (x - x0) / l", fontsize=8)
     ax.set_ylabel("y / H0", fontsize=8)
@@ -115,11 +115,11 @@ def porosity_panel(ax, f, h0, vmin, vmax, title):
 
 def porosity_figure(mdir, start, panels, vmin, vmax, name, note):
     h0 = start.height
-    fig, axes = plt.subplots(len(panels), 1, figsize=(6.5, 2.6 * len(panels)), squeeze=False, layout="constrained")
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8.5, 3.0 * len(panels)), squeeze=False, layout="constrained")
     m = None
     for ax, (f, title) in zip(axes[:, 0], panels):
         m = porosity_panel(ax, f, h0, vmin, vmax, title)
-    cb = fig.colorbar(m, ax=axes[:, 0].tolist(), shrink=0.8)
+    cb = fig.colorbar(m, ax=axes[:, 0].tolist(), orientation="horizontal", shrink=0.6, aspect=40)
     cb.set_label("porosity (Laguerre cells, coarse-grained)", fontsize=8)
     fig.suptitle(textwrap.fill(note, 100), fontsize=8)
     fig.savefig(os.path.join(mdir, name), dpi=130)
@@ -128,7 +128,7 @@ def porosity_figure(mdir, start, panels, vmin, vmax, name, note):
 
 def zone_figure(mdir, start, panels, threshold, name):
     h0 = start.height
-    fig, axes = plt.subplots(len(panels), 1, figsize=(6.5, 2.6 * len(panels)), squeeze=False, layout="constrained")
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8.5, 3.0 * len(panels)), squeeze=False, layout="constrained")
     cmap = matplotlib.colors.ListedColormap(["tab:blue", "tab:red", "white"])
     for ax, (f, title) in zip(axes[:, 0], panels):
         xe, ye = f.edges(h0)
@@ -159,8 +159,9 @@ def cavity_figure(mdir, s, name):
     if (~up).any():
         ax.plot(q[~up], hc[~up], "s--", ms=3, label="DEM-PFV, decreasing flux")
     if "cavity_analytic" in s and s["cavity_analytic"].max() > 0:
-        ax.plot(q[up], s["cavity_analytic"][up], "-", color="tab:red", lw=1, label="closed form, current K")
-        ax.plot(q[up], s["cavity_analytic_k0"][up], ":", color="tab:red", lw=1, label="closed form, initial K")
+        ax.plot(q[up], s["cavity_analytic"][up], "-", color="tab:red", lw=1,
+                label="closed form, K of the current porosity above the inlet")
+        ax.plot(q[up], s["cavity_analytic_k0"][up], ":", color="tab:red", lw=1, label="closed form, K of the initial layer")
     ax.set_xlabel("q*")
     ax.set_ylabel("H_c / H")
     ax.set_ylim(-0.03, 1.05)
@@ -173,19 +174,19 @@ def cavity_figure(mdir, s, name):
 
 def error_figure(mdir, start, panels, s, name):
     h0 = start.height
-    fig, axes = plt.subplots(len(panels), 1, figsize=(6.5, 2.6 * len(panels)), squeeze=False, layout="constrained")
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8.5, 3.0 * len(panels)), squeeze=False, layout="constrained")
     m = None
     for ax, (f, title, i) in zip(axes[:, 0], panels):
         xe, ye = f.edges(h0)
         e = np.ma.masked_where(~f.in_bed(), f["p_error"])
         m = ax.pcolormesh(xe, ye, e, vmin=-0.3, vmax=0.3, cmap="RdBu_r", shading="flat")
-        ax.set_title("{}: inlet region max |err| {:.2f}, far-field mean |err| {:.3f}".format(
+        ax.set_title("{}\ninlet region max |err| {:.2f}, far-field mean |err| {:.3f}".format(
             title, s["p_error_inlet_max"][i], s["p_error_far_mean"][i]), fontsize=8)
         ax.set_aspect(h0 / (f.hx * f.nx))
         ax.set_xlabel("x*", fontsize=8)
         ax.set_ylabel("y / H0", fontsize=8)
         ax.tick_params(labelsize=7)
-    cb = fig.colorbar(m, ax=axes[:, 0].tolist(), shrink=0.8)
+    cb = fig.colorbar(m, ax=axes[:, 0].tolist(), orientation="horizontal", shrink=0.6, aspect=40)
     cb.set_label("(p - p_analytic) / p_analytic,inlet", fontsize=8)
     fig.suptitle(textwrap.fill("pore pressure against the closed form (same a*, H/l, the run's current K); "
                                "inlet region: within a/2 + 3 D of the inlet", 100), fontsize=8)
@@ -195,7 +196,7 @@ def error_figure(mdir, start, panels, s, name):
 
 def isoline_figure(mdir, start, panels, threshold, name):
     h0 = start.height
-    fig, axes = plt.subplots(len(panels), 1, figsize=(6.5, 2.6 * len(panels)), squeeze=False, layout="constrained")
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8.5, 3.0 * len(panels)), squeeze=False, layout="constrained")
     m = None
     for ax, (f, title) in zip(axes[:, 0], panels):
         xe, ye = f.edges(h0)
@@ -203,22 +204,31 @@ def isoline_figure(mdir, start, panels, threshold, name):
         sstar = np.ma.masked_where(~f.in_bed(), f["sigma_star"])
         m = ax.pcolormesh(xe, ye, sstar, vmin=0.0, vmax=1.0, cmap="cividis", shading="flat")
         rows = yc * h0 <= f.height
+        inbed = np.broadcast_to(rows[:, None], f["sigma_star"].shape)
+        if f.has("sigma_star_mean"):  # the paper's sigma'* = 0.1 line of the run (sigma'0 normalisation)
+            st = np.ma.masked_where(~inbed, f["sigma_star_mean"])
+            if st.count() and st.min() < threshold < st.max():
+                ax.contour(xc, yc, st, levels=[threshold], colors="tab:red", linewidths=1.4)
         ratio = np.ma.masked_where(f["fluidized"] == 2, f["sigma_ratio"])  # evaluated cells only
         if ratio.count() and ratio.min() < threshold < ratio.max():
-            ax.contour(xc, yc, ratio, levels=[threshold], colors="tab:red", linewidths=1.2)
-        if f.has("sigma_star_analytic"):
-            an = np.ma.masked_where(~np.broadcast_to(rows[:, None], ratio.shape), f["sigma_star_analytic"])
-            if an.count() and an.min() < 0.0 < an.max():
-                ax.contour(xc, yc, an, levels=[0.0], colors="white", linewidths=1.2, linestyles="--")
+            ax.contour(xc, yc, ratio, levels=[threshold], colors="orange", linewidths=1.0, linestyles=":")
+        for key, style in (("sigma_star_analytic", "--"), ("sigma_star_analytic_k0", ":")):
+            if f.has(key):
+                an = np.ma.masked_where(~inbed, f[key])
+                if an.count() and an.min() < 0.0 < an.max():
+                    ax.contour(xc, yc, an, levels=[0.0], colors="white", linewidths=1.2, linestyles=style)
         ax.set_title(title, fontsize=8)
         ax.set_aspect(h0 / (f.hx * f.nx))
         ax.set_xlabel("x*", fontsize=8)
         ax.set_ylabel("y / H0", fontsize=8)
         ax.tick_params(labelsize=7)
-    cb = fig.colorbar(m, ax=axes[:, 0].tolist(), shrink=0.8)
+    cb = fig.colorbar(m, ax=axes[:, 0].tolist(), orientation="horizontal", shrink=0.6, aspect=40)
     cb.set_label("sigma'_yy / sigma'0 (run)", fontsize=8)
-    fig.suptitle(textwrap.fill("red: run, sigma'_yy / sigma'_yy,0 = {:g}; white dashed: closed form, null "
-                               "effective stress (sigma'* = 0)".format(threshold), 100), fontsize=8)
+    fig.suptitle(textwrap.fill("red: run, sigma'* = sigma'_yy / sigma'0 = {:g} (time-averaged stress); orange dotted: "
+                               "run, sigma'_yy / sigma'_yy,0 = {:g} (fluidized zone); white: closed form, null "
+                               "effective stress (sigma'* = 0) at the run's a*, H/l, with the current K (dashed) and "
+                               "the initial K (dotted)".format(
+                                   threshold, threshold), 110), fontsize=8)
     fig.savefig(os.path.join(mdir, name), dpi=130)
     plt.close(fig)
 
