@@ -61,6 +61,8 @@ void register_bench_measure(CLI::App& bench, Action& action) {
       // contacts of the packing as it lies (one DEM step under its buoyant weight) and its pores
       dem::SystemConfig sc;
       sc.fluid_density = 850.0;
+      sc.boundaries.periodic_x = p.periodic_x;
+      sc.boundaries.periodic_z = p.periodic_z;
       dem::System sys(p, sc);
       sys.step();
       io::Snapshot s;
@@ -80,7 +82,7 @@ void register_bench_measure(CLI::App& bench, Action& action) {
       pfv::FlowParams fp;
       fp.ghost_band = std::max(fp.ghost_band, o->ghost_band);
       pfv::FlowSolver flow(fp);
-      flow.remesh(s.position, s.radius, {p.period_x, p.period_z, 0.0});
+      flow.remesh(s.position, s.radius, {p.period_x, p.period_z, 0.0, p.periodic_x, p.periodic_z});
       const pfv::PoreNetwork net = flow.network();
       s.pore_center = net.pore_center;
       s.pore_volume = net.pore_volume;
@@ -88,6 +90,8 @@ void register_bench_measure(CLI::App& bench, Action& action) {
       s.pore_kind.assign(net.pore_kind.begin(), net.pore_kind.end());
       s.period_x = p.period_x;
       s.period_z = p.period_z;
+      s.periodic_x = p.periodic_x;
+      s.periodic_z = p.periodic_z;
       s.top = flow.top();
       s.height = measure::bed_height(s.position, s.radius, p.period_x, p.period_z, 2 * D);
       double vs = 0.0;
@@ -106,14 +110,16 @@ void register_bench_measure(CLI::App& bench, Action& action) {
       measure::MeasureParams mp;
       mp.ghost_band = o->ghost_band;
       for (int r = 0; r < o->repeat; ++r) {
-        pc = pfv::power_cells(p.centers, p.radii, {p.period_x, p.period_z, 0.0}, o->ghost_band);  // as read
+        pc = pfv::power_cells(p.centers, p.radii, {p.period_x, p.period_z, 0.0, p.periodic_x, p.periodic_z},
+                              o->ghost_band);  // as read
         tri = std::min(tri, pc.triangulate_s);
         cells = std::min(cells, pc.cells_s);
         auto t0 = Clock::now();
-        const auto mom = measure::stress_moments(s.position, ca, p.period_x, p.period_z);
+        const auto mom = measure::stress_moments(s.position, ca, p.periodic_x ? p.period_x : 0.0,
+                                                 p.periodic_z ? p.period_z : 0.0);
         lw = std::min(lw, seconds_since(t0));
         t0 = Clock::now();
-        const auto g = measure::make_grid(p.period_x, p.period_z, pc.top, 0.5 * D);
+        const auto g = measure::make_grid(p.period_x, p.period_z, pc.top, 0.5 * D, p.periodic_x);
         std::vector<double> v(s.radius.size());
         for (std::size_t i = 0; i < v.size(); ++i) v[i] = 4.0 / 3.0 * kPi * s.radius[i] * s.radius[i] * s.radius[i];
         const auto nu = measure::CoarseGrainer(g, D, s.position).density(v);

@@ -86,7 +86,8 @@ io::Snapshot RunMeasures::snapshot(int level, std::span<const Vec3> fluid_force)
   }
   if (!averaged) {
     const measure::ContactArrays ca{s.contact_i, s.contact_j, s.contact_force, s.contact_point};
-    for (const auto& m : measure::stress_moments(s.position, ca, granular_.period_x(), granular_.period_z())) {
+    for (const auto& m : measure::stress_moments(s.position, ca, s.periodic_x ? s.period_x : 0.0,
+                                                 s.periodic_z ? s.period_z : 0.0)) {
       s.mean_moment_diag.push_back({m.xx, m.yy, m.zz});
       s.mean_moment_off.push_back({m.xy, m.xz, m.yz});
     }
@@ -98,6 +99,8 @@ io::Snapshot RunMeasures::snapshot(int level, std::span<const Vec3> fluid_force)
   s.pore_kind.assign(net.pore_kind.begin(), net.pore_kind.end());
   s.period_x = granular_.period_x();
   s.period_z = granular_.period_z();
+  s.periodic_x = granular_.periodic_x();
+  s.periodic_z = granular_.periodic_z();
   s.top = flow_.solver().top();
   s.sigma0 = info_.scales.sigma0;
   s.diameter = info_.scales.diameter;
@@ -131,8 +134,9 @@ void RunMeasures::on_series(SeriesRecord& r) {
     cf[k] = cs[k].force;
     cp[k] = cs[k].point;
   }
-  const auto mom = measure::stress_moments(granular_.positions(), {ci, cj, cf, cp}, granular_.period_x(),
-                                           granular_.period_z());
+  const auto mom = measure::stress_moments(granular_.positions(), {ci, cj, cf, cp},
+                                           granular_.periodic_x() ? granular_.period_x() : 0.0,
+                                           granular_.periodic_z() ? granular_.period_z() : 0.0);
   if (mean_v_.size() != vel.size()) {
     mean_v_.assign(vel.begin(), vel.end());
     mean_s_.resize(vel.size());
@@ -157,7 +161,8 @@ void RunMeasures::on_series(SeriesRecord& r) {
     const double D = info_.scales.diameter;
     const double y_lo = info_.exclude_bottom, y_hi = std::max(y_lo + D, r.height - info_.exclude_top);
     const auto peak = measure::column_porosity_peak(granular_.positions(), granular_.radii(), granular_.period_x(),
-                                                    granular_.period_z(), info_.x0, info_.region_width, y_lo, y_hi, D);
+                                                    granular_.period_z(), info_.x0, info_.region_width, y_lo, y_hi, D,
+                                                    granular_.periodic_x());
     r.column_peak_height = peak.height;
     r.column_peak_porosity = peak.porosity;
     if (r.level != level_of_heights_) {

@@ -107,6 +107,8 @@ void write_snapshot(const std::filesystem::path& path, const Snapshot& s) {
   meta["level"] = s.level;
   meta["direction"] = s.direction;
   meta["shape"] = s.shape;
+  meta["periodic_x"] = s.periodic_x;
+  meta["periodic_z"] = s.periodic_z;
   each_real(s, [&](const char* name, double v) {
     if (!std::isfinite(v)) throw std::runtime_error(fmt::format("snapshot {}: {} is not finite", path.string(), name));
     meta[name] = v;
@@ -177,6 +179,8 @@ Snapshot read_snapshot(const std::filesystem::path& path) {
     s.level = need("level").get<int>();
     s.direction = need("direction").get<int>();
     s.shape = need("shape").get<std::string>();
+    s.periodic_x = meta.value("periodic_x", true);
+    s.periodic_z = meta.value("periodic_z", true);
     each_real(s, [&](const char* name, double& v) { v = need(name).get<double>(); });
   } catch (const nlohmann::json::exception& e) {
     throw bad_input(file, "meta", "(wrong type)", e.what());

@@ -53,7 +53,9 @@ struct Snapshot {
   double porosity = 0.0;     ///< slab porosity of the band above the inlet (levels.csv)
   double height = 0.0;       ///< bed height (mean of column tops) [m]
   // --- box -------------------------------------------------------------------------------------
-  double period_x = 0.0, period_z = 0.0;  ///< l, s [m]
+  double period_x = 0.0, period_z = 0.0;  ///< l, s [m]: the periods, or the wall distances
+  bool periodic_x = true, periodic_z = true;  ///< false: walls at 0 and the period (meta, optional:
+                                              ///< absent means periodic)
   double top = 0.0;          ///< free-top plane of the pore model [m]
   // --- scales and materials --------------------------------------------------------------------
   double sigma0 = 0.0;       ///< sigma'0 = buoyant weight per bottom area [Pa]

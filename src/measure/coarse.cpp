@@ -13,13 +13,14 @@ constexpr double kCutoff = 5.0;  // kernel cut at 5 w (tail mass 6e-7 before ren
 
 }  // namespace
 
-GridSpec make_grid(double period_x, double depth, double y_top, double spacing) {
+GridSpec make_grid(double period_x, double depth, double y_top, double spacing, bool periodic_x) {
   if (!(period_x > 0) || !(depth > 0) || !(y_top > 0) || !(spacing > 0))
     throw std::invalid_argument("make_grid: period, depth, top and spacing must be > 0");
   GridSpec g;
   g.period_x = period_x;
   g.depth = depth;
   g.y_top = y_top;
+  g.periodic_x = periodic_x;
   g.nx = std::max(1, static_cast<int>(std::lround(period_x / spacing)));
   g.hx = period_x / g.nx;
   g.hy = spacing;
@@ -46,28 +47,54 @@ CoarseGrainer::CoarseGrainer(const GridSpec& grid, double width, std::span<const
   wy_.reserve(n * static_cast<std::size_t>(std::min(grid.ny, static_cast<int>(2 * cut / grid.hy) + 2)));
   std::vector<double> ex, ey;  // erf at the cell edges of one point
   for (std::size_t p = 0; p < n; ++p) {
-    const double x = points[p].x - l * std::floor(points[p].x / l);
+    const double x = grid.periodic_x ? points[p].x - l * std::floor(points[p].x / l) : std::clamp(points[p].x, 0.0, l);
     const double y = std::clamp(points[p].y, 0.0, grid.y_top);
+    if (!grid.periodic_x) {  // walls at 0 and l: the kernel reflected at both, like y below
+      const double xa = std::max(0.0, x - cut), xb = std::min(l, x + cut);
+      const int ia = std::clamp(static_cast<int>(std::floor(xa / grid.hx)), 0, grid.nx - 1);
+      const int ib = std::clamp(static_cast<int>(std::floor(xb / grid.hx)), 0, grid.nx - 1);
+      const bool lo_w = x < cut, hi_w = l - x < cut;
+      ex.resize(static_cast<std::size_t>(ib - ia + 2));
+      for (int k = 0; k <= ib - ia + 1; ++k) {
+        const double e = std::clamp((ia + k) * grid.hx, xa, xb);
+        double v = std::erf((e - x) * s);
+        if (lo_w) v += std::erf((e + x) * s);
+        if (hi_w) v += std::erf((e - (2.0 * l - x)) * s);
+        ex[static_cast<std::size_t>(k)] = v;
+      }
+      start_[p] = wx_.size();
+      double total = 0.0;
+      for (int k = 0; k <= ib - ia; ++k) {
+        const double m = ex[static_cast<std::size_t>(k) + 1] - ex[static_cast<std::size_t>(k)];
+        wx_.push_back(m);
+        total += m;
+      }
+      for (std::size_t q = start_[p]; q < wx_.size(); ++q) wx_[q] = total > 0 ? wx_[q] / total : 0.0;
+      i0_[p] = ia;
+      ni_[p] = ib - ia + 1;
+    }
     // x: cells overlapping [x - cut, x + cut] (unwrapped indices ia..ib), the Gaussian mass of
     // each from erf at its edges; a kernel wider than the period folds onto the nx columns
     const int ia = static_cast<int>(std::floor((x - cut) / grid.hx));
     const int ib = static_cast<int>(std::floor((x + cut) / grid.hx));
-    const int span_cells = std::min(ib - ia + 1, grid.nx);
-    ex.resize(static_cast<std::size_t>(ib - ia + 2));
-    for (int k = 0; k <= ib - ia + 1; ++k)
-      ex[static_cast<std::size_t>(k)] = std::erf((std::clamp((ia + k) * grid.hx, x - cut, x + cut) - x) * s);
-    start_[p] = wx_.size();
-    wx_.resize(wx_.size() + static_cast<std::size_t>(span_cells), 0.0);
-    double* wx = wx_.data() + start_[p];
-    double total = 0.0;
-    for (int k = 0; k <= ib - ia; ++k) {
-      const double m = ex[static_cast<std::size_t>(k) + 1] - ex[static_cast<std::size_t>(k)];
-      wx[k % span_cells] += m;
-      total += m;
+    if (grid.periodic_x) {
+      const int span_cells = std::min(ib - ia + 1, grid.nx);
+      ex.resize(static_cast<std::size_t>(ib - ia + 2));
+      for (int k = 0; k <= ib - ia + 1; ++k)
+        ex[static_cast<std::size_t>(k)] = std::erf((std::clamp((ia + k) * grid.hx, x - cut, x + cut) - x) * s);
+      start_[p] = wx_.size();
+      wx_.resize(wx_.size() + static_cast<std::size_t>(span_cells), 0.0);
+      double* wx = wx_.data() + start_[p];
+      double total = 0.0;
+      for (int k = 0; k <= ib - ia; ++k) {
+        const double m = ex[static_cast<std::size_t>(k) + 1] - ex[static_cast<std::size_t>(k)];
+        wx[k % span_cells] += m;
+        total += m;
+      }
+      for (int k = 0; k < span_cells; ++k) wx[k] /= total;
+      i0_[p] = ((ia % grid.nx) + grid.nx) % grid.nx;
+      ni_[p] = span_cells;
     }
-    for (int k = 0; k < span_cells; ++k) wx[k] /= total;
-    i0_[p] = ((ia % grid.nx) + grid.nx) % grid.nx;
-    ni_[p] = span_cells;
     // y: rows overlapping [max(0, y - cut), min(y_top, y + cut)]; the kernel's parts beyond the
     // bottom wall and the top plane are reflected back into the domain (images at -y and at
     // 2 y_top - y), then the weights are scaled to sum to one (the reflected images' own tails)

@@ -2,7 +2,8 @@
 // Weinhart et al. 2012 (Granular Matter 14:289) and MercuryDPM's coarse-graining: every point
 // quantity q_i at x_i is spread with a Gaussian kernel of standard deviation w,
 //   Q(x, y) = Σ_i q_i W(x − x_i, y − y_i) / s,   W = exp(−(Δx² + Δy²)/(2 w²)) / (2π w²),
-// the integral over z of the 3D kernel divided by the depth s. Periodic in x; the kernel is cut
+// the integral over z of the 3D kernel divided by the depth s. Periodic in x (or mirrored at the
+// walls x = 0 and l of a walled box, like the bottom below); the kernel is cut
 // at 5 w; along y, the parts of the kernel beyond the bottom wall y = 0 and the top plane
 // y = y_top are reflected back into the domain (mirror images), so each point's weight inside
 // 0 ≤ y ≤ y_top is exactly one and a cell a few w from a wall is not biased by the wall. The grid values are CELL AVERAGES of Q, computed exactly
@@ -29,6 +30,7 @@ struct GridSpec {
   double period_x = 0.0;  ///< l [m]
   double depth = 0.0;     ///< s [m] (the z-average divides by it)
   double y_top = 0.0;     ///< top of the domain [m]
+  bool periodic_x = true; ///< false: walls at x = 0 and x = period_x (mirrored like the bottom)
   [[nodiscard]] std::size_t cells() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
   [[nodiscard]] std::size_t index(int i, int j) const { return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i); }
   [[nodiscard]] double x_centre(int i) const { return (i + 0.5) * hx; }
@@ -38,7 +40,7 @@ struct GridSpec {
 /// nx = max(1, round(period_x / spacing)) cells across the period, rows of exactly `spacing`
 /// (so that grids of different heights share their rows), ny = ceil(y_top / spacing).
 /// Throws std::invalid_argument unless every argument is > 0.
-GridSpec make_grid(double period_x, double depth, double y_top, double spacing);
+GridSpec make_grid(double period_x, double depth, double y_top, double spacing, bool periodic_x = true);
 
 /// Kernel weights of a set of points on a grid, computed once and applied to any number of
 /// quantities carried by those points.

@@ -83,13 +83,13 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
   // --- particles ----------------------------------------------------------------------------
   const auto t0 = Clock::now();
   const ContactArrays contacts{s.contact_i, s.contact_j, s.contact_force, s.contact_point};
-  m.particles = particle_fields(s.position, s.radius, contacts, l, depth, s.top, p.ghost_band);
+  m.particles = particle_fields(s.position, s.radius, contacts, l, depth, s.top, p.ghost_band, s.periodic_x, s.periodic_z);
   m.cells_s = seconds_since(t0);
   const auto& pf = m.particles;
 
   // --- maps -----------------------------------------------------------------------------------
   const auto t1 = Clock::now();
-  m.grid = make_grid(l, depth, pf.top, p.grid_spacing * D);
+  m.grid = make_grid(l, depth, pf.top, p.grid_spacing * D, s.periodic_x);
   const GridSpec& g = m.grid;
   const std::size_t nc = g.cells();
   const double w = p.kernel_width * D;
@@ -108,7 +108,7 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
   }
   const std::vector<double> solid_cg = cg.density(vol, 1);
   // stress: the contact moments along their half-branches (particles.hpp)
-  const BranchMoments bm = branch_moments(s.position, contacts, l, depth);
+  const BranchMoments bm = branch_moments(s.position, contacts, s.periodic_x ? l : 0.0, s.periodic_z ? depth : 0.0);
   std::vector<double> mom(bm.point.size() * 4);
   for (std::size_t k = 0; k < bm.point.size(); ++k) {
     const Sym3& M = bm.moment[k];
@@ -279,12 +279,13 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
   // --- scalars ------------------------------------------------------------------------------------
   const double rw = s.region_width > 0 ? std::min(s.region_width, l) : std::min(std::max(s.width, D), l);
   const double y_lo = s.exclude_bottom, y_hi = std::max(y_lo + D, H - s.exclude_top);
-  m.porosity_laguerre = cell_porosity_in_band(s.position, s.radius, pf.cell_volume, l, s.x0, rw, y_lo, y_hi);
+  const double image_x = s.periodic_x ? l : 0.0;
+  m.porosity_laguerre = cell_porosity_in_band(s.position, s.radius, pf.cell_volume, image_x, s.x0, rw, y_lo, y_hi);
   if (!std::isfinite(m.porosity_laguerre)) m.porosity_laguerre = 0.0;
-  m.porosity_bulk = cell_porosity_in_band(s.position, s.radius, pf.cell_volume, l, 0.5 * l, l, y_lo,
+  m.porosity_bulk = cell_porosity_in_band(s.position, s.radius, pf.cell_volume, image_x, 0.5 * l, l, y_lo,
                                           std::max(y_lo + D, H - p.chimney_margin * D));
   if (!std::isfinite(m.porosity_bulk)) m.porosity_bulk = 0.0;
-  m.column = column_porosity_peak(s.position, s.radius, l, depth, s.x0, rw, y_lo, y_hi, D);
+  m.column = column_porosity_peak(s.position, s.radius, l, depth, s.x0, rw, y_lo, y_hi, D, s.periodic_x);
   return m;
 }
 

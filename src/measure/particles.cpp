@@ -17,7 +17,8 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-double wrap(double d, double period) { return d - period * std::round(d / period); }
+// minimum image along a periodic axis; a period <= 0 marks a walled axis (no image)
+double wrap(double d, double period) { return period > 0.0 ? d - period * std::round(d / period) : d; }
 
 /// −sym(f ⊗ l)
 Sym3 minus_sym_outer(const Vec3& f, const Vec3& l) {
@@ -80,10 +81,10 @@ BranchMoments branch_moments(std::span<const Vec3> positions, const ContactArray
 
 ParticleFields particle_fields(std::span<const Vec3> positions, std::span<const double> radii,
                                const ContactArrays& contacts, double period_x, double period_z,
-                               double top, double ghost_band) {
+                               double top, double ghost_band, bool periodic_x, bool periodic_z) {
   ParticleFields f;
   const auto t0 = Clock::now();
-  pfv::PowerCells pc = pfv::power_cells(positions, radii, pfv::FlowBox{period_x, period_z, top}, ghost_band);
+  pfv::PowerCells pc = pfv::power_cells(positions, radii, pfv::FlowBox{period_x, period_z, top, periodic_x, periodic_z}, ghost_band);
   f.cells_s = seconds_since(t0);
   f.top = pc.top;
   f.hidden = pc.hidden;
@@ -96,7 +97,7 @@ ParticleFields particle_fields(std::span<const Vec3> positions, std::span<const 
     if (f.cell_volume[i] > 0.0) f.porosity[i] = 1.0 - 4.0 / 3.0 * kPi * r * r * r / f.cell_volume[i];
   }
   const auto t1 = Clock::now();
-  f.moment = stress_moments(positions, contacts, period_x, period_z);
+  f.moment = stress_moments(positions, contacts, periodic_x ? period_x : 0.0, periodic_z ? period_z : 0.0);
   f.stress.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     f.stress[i] = f.cell_volume[i] > 0.0 ? f.moment[i].scaled(1.0 / f.cell_volume[i]) : Sym3{};

@@ -43,6 +43,7 @@ struct ContactArrays {
 };
 
 /// Stress moment M_i = −Σ_c sym(f ⊗ (x_c − x_i)) of every particle [N m] (compressive positive).
+/// The levers take the minimum image along a period > 0; a period <= 0 marks a walled axis.
 /// Throws std::invalid_argument on inconsistent sizes or a particle index out of range.
 std::vector<Sym3> stress_moments(std::span<const Vec3> positions, const ContactArrays& contacts,
                                  double period_x, double period_z);
@@ -71,13 +72,15 @@ struct ParticleFields {
 };
 
 /// Power cells, porosity and Love–Weber stress of every particle. `top` <= 0 means max(y + r);
-/// `ghost_band` as pfv::FlowParams::ghost_band.
+/// `ghost_band` as pfv::FlowParams::ghost_band; a non-periodic axis has walls at 0 and its period.
 ParticleFields particle_fields(std::span<const Vec3> positions, std::span<const double> radii,
                                const ContactArrays& contacts, double period_x, double period_z,
-                               double top, double ghost_band = 2.5);
+                               double top, double ghost_band = 2.5, bool periodic_x = true,
+                               bool periodic_z = true);
 
 /// Volume-weighted Laguerre porosity of the particles whose centre lies in the band
-/// |x − x0| ≤ width/2 (periodic in x), y_lo ≤ y ≤ y_hi: 1 − Σ V_sphere / Σ V_cell.
+/// |x − x0| ≤ width/2 (periodic in x; period_x <= 0: no image), y_lo ≤ y ≤ y_hi:
+/// 1 − Σ V_sphere / Σ V_cell.
 /// NaN when no particle is selected.
 double cell_porosity_in_band(std::span<const Vec3> positions, std::span<const double> radii,
                              std::span<const double> cell_volume, double period_x, double x0,

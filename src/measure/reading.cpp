@@ -53,7 +53,7 @@ FluidizedZone fluidized_zone(const GridSpec& grid, std::span<const double> sigma
   std::vector<std::size_t> stack;
   for (int i = 0; i < grid.nx; ++i) {
     double dx = grid.x_centre(i) - p.x0;
-    dx -= grid.period_x * std::round(dx / grid.period_x);
+    if (grid.periodic_x) dx -= grid.period_x * std::round(dx / grid.period_x);
     const std::size_t c = grid.index(i, 0);
     if (std::abs(dx) <= 0.5 * std::max(p.width, grid.hx) && z.fluidized[c] == 1) {
       z.connected[c] = 1;
@@ -70,8 +70,10 @@ FluidizedZone fluidized_zone(const GridSpec& grid, std::span<const double> sigma
       const int j = static_cast<int>(c / static_cast<std::size_t>(grid.nx));
       top = std::max(top, j);
       const int nb[4][2] = {{(i + 1) % grid.nx, j}, {(i + grid.nx - 1) % grid.nx, j}, {i, j + 1}, {i, j - 1}};
-      for (const auto& q : nb) {
+      for (int k = 0; k < 4; ++k) {
+        const auto& q = nb[k];
         if (q[1] < 0 || q[1] >= nrows) continue;
+        if (!grid.periodic_x && ((k == 0 && i == grid.nx - 1) || (k == 1 && i == 0))) continue;  // a wall
         const std::size_t d = grid.index(q[0], q[1]);
         if (!mark[d] && open(d)) {
           mark[d] = 1;
@@ -112,7 +114,7 @@ FluidizedZone fluidized_zone(const GridSpec& grid, std::span<const double> sigma
 
 ColumnPeak column_porosity_peak(std::span<const Vec3> centers, std::span<const double> radii,
                                 double period_x, double period_z, double x0, double width,
-                                double y_lo, double y_hi, double bin) {
+                                double y_lo, double y_hi, double bin, bool periodic_x) {
   ColumnPeak out;
   if (!(bin > 0) || !(y_hi > y_lo) || !(width > 0)) return out;
   const int nb = std::max(1, static_cast<int>(std::floor((y_hi - y_lo) / bin)));
@@ -125,8 +127,8 @@ ColumnPeak column_porosity_peak(std::span<const Vec3> centers, std::span<const d
     const Vec3& c = centers[i];
     if (c.y + r <= y_lo || c.y - r >= y_hi) continue;
     double dx = c.x - x0;
-    dx -= period_x * std::floor(dx / period_x + 0.5);
-    for (int k = -1; k <= 1; ++k) {
+    if (periodic_x) dx -= period_x * std::floor(dx / period_x + 0.5);
+    for (int k = periodic_x ? -1 : 0; k <= (periodic_x ? 1 : 0); ++k) {
       const double xc = dx + k * period_x;
       if (xc + r <= -half || xc - r >= half) continue;
       const int b0 = std::clamp(static_cast<int>(std::floor((c.y - r - y_lo) / h)), 0, nb - 1);

@@ -7,7 +7,7 @@
 // same place. Near the free surface σ'_yy,0 itself goes to zero and the ratio means nothing, so
 // rows above H − margin (H the level's bed height) are not evaluated.
 // Cavity height H_c: the highest cell centre of the fluidized cells connected (4-neighbour,
-// periodic in x) to a fluidized cell of the bottom row inside the aperture.
+// periodic in x unless the grid is walled) to a fluidized cell of the bottom row inside the aperture.
 // Chimney: the paper's statement "σ'* < 0.1 in every point located vertically between the free
 // surface and the inlet", with σ'* = σ'_yy / σ'0 normalised by the bottom reference σ'0 (which
 // also holds in the surface layer of a static bed, where the ratio to σ'_yy,0 means nothing):
@@ -67,7 +67,7 @@ struct ColumnPeak {
 };
 ColumnPeak column_porosity_peak(std::span<const Vec3> centers, std::span<const double> radii,
                                 double period_x, double period_z, double x0, double width,
-                                double y_lo, double y_hi, double bin);
+                                double y_lo, double y_hi, double bin, bool periodic_x = true);
 
 /// Bubbling within a level, from the series of the column peak height (time order): a "rise" is
 /// a run of samples along which the peak climbs by at least `rise` [m] without falling back by

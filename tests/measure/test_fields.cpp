@@ -47,6 +47,14 @@ TEST(LoveWeber, TangentialForceGivesSymmetricShear) {
   EXPECT_EQ(m[0].yy, 0.0) << "no normal component";
 }
 
+TEST(LoveWeber, WalledAxisHasNoImage) {
+  // a wall contact at x = 0 of a sphere at x = 0.004: the lever is -0.004, not wrapped (period 0)
+  const std::vector<Vec3> x = {{0.004, 0.5, 0.5}};
+  const std::vector<std::int32_t> i = {0}, j = {-3};
+  const std::vector<Vec3> f = {{1.0, 0.0, 0.0}}, pt = {{0.0, 0.5, 0.5}};
+  EXPECT_NEAR(stress_moments(x, {i, j, f, pt}, 0.0, 1.0)[0].xx, 0.004, 1e-15) << "M_xx = -(1)(-0.004)";
+}
+
 TEST(LoveWeber, LeverTakesTheMinimumImage) {
   // contact point written on the far side of the period: the lever is the short one
   const std::vector<Vec3> x = {{0.001, 0.5, 0.5}};
@@ -99,6 +107,33 @@ TEST(CoarseGrain, UniformLatticeAndUniformFieldAreReproduced) {
   EXPECT_LT(worst, 2e-6) << "solid fraction of a simple cubic lattice = pi/6 in every cell";
   const auto s = cg.ratio(ones, speed, 1, -1.0);
   for (double x : s) ASSERT_NEAR(x, 0.37, 1e-14) << "a uniform particle value is reproduced exactly";
+}
+
+TEST(CoarseGrain, WalledBoxMirrorsTheKernelAtTheWalls) {
+  // the same lattice between walls at x = 0 and x = 8 a: the mirror images continue it there too,
+  // and nothing of the kernel folds across the box
+  const double a = 0.01, r = 0.5 * a;
+  std::vector<Vec3> c;
+  std::vector<double> v;
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 3; ++k) {
+        c.push_back({(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a});
+        v.push_back(sphere_volume(r));
+      }
+  const GridSpec g = make_grid(8 * a, 3 * a, 6 * a, 0.25 * a, false);
+  const auto nu = CoarseGrainer(g, a, c).density(v);
+  double worst = 0.0, integral = 0.0;
+  for (double x : nu) {
+    worst = std::max(worst, std::abs(x - kPi / 6.0));
+    integral += x * g.hx * g.hy * g.depth;
+  }
+  EXPECT_LT(worst, 2e-6) << "solid fraction pi/6 in every cell between walls";
+  EXPECT_NEAR(integral, 144 * sphere_volume(r), 1e-12 * 144 * sphere_volume(r)) << "integral = solid volume";
+  // one sphere against the wall x = 0: its weight stays in the box (nothing folds to x = l)
+  const std::vector<Vec3> one = {{0.2 * a, 3 * a, 1.5 * a}};
+  const auto w1 = CoarseGrainer(g, a, one).density(std::vector<double>{1.0});
+  EXPECT_EQ(w1[g.index(g.nx - 1, 12)], 0.0) << "no weight across the walled box";
 }
 
 TEST(CoarseGrain, BadWidthOrGridIsRefused) {

@@ -75,6 +75,19 @@ TEST(FluidizedZone, ZoneReachingTheSurfaceLayerIsAChimney) {
   EXPECT_EQ(fluidized_zone(g, s, g, s0, off).regime, Regime::cavity) << "without sigma'0 no chimney test";
 }
 
+TEST(FluidizedZone, WalledGridDoesNotConnectAcrossTheBox) {
+  // the path of the chimney test above wraps across x = 0; between walls it cannot
+  GridSpec g = grid();
+  g.periodic_x = false;
+  const std::vector<double> s0(g.cells(), 1.0);
+  std::vector<double> s(g.cells(), 1.0);
+  for (int i = 10; i < 20; ++i) s[g.index(i, 0)] = 0.0;
+  for (int j = 0; j < 18; ++j) s[g.index(1, j)] = 0.0;
+  s[g.index(0, 0)] = 0.0;
+  surface_band(g, s);
+  EXPECT_EQ(fluidized_zone(g, s, g, s0, zone_params()).regime, Regime::cavity) << "no connection through the wall";
+}
+
 TEST(FluidizedZone, UnloadedColumnAboveACavityIsAChimney) {
   // sigma'_yy,0 small in the upper layer (0.2): a column carrying 0.08 there is not fluidized by
   // the ratio (0.4) but is below 0.1 sigma'0: the paper's sigma'* < 0.1 from inlet to surface
