@@ -64,6 +64,10 @@ const ParamTable<ScheduleParams>& schedule_table() {
                 "steady mode, sem_bound > 0: cap of such an extended level")
           .integer("sem_min_batches", [](auto& p) -> auto& { return p.hold.sem_min_batches; }, closed(2, 1000),
                    "steady mode, sem_bound > 0: whole periods (batches) at least in that standard error")
+          .real("oscillation_std", [](auto& p) -> auto& { return p.hold.oscillation_std; }, "-", non_negative(),
+                "steady mode, sem_bound > 0: a level whose p* spreads by more than this (standard deviation over "
+                "its last two windows) when it would end is held on as oscillating (calibration: settled "
+                "levels 0.001-0.005, bubbling 0.05)")
           .real("settle", &ScheduleParams::settle, "s", non_negative(), "zero-flux time before the first level");
   return t;
 }

@@ -30,6 +30,7 @@ void HoldSpec::check() const {
     if (sem_bound > 0.0 && !(sem_max_duration >= max_duration))
       throw std::invalid_argument("hold: sem_max_duration must be >= max_duration");
     if (sem_min_batches < 2) throw std::invalid_argument("hold: sem_min_batches must be >= 2");
+    if (!(oscillation_std >= 0.0)) throw std::invalid_argument("hold: oscillation_std must be >= 0");
   }
 }
 
@@ -128,27 +129,47 @@ void LevelClock::add(double t, double p) {
   }
   const bool extend = spec_.sem_bound > 0.0;
   if (extend && t >= spec_.min_duration) history_.emplace_back(t, p);
-  if (t >= spec_.min_duration && ok_since_ >= 0.0 && t - ok_since_ >= 0.25 * spec_.window) {
-    done_ = steady_ = true;
-  } else if (t >= spec_.max_duration * (1.0 - 1e-12)) {
-    if (!extend) {
-      done_ = true;
+  if (!extending_) {
+    bool end = false;
+    if (t >= spec_.min_duration && ok_since_ >= 0.0 && t - ok_since_ >= 0.25 * spec_.window) {
+      end = steady_ = true;
+    } else if (t >= spec_.max_duration * (1.0 - 1e-12)) {
+      end = true;
       steady_ = false;
+    }
+    if (!end) return;
+    // An oscillating level (its samples over the last two windows spread by more than
+    // oscillation_std, steady-looking or not: window means of a slow oscillation can agree by
+    // chance) is held on in whole periods; any other level ends here.
+    if (!extend || window_std() <= spec_.oscillation_std * scale_) {
+      done_ = true;
       return;
     }
-    // An unsteady level at its cap: held in whole periods until its mean is known well enough
-    // (checked every quarter window), or until sem_max_duration.
-    if (t < next_check_ && t < spec_.sem_max_duration * (1.0 - 1e-12)) return;
-    next_check_ = t + 0.25 * spec_.window;
-    WindowStats w = batch_stats(history_, spec_.min_duration, spec_.window);
-    w.extended = true;
-    const bool known = w.batches >= spec_.sem_min_batches && w.sem <= spec_.sem_bound * scale_;
-    if (known || t >= spec_.sem_max_duration * (1.0 - 1e-12)) {
-      extended_ = w;
-      done_ = true;
-      steady_ = false;  // not steady: an oscillating level whose mean is known to sem
-    }
+    extending_ = true;
+    steady_ = false;
+    next_check_ = t;
   }
+  // Checked every quarter window: enough whole batches and a small enough standard error, or
+  // sem_max_duration.
+  if (t < next_check_ && t < spec_.sem_max_duration * (1.0 - 1e-12)) return;
+  next_check_ = t + 0.25 * spec_.window;
+  WindowStats w = batch_stats(history_, spec_.min_duration, spec_.window);
+  w.extended = true;
+  const bool known = w.batches >= spec_.sem_min_batches && w.sem <= spec_.sem_bound * scale_;
+  if (known || t >= spec_.sem_max_duration * (1.0 - 1e-12)) {
+    extended_ = w;
+    done_ = true;
+  }
+}
+
+double LevelClock::window_std() const {
+  if (samples_.size() < 2) return 0.0;
+  double s = 0.0;
+  for (const auto& [t, p] : samples_) s += p;
+  const double m = s / static_cast<double>(samples_.size());
+  double v = 0.0;
+  for (const auto& [t, p] : samples_) v += (p - m) * (p - m);
+  return std::sqrt(v / static_cast<double>(samples_.size()));
 }
 
 WindowStats LevelClock::level_stats() const {

@@ -13,9 +13,10 @@
 // deviation are those of the samples of the last window.
 //
 // Oscillating levels (bubbling in the chimney, period ~0.5 s, longer than a window): with
-// `sem_bound` > 0, a steady-mode level that reaches its cap without being steady is held on, in
-// whole periods, until the standard error of its mean is at most `sem_bound` σ'0, or until
-// `sem_max_duration`. The period T is read from the crossings of the mean (with a hysteresis of
+// `sem_bound` > 0, a steady-mode level that would end (steady or at its cap) while its samples of
+// the last two windows spread by more than `oscillation_std` σ'0 (the window means of a slow
+// oscillation can agree by chance) is held on, in whole periods, until the standard error of its
+// mean is at most `sem_bound` σ'0, or until `sem_max_duration`. The period T is read from the crossings of the mean (with a hysteresis of
 // half a standard deviation, so that noise does not count); the samples after `min_duration` are
 // cut into batches of max(window, T) ending at the last sample, and the standard error is that of
 // the batch means (at least `sem_min_batches` of them): the usual batch-means estimate of a
@@ -46,6 +47,10 @@ struct HoldSpec {
   double sem_bound = 0.0;
   double sem_max_duration = 3.0;  ///< cap of such an extended level [s], >= max_duration
   int sem_min_batches = 4;        ///< batches (whole periods) at least in that estimate
+  /// A level is oscillating when the standard deviation of its samples over the last two windows
+  /// exceeds this, in units of σ'0 (calibration: settled levels of the paper cycle spread by
+  /// 0.001-0.005, bubbling ones by about 0.05).
+  double oscillation_std = 0.02;
 
   /// Throws std::invalid_argument on an inconsistent spec (non-positive window, window longer
   /// than the duration or the cap, min > max).
@@ -94,12 +99,14 @@ class LevelClock {
 
  private:
   [[nodiscard]] bool criterion() const;
+  [[nodiscard]] double window_std() const;  // std of the samples of the last two windows
   HoldSpec spec_;
   double scale_;
   std::deque<std::pair<double, double>> samples_;  // (t, p), covering the last two windows
   std::vector<std::pair<double, double>> history_;  // (t, p) after min_duration (sem_bound > 0)
   double next_check_ = 0.0;                         // time of the next standard-error check
   WindowStats extended_;                            // stats of an extended level
+  bool extending_ = false;                          // held on for its standard error
   double t_last_ = 0.0;
   double ok_since_ = -1.0;  // time from which the criterion held continuously (< 0: not holding)
   bool done_ = false, steady_ = false;

@@ -196,3 +196,19 @@ TEST(Schedule, ExtendedLevelStopsAtItsOwnCap) {
   EXPECT_TRUE(c.level_stats().extended);
   EXPECT_TRUE(std::isfinite(c.level_stats().mean));
 }
+
+TEST(Schedule, SettledLevelIsNotHeldForItsStandardError) {
+  HoldSpec h;
+  h.window = 0.04;
+  h.min_duration = 0.08;
+  h.max_duration = 0.3;
+  h.sem_bound = 1e-6;  // would hold any level it applied to
+  h.oscillation_std = 0.02;
+  Lcg r;
+  LevelClock c(h, 100.0);
+  int n = 0;
+  while (!c.done()) c.add(++n * 1e-3, 100.0 * (0.5 + 0.002 * r.next()));  // spread 0.0012 sigma'0
+  EXPECT_TRUE(c.steady()) << "a settled level ends on the steady criterion";
+  EXPECT_FALSE(c.level_stats().extended) << "spread below oscillation_std: not oscillating";
+  EXPECT_LT(c.time(), 0.3) << "ended before the cap";
+}
