@@ -263,6 +263,8 @@ def main():
     ap.add_argument("--qstar-chimney", type=float, default=0.00145)
     ap.add_argument("--qstar-isolines", type=str, default="0.00105,0.00114,0.00120")
     ap.add_argument("--threshold", type=float, default=None)
+    ap.add_argument("--zone-qstar", type=str, default=None,
+                    help="q* of the fluidized_zone.png panels, comma-separated (default: cavity, chimney)")
     a = ap.parse_args()
     mdir = a.mdir
     s = read_table(os.path.join(mdir, "measure.csv"))
@@ -299,8 +301,9 @@ def main():
             own.append((fields_of(mdir, s, sel[0]), "first {} level: {}".format(REGIME_NAMES[k], level_title(s, sel[0]))))
     if own:
         porosity_figure(mdir, start, own, 0.30, 0.60, "porosity_regimes.png", note)
-    zone_figure(mdir, start, [(fields_of(mdir, s, ic), level_title(s, ic)),
-                              (fields_of(mdir, s, ih), level_title(s, ih))], threshold, "fluidized_zone.png")
+    zone = [ic, ih] if a.zone_qstar is None else [pick(s, float(q)) for q in a.zone_qstar.split(",")]
+    zone_figure(mdir, start, [(fields_of(mdir, s, i), level_title(s, i)) for i in zone], threshold,
+                "fluidized_zone.png")
     cavity_figure(mdir, s, "cavity_height.png")
     fe = fields_of(mdir, s, ie)
     if fe.has("p_error"):
