@@ -15,6 +15,7 @@ FLUIDIZE_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libsuitesparse-dev libmetis-dev
   python3 python3-numpy python3-matplotlib python3-vtk9
+  snakemake slurm-wlm munge
 )
 
 fluidize_install() {
