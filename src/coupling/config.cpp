@@ -64,6 +64,9 @@ const ParamTable<ScheduleParams>& schedule_table() {
                 "steady mode, sem_bound > 0: cap of such an extended level")
           .integer("sem_min_batches", [](auto& p) -> auto& { return p.hold.sem_min_batches; }, closed(2, 1000),
                    "steady mode, sem_bound > 0: whole periods (batches) at least in that standard error")
+          .real("sem_batch", [](auto& p) -> auto& { return p.hold.sem_batch; }, "s", non_negative(),
+                "steady mode, sem_bound > 0: shortest batch of that standard error (0 = the window); the "
+                "study sets the bubbling period of the paper cycle, 0.5 s")
           .real("oscillation_std", [](auto& p) -> auto& { return p.hold.oscillation_std; }, "-", non_negative(),
                 "steady mode, sem_bound > 0: a level whose p* spreads by more than this (standard deviation over "
                 "its last two windows) when it would end is held on as oscillating (calibration: settled "

@@ -31,6 +31,7 @@ void HoldSpec::check() const {
       throw std::invalid_argument("hold: sem_max_duration must be >= max_duration");
     if (sem_min_batches < 2) throw std::invalid_argument("hold: sem_min_batches must be >= 2");
     if (!(oscillation_std >= 0.0)) throw std::invalid_argument("hold: oscillation_std must be >= 0");
+    if (!(sem_batch >= 0.0)) throw std::invalid_argument("hold: sem_batch must be >= 0");
   }
 }
 
@@ -138,10 +139,10 @@ void LevelClock::add(double t, double p) {
       steady_ = false;
     }
     if (!end) return;
-    // An oscillating level (its samples over the last two windows spread by more than
-    // oscillation_std, steady-looking or not: window means of a slow oscillation can agree by
-    // chance) is held on in whole periods; any other level ends here.
-    if (!extend || window_std() <= spec_.oscillation_std * scale_) {
+    // Held on in whole batches: a level still unsteady at its cap, and a steady-looking one whose
+    // samples over the last two windows spread by more than oscillation_std (window means of an
+    // oscillation can agree by chance). Any other level ends here.
+    if (!extend || (steady_ && window_std() <= spec_.oscillation_std * scale_)) {
       done_ = true;
       return;
     }
@@ -153,7 +154,7 @@ void LevelClock::add(double t, double p) {
   // sem_max_duration.
   if (t < next_check_ && t < spec_.sem_max_duration * (1.0 - 1e-12)) return;
   next_check_ = t + 0.25 * spec_.window;
-  WindowStats w = batch_stats(history_, spec_.min_duration, spec_.window);
+  WindowStats w = batch_stats(history_, spec_.min_duration, std::max(spec_.window, spec_.sem_batch));
   w.extended = true;
   const bool known = w.batches >= spec_.sem_min_batches && w.sem <= spec_.sem_bound * scale_;
   if (known || t >= spec_.sem_max_duration * (1.0 - 1e-12)) {

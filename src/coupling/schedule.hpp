@@ -13,10 +13,12 @@
 // deviation are those of the samples of the last window.
 //
 // Oscillating levels (bubbling in the chimney, period ~0.5 s, longer than a window): with
-// `sem_bound` > 0, a steady-mode level that would end (steady or at its cap) while its samples of
-// the last two windows spread by more than `oscillation_std` σ'0 (the window means of a slow
-// oscillation can agree by chance) is held on, in whole periods, until the standard error of its
-// mean is at most `sem_bound` σ'0, or until `sem_max_duration`. The period T is read from the crossings of the mean (with a hysteresis of
+// `sem_bound` > 0, a steady-mode level still unsteady at its cap, or steady-looking while its
+// samples of the last two windows spread by more than `oscillation_std` σ'0 (the window means of
+// an oscillation can agree by chance), is held on in whole periods until the standard error of
+// its mean is at most `sem_bound` σ'0, or until `sem_max_duration`. (An oscillation much slower
+// than two windows caught quiet at a crest still passes for steady: no clock that looks at less
+// than a period can tell.) The period T is read from the crossings of the mean (with a hysteresis of
 // half a standard deviation, so that noise does not count); the samples after `min_duration` are
 // cut into batches of max(window, T) ending at the last sample, and the standard error is that of
 // the batch means (at least `sem_min_batches` of them): the usual batch-means estimate of a
@@ -47,6 +49,10 @@ struct HoldSpec {
   double sem_bound = 0.0;
   double sem_max_duration = 3.0;  ///< cap of such an extended level [s], >= max_duration
   int sem_min_batches = 4;        ///< batches (whole periods) at least in that estimate
+  /// Shortest batch of that estimate [s] (0: the window). A slow oscillation seen over less than
+  /// two of its periods shows no period yet; batches shorter than it would make its mean look
+  /// well known. The study sets the bubbling period measured on the paper cycle (about 0.5 s).
+  double sem_batch = 0.0;
   /// A level is oscillating when the standard deviation of its samples over the last two windows
   /// exceeds this, in units of σ'0 (calibration: settled levels of the paper cycle spread by
   /// 0.001-0.005, bubbling ones by about 0.05).

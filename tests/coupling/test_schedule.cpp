@@ -179,6 +179,37 @@ TEST(Schedule, OscillatingLevelIsHeldInWholePeriodsUntilItsMeanIsKnown) {
   EXPECT_FALSE(d.level_stats().extended);
 }
 
+TEST(Schedule, ShortestBatchGuardsAgainstASlowOscillationNotSeenYet) {
+  // a noisy 1 s oscillation: over its first 0.5 s no period shows; 0.04 s batches would declare
+  // the mean known at once, batches of sem_batch = 1 s wait for whole periods
+  HoldSpec h;
+  h.window = 0.04;
+  h.min_duration = 0.08;
+  h.max_duration = 0.3;
+  h.sem_bound = 0.02;
+  h.sem_max_duration = 10.0;
+  h.sem_min_batches = 3;
+  h.sem_batch = 1.0;
+  Lcg r;
+  LevelClock c(h, 1.0);
+  int n = 0;
+  while (!c.done()) {
+    const double t = ++n * 1e-3;
+    c.add(t, 1.0 + 0.2 * std::sin(2 * M_PI * t / 1.0) + 0.1 * r.next());
+  }
+  EXPECT_GE(c.time(), h.min_duration + 3 * 1.0 - 1e-3) << "three batches of sem_batch at least";
+  EXPECT_NEAR(c.level_stats().mean, 1.0, 0.02) << "mean over whole periods";
+  h.sem_batch = 0.0;
+  LevelClock d(h, 1.0);
+  Lcg r2;
+  n = 0;
+  while (!d.done()) {
+    const double t = ++n * 1e-3;
+    d.add(t, 1.0 + 0.2 * std::sin(2 * M_PI * t / 1.0) + 0.1 * r2.next());
+  }
+  EXPECT_LT(d.time(), 1.0) << "without sem_batch the short batches end it before one period";
+}
+
 TEST(Schedule, ExtendedLevelStopsAtItsOwnCap) {
   HoldSpec h;
   h.window = 0.04;
