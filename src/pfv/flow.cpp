@@ -30,8 +30,6 @@ double seconds_since(Clock::time_point t0) {
 }
 double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-/// Ghost-band policy of remesh: widen by this factor up to kGhostBandMax (types.hpp).
-constexpr double kGhostBandGrowth = 1.5;
 
 }  // namespace
 
@@ -224,14 +222,15 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   }
   m.top = box.top > 0 ? box.top : top + m.params.top_gap;
   detail::Mesh mesh;
-  for (;;) {  // the one ghost-band policy (flow.hpp, remesh)
+  for (;;) {  // the one ghost-band policy (types.hpp, wider_ghost_band)
     try {
       mesh = m.tri.build(wrapped, radii, m.lx, m.lz, m.periodic_x, m.periodic_z, m.top,
                          m.params.ghost_band * dmax);
       break;
     } catch (const GhostBandTooNarrow&) {
-      if (m.params.ghost_band >= kGhostBandMax) throw;
-      m.params.ghost_band = std::min(kGhostBandMax, kGhostBandGrowth * m.params.ghost_band);
+      const double wider = wider_ghost_band(m.params.ghost_band);
+      if (wider == 0.0) throw;
+      m.params.ghost_band = wider;
       ++m.ghost_widenings;
     }
   }

@@ -48,18 +48,6 @@ namespace fluidize::pfv {
 
 using fluidize::PoreNetwork;
 
-/// Box of the flow domain.
-struct FlowBox {
-  double period_x = 0.0;  ///< [m] > 0; x in [0, period_x): the period, or the wall distance
-  double period_z = 0.0;  ///< [m] > 0; z in [0, period_z): the period, or the wall distance
-  /// Height of the free top plane [m]. <= 0 means "max(y + r) + FlowParams::top_gap".
-  double top = 0.0;
-  /// Periodic along x; false: impermeable walls at x = 0 and x = period_x (every sphere centre
-  /// strictly between them).
-  bool periodic_x = true;
-  bool periodic_z = true;  ///< the same along z
-};
-
 /// The walls that receive a fluid force (the lateral ones exist on non-periodic axes only).
 enum class Wall { bottom, x0, x1, z0, z1 };
 

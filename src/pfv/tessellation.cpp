@@ -158,13 +158,14 @@ PowerCells power_cells(std::span<const Vec3> centers, std::span<const double> ra
   detail::Triangulator tri;
   detail::Mesh mesh;
   double band = ghost_band;
-  for (int attempt = 0;; ++attempt) {
+  for (;;) {  // the one ghost-band policy (types.hpp, wider_ghost_band), as FlowSolver::remesh
     try {
       mesh = tri.build(wrapped, radii, lx, lz, box.periodic_x, box.periodic_z, out.top, band * dmax);
       break;
-    } catch (const detail::GhostBandTooNarrow&) {
-      if (attempt >= 4) throw;
-      band *= 1.6;
+    } catch (const GhostBandTooNarrow&) {
+      const double wider = wider_ghost_band(band);
+      if (wider == 0.0) throw;
+      band = wider;
     }
   }
   out.ghost_band = band;

@@ -31,7 +31,7 @@
 #include <vector>
 
 #include "core/vec3.hpp"
-#include "pfv/flow.hpp"
+#include "pfv/types.hpp"
 
 namespace fluidize::pfv {
 
@@ -53,7 +53,8 @@ struct PowerCells {
 /// Power cells of `centers` (wrapped or not on a periodic axis; strictly between the walls on a
 /// walled one) with `radii` in `box` (FlowBox: periods or wall distances, top plane (<= 0: max(y + r)),
 /// walled axes). `ghost_band` in max diameters as FlowParams::ghost_band; it is
-/// widened (x1.6, up to 4 times) when the triangulation reports it too narrow. Throws
+/// widened by the policy of FlowSolver::remesh (wider_ghost_band, types.hpp) when the
+/// triangulation reports it too narrow. Throws
 /// std::invalid_argument on mismatched sizes, fewer than 4 spheres, a radius <= 0 or a bad box.
 PowerCells power_cells(std::span<const Vec3> centers, std::span<const double> radii,
                        const FlowBox& box, double ghost_band = 2.5);

@@ -25,6 +25,29 @@ enum class FillOrdering {
 /// retries, 10 x 1.6^3).
 inline constexpr double kGhostBandMax = 40.0;
 
+/// The one ghost-band policy of pfv (FlowSolver::remesh and power_cells): a band the
+/// triangulation finds too narrow is widened by this factor, up to kGhostBandMax.
+inline constexpr double kGhostBandGrowth = 1.5;
+
+/// The next, wider band after `band` [max diameters], or 0 when `band` is already the widest.
+inline double wider_ghost_band(double band) {
+  if (band >= kGhostBandMax) return 0.0;
+  const double next = band * kGhostBandGrowth;
+  return next < kGhostBandMax ? next : kGhostBandMax;
+}
+
+/// Box of the flow domain.
+struct FlowBox {
+  double period_x = 0.0;  ///< [m] > 0; x in [0, period_x): the period, or the wall distance
+  double period_z = 0.0;  ///< [m] > 0; z in [0, period_z): the period, or the wall distance
+  /// Height of the free top plane [m]. <= 0 means "max(y + r) + FlowParams::top_gap".
+  double top = 0.0;
+  /// Periodic along x; false: impermeable walls at x = 0 and x = period_x (every sphere centre
+  /// strictly between them).
+  bool periodic_x = true;
+  bool periodic_z = true;  ///< the same along z
+};
+
 /// Parameters of the flow model. Keys, units and ranges: pfv/params.hpp (fluid_table() for the
 /// scenario keys, model_table() for the others); the FlowSolver constructor validates against
 /// them (InputError otherwise).

@@ -16,6 +16,7 @@
 #include "pfv/flow.hpp"
 #include "pfv/geometry.hpp"
 #include "pfv/solver.hpp"
+#include "pfv/tessellation.hpp"
 #include "tests/pfv/packings.hpp"
 
 namespace fluidize::pfv {
@@ -351,6 +352,11 @@ TEST(PfvMesh, GhostBandIsWidenedUntilThePoresClose) {
   EXPECT_EQ(a.pores(), b.pores()) << "widening gives the mesh of the wider band";
   EXPECT_NEAR(a.total_volume(), 0.4 * 0.4 * a.top(), 1e-12 * 0.4 * 0.4 * a.top())
       << "the pores tile the box: sum of pore volumes = l s H";
+  // The power cells of the same cloud follow the same policy (wider_ghost_band).
+  const PowerCells cells = power_cells(c, r, FlowBox{0.4, 0.4, 0.0}, 1.0);
+  EXPECT_DOUBLE_EQ(cells.ghost_band, a.ghost_band()) << "power_cells widens as remesh does";
+  EXPECT_EQ(wider_ghost_band(kGhostBandMax), 0.0) << "no band beyond kGhostBandMax";
+  EXPECT_DOUBLE_EQ(wider_ghost_band(30.0), kGhostBandMax) << "the last step stops at 40";
 
   // A cloud whose pores reach beyond 40 diameters: the typed error, at the widest band.
   std::vector<Vec3> sparse;
