@@ -78,6 +78,9 @@ void register_measure(CLI::App& parent, Action& action) {
       ->check(in_range(0.0, 1.0, true, true))->capture_default_str();
   cmd->add_option("--chimney-margin", o->params.chimney_margin, "rows within this of the bed top are not evaluated [D]")
       ->check(in_range(0.0, 100.0, false, false, "D"))->capture_default_str();
+  cmd->add_option("--motion-threshold", o->params.motion_threshold,
+                  "grain-motion criterion: moving where the time-averaged grain speed exceeds this [m/s]")
+      ->check(in_range(0.0, 100.0, true, false, "m/s"))->capture_default_str();
   cmd->add_flag("--no-plots", [o](std::int64_t) { o->plots = false; }, "no PNG figures");
   cmd->add_flag("--json", o->json, "print measure.json on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
@@ -215,6 +218,8 @@ void register_measure(CLI::App& parent, Action& action) {
                           {"p_star", s.p_star},
                           {"regime", measure::regime_name(m.zone.regime)},
                           {"cavity_height", m.zone.cavity_ratio},
+                          {"cavity_height_motion", m.motion.cavity_ratio},
+                          {"regime_motion", measure::regime_name(m.motion.regime)},
                           {"bubbling", bubbling},
                           {"bubble_rises", rises},
                           {"p_fluctuation", fluct},
@@ -238,6 +243,9 @@ void register_measure(CLI::App& parent, Action& action) {
       j["grid_spacing_d"] = params.grid_spacing;
       j["threshold"] = params.threshold;
       j["chimney_margin_d"] = params.chimney_margin;
+      j["motion_threshold_m_s"] = params.motion_threshold;
+      j["zone_field"] = m0.zone_field;
+      j["motion_field"] = m0.motion_field;
       j["cells_s_per_level"] = done ? cells_s / static_cast<double>(done) : 0.0;
       j["maps_s_per_level"] = done ? grid_s / static_cast<double>(done) : 0.0;
       j["levels"] = levels;

@@ -7,7 +7,7 @@ const std::vector<std::string>& level_columns() {
       "q_star", "Q",        "p_star",  "p_star_std", "p_inlet_pa", "qk_star", "height",
       "porosity", "steady", "sim_time_s", "wall_time_s", "level", "direction", "steps", "qk_pfv_star",
       "p_star_sem", "oscillation_period_s", "extended",
-      "porosity_laguerre", "cavity_height", "regime", "bubbling"};
+      "porosity_laguerre", "cavity_height", "regime", "bubbling", "cavity_height_motion"};
   return c;
 }
 
@@ -25,7 +25,8 @@ void LevelsWriter::add(const LevelRecord& r) {
             r.steady ? 1.0 : 0.0, r.sim_time_s, r.wall_time_s, static_cast<double>(r.level),
             static_cast<double>(r.direction), static_cast<double>(r.steps), r.qk_pfv_star,
             r.p_star_sem, r.oscillation_period_s, r.extended ? 1.0 : 0.0,
-            r.porosity_laguerre, r.cavity_height, static_cast<double>(r.regime), static_cast<double>(r.bubbling)});
+            r.porosity_laguerre, r.cavity_height, static_cast<double>(r.regime), static_cast<double>(r.bubbling),
+            r.cavity_height_motion});
   csv_.checkpoint();
 }
 

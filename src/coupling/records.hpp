@@ -13,7 +13,8 @@
 //   schedule.max_duration until p_star_sem <= schedule.sem_bound),
 //   then the level-end measures (measure.fields; -1 when off): porosity_laguerre (Laguerre cell
 //   porosity of the particles in the band above the inlet, beside the slab `porosity`),
-//   cavity_height (H_c / H), regime (0 static/expansion, 1 cavity, 2 chimney), bubbling (0/1).
+//   cavity_height (H_c / H, the sigma'_yy criterion), regime (0 static/expansion, 1 cavity,
+//   2 chimney), bubbling (0/1), cavity_height_motion (H_c / H by the grain-motion criterion).
 // series.csv — one row every output.series_interval steps:
 //   time_s, level, Q, q_star, p_inlet_pa, p_star, height, kinetic_energy_j, then column_peak_height
 //   [m] and column_peak_porosity: the slab of largest porosity in the band above the inlet (slabs
@@ -41,6 +42,7 @@ struct LevelRecord {
   bool extended = false;          ///< held beyond schedule.max_duration for its standard error
   double porosity_laguerre = -1.0, cavity_height = -1.0;
   int regime = -1, bubbling = -1;
+  double cavity_height_motion = -1.0;
 };
 
 struct SeriesRecord {

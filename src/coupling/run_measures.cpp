@@ -219,6 +219,7 @@ const measure::ParticleFields* RunMeasures::on_level(LevelRecord& r, std::span<c
     r.cavity_height = last_.has_reference ? last_.zone.cavity_ratio : -1.0;
     r.regime = last_.has_reference ? static_cast<int>(last_.zone.regime) : -1;
     r.bubbling = last_.has_reference ? (bubbling ? 1 : 0) : -1;
+    r.cavity_height_motion = last_.motion.cavity_ratio;
     measure::write_fields_csv(out_ / "measure" / fmt::format("fields_{:04}.csv", r.level), last_);
     summary_->add(last_, s, rises, fluct, bubbling);
     if (r.direction > 0 && last_.has_reference) {
@@ -243,6 +244,9 @@ void RunMeasures::close() {
   j["grid_spacing_d"] = params_.grid_spacing;
   j["threshold"] = params_.threshold;
   j["chimney_margin_d"] = params_.chimney_margin;
+  j["motion_threshold_m_s"] = params_.motion_threshold;
+  j["zone_field"] = last_.zone_field;
+  j["motion_field"] = last_.motion_field;
   j["measure_s"] = seconds_;
   io::write_json_atomic(out_ / "measure" / "measure.json", j);
 }

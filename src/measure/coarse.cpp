@@ -13,6 +13,34 @@ constexpr double kCutoff = 5.0;  // kernel cut at 5 w (tail mass 6e-7 before ren
 
 }  // namespace
 
+std::vector<double> slab_weights(std::span<const Vec3> points, double z0, double width, double depth, bool periodic_z) {
+  if (!(width > 0) || !(depth > 0)) throw std::invalid_argument("slab_weights: width and depth must be > 0");
+  const double inv2w2 = 1.0 / (2.0 * width * width);
+  const double norm = depth / (std::sqrt(2.0 * std::acos(-1.0)) * width);
+  const double cut = kCutoff * width;
+  // images: z + k s (periodic) or 2 k s +- z (walls); enough of them to cover the cut-off
+  const int kmax = static_cast<int>(std::ceil(cut / depth)) + 1;
+  std::vector<double> out(points.size(), 0.0);
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const double z = periodic_z ? points[p].z - depth * std::floor(points[p].z / depth) : std::clamp(points[p].z, 0.0, depth);
+    double sum = 0.0;
+    auto add = [&](double zi) {
+      const double d = zi - z0;
+      if (std::abs(d) <= cut) sum += std::exp(-d * d * inv2w2);
+    };
+    for (int k = -kmax; k <= kmax; ++k) {
+      if (periodic_z) {
+        add(z + k * depth);
+      } else {
+        add(2.0 * k * depth + z);
+        add(2.0 * k * depth - z);
+      }
+    }
+    out[p] = norm * sum;
+  }
+  return out;
+}
+
 GridSpec make_grid(double period_x, double depth, double y_top, double spacing, bool periodic_x) {
   if (!(period_x > 0) || !(depth > 0) || !(y_top > 0) || !(spacing > 0))
     throw std::invalid_argument("make_grid: period, depth, top and spacing must be > 0");

@@ -42,6 +42,16 @@ struct GridSpec {
 /// Throws std::invalid_argument unless every argument is > 0.
 GridSpec make_grid(double period_x, double depth, double y_top, double spacing, bool periodic_x = true);
 
+/// Per-point factors that turn the z-averaged maps into maps of the vertical slab through z = z0
+/// (the plane of a disc orifice's centre): s · g(z_p − z0), g the normalised 1D Gaussian of
+/// standard deviation `width` summed over the images of the point (mirror images at the walls
+/// z = 0 and s when `periodic_z` is false, periodic images otherwise). A density whose values are
+/// multiplied by them is Σ q W(x − x_p, y − y_p) g(z_p − z0): the 3D Gaussian kernel evaluated on
+/// that plane; a ratio field takes them as a factor of its weights. The mean of a point's factor
+/// over z0 in [0, s] is one (its images tile the line; to the 5 w cut-off's 6e-7), so a field uniform in z has the
+/// same slab and z-averaged maps. Throws std::invalid_argument unless width, depth > 0.
+std::vector<double> slab_weights(std::span<const Vec3> points, double z0, double width, double depth, bool periodic_z);
+
 /// Kernel weights of a set of points on a grid, computed once and applied to any number of
 /// quantities carried by those points.
 class CoarseGrainer {

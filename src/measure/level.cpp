@@ -33,6 +33,11 @@ double wrap_unit(double v) { return v - std::round(v); }
 /// on the bottom (periodic in x); the rest of the layer is the far field.
 constexpr double kInletReach = 3.0;
 
+/// The grain-motion cavity must reach a cell of the aperture with its centre below 1.5 D: the
+/// second grain layer, above the grains that rest on the solid DEM bottom over the orifice
+/// (measure/reading.hpp MotionParams).
+constexpr double kMotionSeedHeight = 1.5;
+
 }  // namespace
 
 const ParamTable<MeasureParams>& measure_table() {
@@ -50,7 +55,9 @@ const ParamTable<MeasureParams>& measure_table() {
           .real("bubble_slack", &MeasureParams::bubble_slack, "D", closed(0, 100),
                 "bubbling: largest fall of the peak height tolerated during a rise")
           .real("bubble_p_std", &MeasureParams::bubble_p_std, "-", closed(0, 10),
-                "bubbling: least standard deviation of p* over the second half of the level's series rows");
+                "bubbling: least standard deviation of p* over the second half of the level's series rows")
+          .real("motion_threshold", &MeasureParams::motion_threshold, "m/s", open_closed(0, 100),
+                "grain-motion criterion of the cavity: moving where the time-averaged grain speed exceeds this");
   return t;
 }
 
@@ -60,6 +67,9 @@ void validate(const MeasureParams& p, const std::string& where) {
     throw bad_input(where, "ghost_band", format_number(p.ghost_band),
                     fmt::format("must be in [1, {}]", format_number(pfv::kGhostBandMax)));
 }
+
+const char* zone_field_name(const std::string& shape) { return shape == "disc" ? "sigma_yy_slab" : "sigma_yy_mean"; }
+const char* motion_field_name(const std::string& shape) { return shape == "disc" ? "speed_slab" : "speed"; }
 
 const GridField* LevelMeasures::field(const std::string& name) const {
   for (const auto& f : fields)
@@ -140,6 +150,22 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
   std::vector<double> sstar_mean(nc);
   for (std::size_t c = 0; c < nc; ++c) sstar_mean[c] = s.sigma0 > 0 ? syy_mean[c] / s.sigma0 : 0.0;
   for (std::size_t c = 0; c < nc; ++c) sstar[c] = s.sigma0 > 0 ? syy[c] / s.sigma0 : 0.0;
+  // disc orifice: the same estimates on the vertical slab through the orifice centre z = z0
+  const bool disc = s.shape == "disc";
+  std::vector<double> syy_slab, speed_slab, porosity_slab;
+  if (disc) {
+    const std::vector<double> zw = slab_weights(s.position, s.z0, w, depth, s.periodic_z);
+    std::vector<double> a(n), b(n), sp(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      a[i] = myy[i] * zw[i];
+      b[i] = vol[i] * zw[i];
+      sp[i] = vel_in[i * 3 + 2];
+    }
+    syy_slab = cg.density(a, 1);
+    porosity_slab = cg.density(b, 1);
+    for (double& x : porosity_slab) x = 1.0 - x;
+    speed_slab = cg.ratio(b, sp, 1, 0.0);  // mass (volume) weights times the slab factor
+  }
 
   // pore pressure, and the closed form at the pore centres (same weights: the comparison is not
   // biased by the smoothing of the steep field near the inlet)
@@ -209,6 +235,32 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
       {"pressure", "Pa", pressure},
       {"p_star", "-", pstar},
   };
+  if (disc) {
+    m.fields.push_back({"sigma_yy_slab", "Pa", syy_slab});
+    m.fields.push_back({"speed_slab", "m/s", speed_slab});
+    m.fields.push_back({"porosity_slab", "-", porosity_slab});
+  }
+  m.zone_field = zone_field_name(s.shape);
+  m.motion_field = motion_field_name(s.shape);
+  const std::vector<double>& zone_map = m.field(m.zone_field)->values;
+
+  // --- grain-motion criterion ------------------------------------------------------------------
+  {
+    MotionParams mp;
+    mp.threshold = p.motion_threshold;
+    mp.x0 = s.x0;
+    mp.width = s.width;
+    mp.height = H;
+    mp.seed_height = kMotionSeedHeight * D;
+    m.motion = moving_zone(g, m.field(m.motion_field)->values, mp);
+    std::vector<double> mov(nc), mcon(nc);
+    for (std::size_t c = 0; c < nc; ++c) {
+      mov[c] = m.motion.moving[c];
+      mcon[c] = m.motion.connected[c];
+    }
+    m.fields.push_back({"moving", "-", mov});
+    m.fields.push_back({"moving_connected", "-", mcon});
+  }
 
   // --- fluidized zone against the start of the run ---------------------------------------------
   if (reference) {
@@ -219,7 +271,9 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
     zp.width = s.width;
     zp.height = H;
     zp.sigma0 = s.sigma0;
-    m.zone = fluidized_zone(g, syy_mean, reference->grid, reference->sigma_yy, zp);
+    if (reference->field != m.zone_field)
+      throw std::invalid_argument("measure_level: the reference map " + reference->field + " is not this level's " + m.zone_field);
+    m.zone = fluidized_zone(g, zone_map, reference->grid, reference->sigma_yy, zp);
     m.has_reference = true;
     std::vector<double> flu(nc), con(nc), chi(nc);
     for (std::size_t c = 0; c < nc; ++c) {
@@ -292,9 +346,10 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
 Reference reference_of(const LevelMeasures& start) {
   Reference r;
   r.grid = start.grid;
-  const GridField* f = start.field("sigma_yy_mean");
-  if (!f) throw std::logic_error("reference_of: no sigma_yy_mean map");
+  const GridField* f = start.field(start.zone_field);
+  if (!f) throw std::logic_error("reference_of: no " + start.zone_field + " map");
   r.sigma_yy = f->values;
+  r.field = start.zone_field;
   return r;
 }
 
@@ -324,7 +379,8 @@ const std::vector<std::string>& summary_columns() {
       "level", "q_star", "direction", "p_star", "p_star_std", "p_fluctuation", "qk_pfv_star", "height", "porosity",
       "porosity_laguerre", "porosity_bulk", "cavity_height", "regime", "bubbling", "bubble_rises", "fluidized_fraction",
       "column_peak_height", "column_peak_porosity", "cavity_analytic", "cavity_analytic_k0",
-      "p_error_inlet_max", "p_error_far_mean", "time_s"};
+      "p_error_inlet_max", "p_error_far_mean", "time_s",
+      "cavity_height_m", "cavity_height_motion", "cavity_height_motion_m", "regime_motion"};
   return c;
 }
 
@@ -334,7 +390,9 @@ std::vector<double> summary_row(const LevelMeasures& m, const io::Snapshot& s, i
           s.qk_pfv_star, m.height, s.porosity, m.porosity_laguerre, m.porosity_bulk, m.zone.cavity_ratio,
           static_cast<double>(static_cast<int>(m.zone.regime)), bubbling ? 1.0 : 0.0, static_cast<double>(rises),
           m.zone.fluidized_fraction, m.column.height, m.column.porosity, m.cavity_analytic, m.cavity_analytic_k0,
-          m.p_error_inlet_max, m.p_error_far_mean, s.time_s};
+          m.p_error_inlet_max, m.p_error_far_mean, s.time_s,
+          m.zone.cavity_height, m.motion.cavity_ratio, m.motion.cavity_height,
+          static_cast<double>(static_cast<int>(m.motion.regime))};
 }
 
 }  // namespace fluidize::measure

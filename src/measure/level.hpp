@@ -29,6 +29,8 @@ struct MeasureParams {
   double bubble_rise = 0.1;     ///< a bubble rise climbs at least this fraction of H [-]
   double bubble_slack = 1.0;    ///< ... without falling back by more than this [D]
   double bubble_p_std = 0.01;   ///< and p* fluctuates by at least this over the level [σ'0]
+  double motion_threshold = 0.005;  ///< grain-motion criterion: moving where the time-averaged
+                                    ///< grain speed exceeds this [m/s] (a calibration, docs/measure.md)
   double ghost_band = 2.5;      ///< ghost band of the power cells [max diameters] (widened when
                                 ///< too narrow; inject passes fluid.ghost_band)
 };
@@ -46,12 +48,20 @@ struct GridField {
   std::vector<double> values;  ///< per cell (GridSpec::index)
 };
 
-/// The time-averaged σ'_yy map (sigma_yy_mean) of the start of the run: the reference of the
-/// fluidized zone.
+/// The time-averaged σ'_yy map of the start of the run (the zone field: sigma_yy_mean, or
+/// sigma_yy_slab for a disc orifice): the reference of the fluidized zone.
 struct Reference {
   GridSpec grid;
   std::vector<double> sigma_yy;
+  std::string field;  ///< the map it was taken from
 };
+
+/// The maps the cavity criteria read: a band inlet is 2D-invariant, so the z-averaged maps
+/// (sigma_yy_mean, speed); a disc orifice's cavity is a dome over the orifice, diluted by the
+/// depth average, so the maps of the vertical slab through the orifice centre z = z0 (the 3D
+/// kernel on that plane, coarse.hpp slab_weights: sigma_yy_slab, speed_slab).
+const char* zone_field_name(const std::string& shape);
+const char* motion_field_name(const std::string& shape);
 
 struct LevelMeasures {
   int level = -1;
@@ -62,6 +72,8 @@ struct LevelMeasures {
   ParticleFields particles;
   FluidizedZone zone;             ///< empty without a reference
   bool has_reference = false;
+  MotionZone motion;              ///< the grain-motion criterion (always evaluated)
+  std::string zone_field, motion_field;  ///< the maps the two criteria read
   ColumnPeak column;              ///< porosity peak of the column above the inlet
   double porosity_laguerre = 0.0; ///< Laguerre porosity of the band above the inlet
   double porosity_bulk = 0.0;     ///< Laguerre porosity of the whole width, from exclude_bottom up

@@ -9,6 +9,54 @@
 
 namespace fluidize::measure {
 
+namespace {
+
+/// Cells marked 1 in `mask` whose centre lies in the aperture (nearest image when periodic in x;
+/// at least the cell under the aperture centre when it is narrower than a cell), in the bottom
+/// row and the rows whose centre lies below `seed_height`.
+std::vector<std::size_t> inlet_seeds(const GridSpec& grid, const std::vector<std::uint8_t>& mask, double x0, double width,
+                                     double seed_height = 0.0) {
+  std::vector<std::size_t> seeds;
+  for (int j = 0; j < grid.ny && (j == 0 || grid.y_centre(j) < seed_height); ++j)
+    for (int i = 0; i < grid.nx; ++i) {
+      double dx = grid.x_centre(i) - x0;
+      if (grid.periodic_x) dx -= grid.period_x * std::round(dx / grid.period_x);
+      const std::size_t c = grid.index(i, j);
+      if (std::abs(dx) <= 0.5 * std::max(width, grid.hx) && mask[c] == 1) seeds.push_back(c);
+    }
+  return seeds;
+}
+
+/// Flood fill from the cells on `stack` (already marked) over the cells of rows < nrows for which
+/// open(cell) holds, 4-neighbour, periodic in x unless the grid is walled. Returns the highest
+/// row reached (-1 when the stack was empty).
+template <typename Open>
+int flood_from(const GridSpec& grid, std::vector<std::size_t>& stack, std::vector<std::uint8_t>& mark, int nrows,
+               Open&& open) {
+  int top = -1;
+  while (!stack.empty()) {
+    const std::size_t c = stack.back();
+    stack.pop_back();
+    const int i = static_cast<int>(c % static_cast<std::size_t>(grid.nx));
+    const int j = static_cast<int>(c / static_cast<std::size_t>(grid.nx));
+    top = std::max(top, j);
+    const int nb[4][2] = {{(i + 1) % grid.nx, j}, {(i + grid.nx - 1) % grid.nx, j}, {i, j + 1}, {i, j - 1}};
+    for (int k = 0; k < 4; ++k) {
+      const auto& q = nb[k];
+      if (q[1] < 0 || q[1] >= nrows) continue;
+      if (!grid.periodic_x && ((k == 0 && i == grid.nx - 1) || (k == 1 && i == 0))) continue;  // a wall
+      const std::size_t d = grid.index(q[0], q[1]);
+      if (!mark[d] && open(d)) {
+        mark[d] = 1;
+        stack.push_back(d);
+      }
+    }
+  }
+  return top;
+}
+
+}  // namespace
+
 const char* regime_name(Regime r) {
   switch (r) {
     case Regime::static_expansion: return "static/expansion";
@@ -49,39 +97,11 @@ FluidizedZone fluidized_zone(const GridSpec& grid, std::span<const double> sigma
     }
   z.fluidized_fraction = neval ? static_cast<double>(nflu) / static_cast<double>(neval) : 0.0;
   if (rows == 0) return z;
-  // seeds: fluidized bottom-row cells whose centre lies in the aperture (periodic in x)
-  std::vector<std::size_t> stack;
-  for (int i = 0; i < grid.nx; ++i) {
-    double dx = grid.x_centre(i) - p.x0;
-    if (grid.periodic_x) dx -= grid.period_x * std::round(dx / grid.period_x);
-    const std::size_t c = grid.index(i, 0);
-    if (std::abs(dx) <= 0.5 * std::max(p.width, grid.hx) && z.fluidized[c] == 1) {
-      z.connected[c] = 1;
-      stack.push_back(c);
-    }
-  }
-  std::vector<std::size_t> seeds = stack;
+  std::vector<std::size_t> seeds = inlet_seeds(grid, z.fluidized, p.x0, p.width);
+  for (std::size_t c : seeds) z.connected[c] = 1;
+  std::vector<std::size_t> stack = seeds;
   auto flood = [&](std::vector<std::uint8_t>& mark, int nrows, auto&& open) {
-    int top = -1;
-    while (!stack.empty()) {
-      const std::size_t c = stack.back();
-      stack.pop_back();
-      const int i = static_cast<int>(c % static_cast<std::size_t>(grid.nx));
-      const int j = static_cast<int>(c / static_cast<std::size_t>(grid.nx));
-      top = std::max(top, j);
-      const int nb[4][2] = {{(i + 1) % grid.nx, j}, {(i + grid.nx - 1) % grid.nx, j}, {i, j + 1}, {i, j - 1}};
-      for (int k = 0; k < 4; ++k) {
-        const auto& q = nb[k];
-        if (q[1] < 0 || q[1] >= nrows) continue;
-        if (!grid.periodic_x && ((k == 0 && i == grid.nx - 1) || (k == 1 && i == 0))) continue;  // a wall
-        const std::size_t d = grid.index(q[0], q[1]);
-        if (!mark[d] && open(d)) {
-          mark[d] = 1;
-          stack.push_back(d);
-        }
-      }
-    }
-    return top;
+    return flood_from(grid, stack, mark, nrows, open);
   };
   const int top_row = flood(z.connected, rows, [&](std::size_t d) { return z.fluidized[d] == 1; });
   // chimney test: fluidized or sigma'_yy < threshold sigma'0, over the rows of the bed
@@ -107,6 +127,37 @@ FluidizedZone fluidized_zone(const GridSpec& grid, std::span<const double> sigma
   } else {
     z.regime = Regime::cavity;
     z.cavity_height = grid.y_centre(top_row);
+  }
+  z.cavity_ratio = p.height > 0 ? z.cavity_height / p.height : 0.0;
+  return z;
+}
+
+MotionZone moving_zone(const GridSpec& grid, std::span<const double> speed, const MotionParams& p) {
+  if (speed.size() != grid.cells()) throw std::invalid_argument("moving_zone: the speed map does not match its grid");
+  MotionZone z;
+  const std::size_t nc = grid.cells();
+  z.moving.assign(nc, 0);
+  z.connected.assign(nc, 0);
+  int bed_rows = 0;
+  for (int j = 0; j < grid.ny; ++j)
+    if (grid.y_centre(j) <= p.height) bed_rows = j + 1;
+  for (int j = 0; j < bed_rows; ++j)
+    for (int i = 0; i < grid.nx; ++i) {
+      const std::size_t c = grid.index(i, j);
+      z.moving[c] = speed[c] > p.threshold ? 1 : 0;
+    }
+  if (bed_rows == 0) return z;
+  std::vector<std::size_t> stack = inlet_seeds(grid, z.moving, p.x0, p.width, p.seed_height);
+  for (std::size_t c : stack) z.connected[c] = 1;
+  const int top = flood_from(grid, stack, z.connected, bed_rows, [&](std::size_t d) { return z.moving[d] == 1; });
+  if (top < 0) {
+    z.regime = Regime::static_expansion;
+  } else if (top == bed_rows - 1) {
+    z.regime = Regime::chimney;
+    z.cavity_height = p.height;
+  } else {
+    z.regime = Regime::cavity;
+    z.cavity_height = grid.y_centre(top);
   }
   z.cavity_ratio = p.height > 0 ? z.cavity_height / p.height : 0.0;
   return z;

@@ -58,6 +58,33 @@ FluidizedZone fluidized_zone(const GridSpec& grid, std::span<const double> sigma
                              const GridSpec& grid0, std::span<const double> sigma_yy0,
                              const ZoneParams& params);
 
+/// The experiment's criterion (Philippe & Badiane 2013 see the cavity as the region where the
+/// grains move): a cell is moving where the time-averaged grain speed map exceeds `threshold`
+/// [m/s]; the cavity is the moving zone connected (4-neighbour, periodic in x unless walled) to a
+/// moving cell inside the aperture in the rows with centre below `seed_height` (the bottom row at
+/// least), over the rows of the bed (centre below H). The seeds reach above the bottom row because
+/// the DEM bottom is solid over the orifice too: the grains resting on it are held by its
+/// friction and move slowly (0.3-4 mm/s measured in the upscaled run's chimney levels) under
+/// grains carried at 10-240 mm/s one diameter higher. Its
+/// height is the highest connected cell centre; when it reaches the top row of the bed it is a
+/// chimney and H_c = H. A static layer (every speed below the threshold) has H_c = 0.
+struct MotionParams {
+  double threshold = 0.0;  ///< least time-averaged speed of a moving cell [m/s]
+  double x0 = 0.0;         ///< aperture centre [m]
+  double width = 0.0;      ///< aperture width or diameter [m]
+  double height = 0.0;     ///< bed height H [m]
+  double seed_height = 0.0;  ///< the zone must reach a cell of the aperture below this [m]
+};
+struct MotionZone {
+  std::vector<std::uint8_t> moving;     ///< per cell: 1 moving (bed rows only)
+  std::vector<std::uint8_t> connected;  ///< per cell: 1 in the moving zone connected to the inlet
+  double cavity_height = 0.0;           ///< H_c [m]
+  double cavity_ratio = 0.0;            ///< H_c / H
+  Regime regime = Regime::static_expansion;
+};
+/// Throws std::invalid_argument when `speed` does not hold one value per cell.
+MotionZone moving_zone(const GridSpec& grid, std::span<const double> speed, const MotionParams& params);
+
 /// Porosity profile of the column above the inlet (band |x − x0| ≤ width/2, whole depth), in
 /// slabs of height `bin` from y_lo up to y_hi (exact sphere volumes in each slab), and its largest
 /// value: the high-porosity region whose rise marks bubbling.

@@ -9,6 +9,7 @@
 #include "core/constants.hpp"
 #include "measure/bed.hpp"
 #include "measure/coarse.hpp"
+#include "measure/level.hpp"
 #include "measure/particles.hpp"
 #include "pfv/flow.hpp"
 #include "tests/measure/layers.hpp"
@@ -134,6 +135,58 @@ TEST(CoarseGrain, WalledBoxMirrorsTheKernelAtTheWalls) {
   const std::vector<Vec3> one = {{0.2 * a, 3 * a, 1.5 * a}};
   const auto w1 = CoarseGrainer(g, a, one).density(std::vector<double>{1.0});
   EXPECT_EQ(w1[g.index(g.nx - 1, 12)], 0.0) << "no weight across the walled box";
+}
+
+TEST(CoarseGrain, SlabWeightsAverageToOneOverTheDepth) {
+  // the slab factor s g(z - z0) of one point, averaged over z0 in [0, s] (midpoint rule, 4000
+  // points), is one: the images tile the line (walls: mirror images; periodic: translates)
+  const double s = 0.08, w = 0.012;
+  const std::vector<Vec3> pts = {{0.1, 0.05, 0.001}, {0.1, 0.05, 0.04}, {0.1, 0.05, 0.0795}};
+  for (bool periodic : {false, true}) {
+    std::vector<double> mean(pts.size(), 0.0);
+    const int nz = 4000;
+    for (int k = 0; k < nz; ++k) {
+      const auto f = slab_weights(pts, (k + 0.5) * s / nz, w, s, periodic);
+      for (std::size_t p = 0; p < pts.size(); ++p) mean[p] += f[p] / nz;
+    }
+    for (std::size_t p = 0; p < pts.size(); ++p)
+      EXPECT_NEAR(mean[p], 1.0, 1e-6) << "mean over z0 of s g(z - z0) = 1 (cut-off tail 6e-7), z = " << pts[p].z
+                                      << (periodic ? " periodic" : " walled");
+  }
+  // a point on a wall: its mirror image doubles the Gaussian there
+  const std::vector<Vec3> on_wall = {{0.1, 0.05, 0.0}};
+  EXPECT_NEAR(slab_weights(on_wall, 0.0, w, s, false)[0], 2.0 * s / (std::sqrt(2.0 * kPi) * w), 1e-12)
+      << "mirror image at z = 0: s * 2 / (sqrt(2 pi) w)";
+  EXPECT_THROW(slab_weights(on_wall, 0.0, 0.0, s, false), std::invalid_argument) << "width 0";
+}
+
+TEST(CoarseGrain, SlabMapOfALatticeBetweenWallsIsItsSolidFraction) {
+  // the walled lattice of the test above, 6 spheres deep: the slab maps through any z0 have the
+  // solid fraction pi/6 (the mirror images continue the lattice; Poisson correction in z
+  // 2 exp(-2 pi^2 w^2 / a^2) = 5e-9 for w = a), like the z-averaged map
+  const double a = 0.01, r = 0.5 * a;
+  std::vector<Vec3> c;
+  std::vector<double> v;
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 6; ++k) {
+        c.push_back({(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a});
+        v.push_back(sphere_volume(r));
+      }
+  const GridSpec g = make_grid(8 * a, 6 * a, 6 * a, 0.25 * a, false);
+  const CoarseGrainer cg(g, a, c);
+  for (double z0 : {0.0, 0.013, 0.03, 0.06}) {
+    const auto f = slab_weights(c, z0, a, 6 * a, false);
+    std::vector<double> vf(v.size());
+    for (std::size_t p = 0; p < v.size(); ++p) vf[p] = v[p] * f[p];
+    double worst = 0.0;
+    for (double x : cg.density(vf)) worst = std::max(worst, std::abs(x - kPi / 6.0));
+    EXPECT_LT(worst, 5e-6) << "slab solid fraction pi/6 in every cell, z0 = " << z0;
+  }
+  // a point far from the slab has no weight in it; one in the slab keeps its 2D weight / (sqrt(2 pi) w)
+  const std::vector<Vec3> two = {{0.04, 0.03, 0.0}, {0.04, 0.03, 0.06}};
+  const auto f = slab_weights(two, 0.0, 0.003, 0.06, false);
+  EXPECT_EQ(f[1], 0.0) << "beyond the 5 w cut-off of the slab";
 }
 
 TEST(CoarseGrain, BadWidthOrGridIsRefused) {
@@ -270,6 +323,94 @@ TEST(LoveWeber, FrozenLayerUnderUniformFluxLosesTheFluidForce) {
           << "sigma'_yy = weight above - fluid force above (per area), y = " << y / D << " D, q*_k = " << qk;
     }
   }
+}
+
+/// A level-end snapshot of a settled DEM layer (no pores: the criteria read the grains only), disc
+/// orifice of diameter d at the box centre; every grain's time-averaged speed and moment set to
+/// its instantaneous one.
+io::Snapshot disc_snapshot(const dem::System& sys, double d) {
+  io::Snapshot s;
+  s.position.assign(sys.positions().begin(), sys.positions().end());
+  s.radius.assign(sys.radii().begin(), sys.radii().end());
+  s.velocity.assign(sys.velocities().begin(), sys.velocities().end());
+  s.mean_velocity = s.velocity;
+  for (const auto& v : s.velocity) s.mean_speed.push_back(norm(v));
+  s.velocity_window_s = 0.04;
+  s.fluid_force.assign(s.position.size(), Vec3{});
+  const testing::Contacts c(sys);
+  s.contact_i = c.i;
+  s.contact_j = c.j;
+  s.contact_force = c.force;
+  s.contact_branch = c.branch;
+  s.contact_point = c.point;
+  for (const auto& m : stress_moments(s.position, c.view(), 0.0, 0.0)) {
+    s.mean_moment_diag.push_back({m.xx, m.yy, m.zz});
+    s.mean_moment_off.push_back({m.xy, m.xz, m.yz});
+  }
+  s.period_x = sys.period_x();
+  s.period_z = sys.period_z();
+  s.periodic_x = s.periodic_z = false;
+  s.top = top_of(sys);
+  s.diameter = mean_diameter(s.radius);
+  double vs = 0.0;
+  for (double r : s.radius) vs += sphere_volume(r);
+  s.sigma0 = (kRhoS - kRhoF) * kG * vs / (s.period_x * s.period_z);
+  s.shape = "disc";
+  s.x0 = 0.5 * s.period_x;
+  s.z0 = 0.5 * s.period_z;
+  s.width = d;
+  s.height = bed_height(s.position, s.radius, s.period_x, s.period_z, s.diameter);
+  return s;
+}
+
+TEST(LevelMeasures, DiscOrificeInTheWalledBoxReadsTheSlabThroughItsCentre) {
+  // the experiment's smoke layer (257 beads of 20 mm between the four walls) settled at rest
+  Packing p = io::read_packing(std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/experiment/smoke_packing.csv");
+  ASSERT_FALSE(p.periodic_x || p.periodic_z) << "the experiment's layer is walled in x and z";
+  dem::SystemConfig sc = testing::settle_config();
+  sc.boundaries.periodic_x = sc.boundaries.periodic_z = false;
+  dem::System sys(p, sc);
+  sys.run(3000);
+  ASSERT_LT(sys.translational_kinetic_energy(), 1e-8) << "the layer is at rest";
+  MeasureParams mp;
+  mp.kernel_width = 0.5;
+  mp.motion_threshold = 0.005;
+  io::Snapshot s = disc_snapshot(sys, 0.014);
+  const LevelMeasures m0 = measure_level(s, nullptr, mp);
+  EXPECT_EQ(m0.zone_field, "sigma_yy_slab") << "a disc orifice reads the slab through its centre";
+  EXPECT_EQ(m0.motion_field, "speed_slab") << "a disc orifice reads the slab through its centre";
+  const Reference ref = reference_of(m0);
+  const LevelMeasures still = measure_level(s, &ref, mp);
+  EXPECT_EQ(still.zone.regime, Regime::static_expansion) << "the static layer against itself: ratio 1";
+  EXPECT_EQ(still.zone.cavity_height, 0.0) << "static layer: H_c = 0 (sigma'_yy criterion)";
+  EXPECT_EQ(still.motion.cavity_height, 0.0) << "static layer: H_c = 0 (grain-motion criterion)";
+
+  // a synthetic cavity: the grains whose centre lies in the cylinder of radius R = 1.5 D around
+  // the orifice axis and below h = 3 D carry no stress and move at 0.05 m/s (time averages)
+  const double D = s.diameter, R = 1.5 * D, h = 3.0 * D;
+  io::Snapshot c = s;
+  std::vector<std::size_t> in, out_of_slab;
+  for (std::size_t i = 0; i < c.spheres(); ++i) {
+    const Vec3& x = c.position[i];
+    if (std::hypot(x.x - c.x0, x.z - c.z0) < R && x.y < h) in.push_back(i);
+    if (std::abs(x.z - c.z0) > 1.4 * D && x.y < h) out_of_slab.push_back(i);
+  }
+  ASSERT_GE(in.size(), 5u) << "grains in the synthetic cavity";
+  for (std::size_t i : in) {
+    c.mean_moment_diag[i] = {0.0, 0.0, 0.0};
+    c.mean_speed[i] = 0.05;
+  }
+  const LevelMeasures mc = measure_level(c, &ref, mp);
+  ASSERT_EQ(mc.motion.regime, Regime::cavity) << "moving dome over the orifice";
+  EXPECT_NEAR(mc.motion.cavity_height, h, 1.0 * D) << "grain-motion H_c = the cylinder's height h = 3 D (within 1 D: kernel and cells)";
+  ASSERT_EQ(mc.zone.regime, Regime::cavity) << "unloaded grains over the orifice";
+  EXPECT_NEAR(mc.zone.cavity_height, h, 1.0 * D) << "sigma' criterion H_c = the cylinder's height h = 3 D (within 1 D)";
+  // grains moving against the walls z = 0 and s (|z - z0| > 1.4 D = 2.8 w: slab factor e^-3.9)
+  // under the same height are not seen over the orifice
+  io::Snapshot f = s;
+  ASSERT_GE(out_of_slab.size(), 5u) << "grains along the z walls";
+  for (std::size_t i : out_of_slab) f.mean_speed[i] = 0.05;
+  EXPECT_EQ(measure_level(f, &ref, mp).motion.cavity_height, 0.0) << "motion outside the orifice's slab";
 }
 
 }  // namespace

@@ -119,6 +119,77 @@ TEST(FluidizedZone, UnevaluatedRowsAndZeroReferenceAreNotFluidized) {
                std::invalid_argument) << "grids with other rows";
 }
 
+MotionParams motion_params() {
+  MotionParams m;
+  m.threshold = 0.005;  // m/s
+  m.x0 = 0.105;         // inlet over columns 9-11, as zone_params()
+  m.width = 0.03;
+  m.height = 0.20;      // bed rows 0-19
+  return m;
+}
+
+TEST(MovingZone, StaticLayerHasNoCavity) {
+  const GridSpec g = grid();
+  const std::vector<double> v(g.cells(), 1e-4);  // creeping grains, well below 5 mm/s
+  const auto z = moving_zone(g, v, motion_params());
+  EXPECT_EQ(z.regime, Regime::static_expansion) << "no cell faster than the threshold";
+  EXPECT_EQ(z.cavity_height, 0.0) << "static layer: H_c = 0";
+}
+
+TEST(MovingZone, DomeOverTheInletGivesItsHeight) {
+  // a dome of moving grains over the inlet: rows 0-7 in columns 8-12, rows 8-9 in column 10;
+  // a moving cell far away (a grain sliding along the wall) is not connected
+  const GridSpec g = grid();
+  std::vector<double> v(g.cells(), 1e-4);
+  for (int j = 0; j <= 7; ++j)
+    for (int i = 8; i <= 12; ++i) v[g.index(i, j)] = 0.02;
+  for (int j = 8; j <= 9; ++j) v[g.index(10, j)] = 0.01;
+  v[g.index(0, 15)] = 0.05;
+  const auto z = moving_zone(g, v, motion_params());
+  EXPECT_EQ(z.regime, Regime::cavity) << "moving dome attached to the inlet, resting layer above";
+  EXPECT_NEAR(z.cavity_height, g.y_centre(9), 1e-15) << "H_c = centre of the highest connected moving cell";
+  EXPECT_NEAR(z.cavity_ratio, g.y_centre(9) / 0.20, 1e-15) << "H_c / H";
+  EXPECT_EQ(z.moving[g.index(0, 15)], 1) << "the far cell moves";
+  EXPECT_EQ(z.connected[g.index(0, 15)], 0) << "but is not connected to the inlet";
+  MotionParams slow = motion_params();
+  slow.threshold = 0.015;  // only the dome's core (0.02 m/s) is above it
+  EXPECT_NEAR(moving_zone(g, v, slow).cavity_height, g.y_centre(7), 1e-15) << "a higher threshold: the core only";
+  // the inlet itself at rest: nothing is connected, whatever moves above
+  std::vector<double> w = v;
+  for (int i = 0; i < g.nx; ++i) w[g.index(i, 0)] = 0.0;
+  EXPECT_EQ(moving_zone(g, w, motion_params()).regime, Regime::static_expansion) << "no moving cell at the inlet";
+  // ... unless the seeds reach above the bottom row (the grains held by the solid bottom)
+  MotionParams above = motion_params();
+  above.seed_height = 0.02;  // rows 0 and 1 (centres 0.005, 0.015 m)
+  const auto za = moving_zone(g, w, above);
+  EXPECT_EQ(za.regime, Regime::cavity) << "the dome reaches the aperture's row 1, below the seed height";
+  EXPECT_NEAR(za.cavity_height, g.y_centre(9), 1e-15) << "same H_c from the row-1 seeds";
+  for (int i = 0; i < g.nx; ++i) w[g.index(i, 1)] = 0.0;
+  EXPECT_EQ(moving_zone(g, w, above).regime, Regime::static_expansion) << "rows 0 and 1 at rest: not attached";
+}
+
+TEST(MovingZone, ColumnToTheTopRowIsAChimneyAndWallsCutTheBox) {
+  const GridSpec g = grid();
+  std::vector<double> v(g.cells(), 0.0);
+  for (int j = 0; j < 20; ++j) v[g.index(10, j)] = 0.03;
+  for (int j = 20; j < 24; ++j) v[g.index(10, j)] = 0.03;  // above the bed: ignored
+  const auto z = moving_zone(g, v, motion_params());
+  EXPECT_EQ(z.regime, Regime::chimney) << "moving column from the inlet to the top row of the bed";
+  EXPECT_EQ(z.cavity_ratio, 1.0) << "H_c = H";
+  EXPECT_EQ(z.moving[g.index(10, 21)], 0) << "rows above the bed are not evaluated";
+  // a path that wraps across x = 0: periodic it connects, walled it does not
+  std::vector<double> u(g.cells(), 0.0);
+  for (int i = 10; i < 20; ++i) u[g.index(i, 0)] = 0.03;
+  for (int j = 0; j < 20; ++j) u[g.index(0, j)] = 0.03;
+  EXPECT_EQ(moving_zone(g, u, motion_params()).regime, Regime::chimney) << "periodic in x: connected across x = 0";
+  GridSpec walled = g;
+  walled.periodic_x = false;
+  const auto zw = moving_zone(walled, u, motion_params());
+  EXPECT_EQ(zw.regime, Regime::cavity) << "walled: no connection through the wall";
+  EXPECT_NEAR(zw.cavity_height, g.y_centre(0), 1e-15) << "walled: the bottom row only";
+  EXPECT_THROW(moving_zone(g, std::vector<double>(3, 0.0), motion_params()), std::invalid_argument) << "wrong size";
+}
+
 TEST(Bubbles, RisesOfASawtooth) {
   // three bubbles: the peak climbs 0.02 -> 0.16 m, jumps back, climbs again...
   std::vector<double> h;
