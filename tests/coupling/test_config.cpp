@@ -92,12 +92,15 @@ TEST(InjectConfig, StudyScenariosAreValid) {
   const auto paper = load_inject_config(dir / "paper.toml");
   EXPECT_TRUE(paper.granular.boundaries.periodic_x && paper.granular.boundaries.periodic_z) << "box.periodic_x/z default to the periodic box";
   const auto exp = std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/experiment";
-  for (const char* f : {"smoke.toml", "upscaled.toml", "real.toml"}) {
+  for (const char* f : {"smoke.toml", "upscaled.toml", "real.toml", "real_short.toml"}) {
     const auto e = load_inject_config(exp / f);
     EXPECT_FALSE(e.granular.boundaries.periodic_x || e.granular.boundaries.periodic_z) << f << ": the experiment's box is walled in x and z";
     EXPECT_EQ(e.injection.shape, InletShape::disc) << f << ": disc orifice";
     EXPECT_DOUBLE_EQ(e.injection.diameter, 0.014) << f << ": the 14 mm orifice";
   }
+  EXPECT_EQ(load_inject_config(exp / "real_short.toml").level_values().size(), 10u)
+      << "the shortened real-size cycle: 5 levels up to 2.3e-4 m^3/s and 5 back";
+  EXPECT_EQ(load_inject_config(exp / "real.toml").level_values().size(), 40u) << "the full real-size cycle";
 }
 
 TEST(InjectConfig, DocsScenarioHoldsTheGeneratedTable) {
