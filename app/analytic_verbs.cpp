@@ -20,6 +20,7 @@
 #include "app/plot.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "core/version.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 
@@ -44,6 +45,7 @@ std::string plot(const std::string& kind, const fs::path& dir, const std::string
 // JSON. Prints the JSON with --json.
 void write_summary(json& j, const fs::path& dir, const std::string& stem,
                    const std::string& plot_kind, bool no_plot, bool quiet, bool as_json) {
+  j["fluidize_version"] = kVersion;
   io::write_json_atomic(dir / (stem + ".json"), j);
   if (!plot_kind.empty()) {
     const std::string png = no_plot ? std::string() : plot(plot_kind, dir, stem + ".png", quiet);

@@ -12,8 +12,10 @@
 #include <string>
 
 #include "app/cli.hpp"
+#include "app/verbs.hpp"
 #include "core/params.hpp"
 #include "core/progress.hpp"
+#include "core/version.hpp"
 #include "dem/deposit.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
@@ -59,6 +61,7 @@ nlohmann::json deposit_summary(const dem::DepositParams& p, const dem::DepositRe
   double top = 0.0;
   for (std::size_t i = 0; i < pk.size(); ++i) top = std::max(top, pk.centers[i].y + pk.radii[i]);
   nlohmann::json j;
+  j["fluidize_version"] = kVersion;
   j["N"] = pk.size();
   j["porosity"] = measure::layer_porosity(pk.centers, pk.radii, pk.period_x, pk.period_z);
   j["porosity_note"] = "slab from one mean diameter above the bottom to one below H";
@@ -93,7 +96,8 @@ nlohmann::json deposit_summary(const dem::DepositParams& p, const dem::DepositRe
 }
 
 /// Runs the protocol with its outputs: series.csv, the VTK series, the progress line.
-dem::DepositResult deposit_with_outputs(const dem::DepositParams& p, const std::filesystem::path& out, bool quiet) {
+dem::DepositResult deposit_with_outputs(const dem::DepositParams& p, const std::filesystem::path& out, bool quiet,
+                                        const Poll& poll) {
   io::CsvWriter series(out / "series.csv", {"phase", "step", "time_s", "kinetic_J", "kinetic_translation_J",
                                             "unbalanced", "height_m", "top_m", "contacts"});
   std::unique_ptr<io::PvdWriter> pvd;
@@ -105,6 +109,7 @@ dem::DepositResult deposit_with_outputs(const dem::DepositParams& p, const std::
   double total_steps = 0.0;
   dem::DepositObserver obs;
   obs.sample = [&](const dem::System& sys, const dem::DepositSample& s) {
+    if (poll) poll();
     if (total_steps == 0.0) total_steps = 2.0 * p.max_time / sys.dt();
     const double unb = std::isfinite(s.unbalanced) ? s.unbalanced : -1.0;
     const double height = layer_height(sys.packing());
@@ -126,6 +131,20 @@ dem::DepositResult deposit_with_outputs(const dem::DepositParams& p, const std::
 
 }  // namespace
 
+nlohmann::json deposit_run(const io::Scenario& sc, const std::filesystem::path& out, bool quiet, const Poll& poll) {
+  const dem::DepositParams p = dem::deposit_params(sc);
+  io::ensure_output_dir(out);
+  const dem::DepositResult res = deposit_with_outputs(p, out, quiet, poll);
+  io::write_packing(out / "packing.csv", res.packing);
+  const nlohmann::json j = deposit_summary(p, res, sc);
+  io::write_json_atomic(out / "summary.json", j);
+  if (!res.converged)
+    fmt::print(stderr,
+               "fluidize deposit: warning: equilibrium criteria not met within deposit.max_time "
+               "(outputs written, summary.json has converged = false)\n");
+  return j;
+}
+
 void register_deposit(CLI::App& parent, Action& action) {
   auto o = std::make_shared<ScenarioOptions>();
   auto* cmd = parent.add_subcommand(
@@ -139,18 +158,8 @@ void register_deposit(CLI::App& parent, Action& action) {
     action = [o] {
       if (print_help_or_check(*o, dem::deposit_schema(), "# fluidize deposit scenario keys")) return 0;
       const io::Scenario sc(o->file, dem::deposit_schema(), o->sets);
-      const dem::DepositParams p = dem::deposit_params(sc);
-      const std::filesystem::path out(o->out);
-      io::ensure_output_dir(out);
-      const dem::DepositResult res = deposit_with_outputs(p, out, o->quiet);
-      io::write_packing(out / "packing.csv", res.packing);
-      const nlohmann::json j = deposit_summary(p, res, sc);
-      io::write_json_atomic(out / "summary.json", j);
+      const nlohmann::json j = deposit_run(sc, o->out, o->quiet);
       if (o->json) fmt::print("{}\n", j.dump(2));
-      if (!res.converged)
-        fmt::print(stderr,
-                   "fluidize deposit: warning: equilibrium criteria not met within deposit.max_time "
-                   "(outputs written, summary.json has converged = false)\n");
       return 0;
     };
   });

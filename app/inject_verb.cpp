@@ -10,12 +10,25 @@
 
 #include "app/cli.hpp"
 #include "app/plot.hpp"
+#include "app/verbs.hpp"
 #include "core/error.hpp"
 #include "coupling/config.hpp"
 #include "coupling/inject_run.hpp"
 #include "io/scenario.hpp"
 
 namespace fluidize::app {
+
+nlohmann::json inject_run(const io::Scenario& sc, const std::filesystem::path& out, bool quiet, const Poll& poll) {
+  const auto config = coupling::read_inject_config(sc);
+  coupling::InjectOptions opt;
+  opt.out = out;
+  opt.quiet = quiet;
+  opt.scenario = sc.record();
+  opt.poll = poll;
+  auto res = coupling::run_inject(config, opt);
+  if (config.output.plots) (void)run_plot("inject_levels.py", {opt.out.string()}, quiet);
+  return std::move(res.json);
+}
 
 void register_inject(CLI::App& parent, Action& action) {
   auto o = std::make_shared<ScenarioOptions>();
@@ -28,14 +41,8 @@ void register_inject(CLI::App& parent, Action& action) {
     action = [o] {
       if (print_help_or_check(*o, coupling::inject_schema())) return 0;
       const io::Scenario sc(o->file, coupling::inject_schema(), o->sets);
-      const auto config = coupling::read_inject_config(sc);
-      coupling::InjectOptions opt;
-      opt.out = o->out;
-      opt.quiet = o->quiet;
-      opt.scenario = sc.record();
-      const auto res = coupling::run_inject(config, opt);
-      if (config.output.plots) (void)run_plot("inject_levels.py", {opt.out.string()}, o->quiet);
-      if (o->json) fmt::print("{}\n", res.json.dump(2));
+      const nlohmann::json j = inject_run(sc, o->out, o->quiet);
+      if (o->json) fmt::print("{}\n", j.dump(2));
       return 0;
     };
   });

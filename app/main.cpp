@@ -5,9 +5,11 @@
 
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <string>
 
 #include "app/cli.hpp"
 #include "core/error.hpp"
+#include "core/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace fluidize;
@@ -15,7 +17,7 @@ int main(int argc, char** argv) {
       "fluidize: localized fluidization of granular layers (closed-form Darcy model, coupled "
       "DEM-PFV particle model, measurements).\nUnits are SI throughout."};
   app.require_subcommand(0, 1);
-  app.set_version_flag("--version", "fluidize 0.1.0");
+  app.set_version_flag("--version", std::string("fluidize ") + kVersion);
 
   app::Action action;
   app::register_analytic(app, action);

@@ -18,6 +18,7 @@
 #include "app/plot.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "core/version.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/snapshot.hpp"
@@ -226,6 +227,7 @@ void register_measure(CLI::App& parent, Action& action) {
       }
       summary.close();
       nlohmann::json j;
+      j["fluidize_version"] = kVersion;
       j["run"] = run.string();
       j["levels_measured"] = done;
       j["cavity_onset_q_star"] = cavity_q;

@@ -11,7 +11,9 @@
 
 #include "analytic/band.hpp"
 #include "app/cli.hpp"
+#include "app/verbs.hpp"
 #include "core/error.hpp"
+#include "core/version.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/packing_file.hpp"
@@ -84,8 +86,11 @@ void print_text(const Packing& p, const pfv::PermeabilityResult& r) {
              t.triangulate_s, t.geometry_s, t.factorize_s, 1e3 * t.solve_s);
 }
 
-nlohmann::json summary_json(const Packing& p, const pfv::PermeabilityResult& r, double viscosity) {
+}  // namespace
+
+nlohmann::json permeability_json(const Packing& p, const pfv::PermeabilityResult& r, double viscosity) {
   nlohmann::json j;
+  j["fluidize_version"] = kVersion;
   j["K"] = r.K;
   j["kappa0"] = r.kappa0;
   j["porosity"] = r.porosity;
@@ -109,7 +114,6 @@ nlohmann::json summary_json(const Packing& p, const pfv::PermeabilityResult& r, 
   return j;
 }
 
-}  // namespace
 
 void register_permeability(CLI::App& parent, Action& action) {
   struct Opts {
@@ -171,7 +175,7 @@ void register_permeability(CLI::App& parent, Action& action) {
       BandCheck bc;
       if (!o->band_csv.empty()) bc = band_check(flow, p, r.K_bulk, r.height_equivalent, o->band, o->band_csv);
       if (o->json) {
-        nlohmann::json j = summary_json(p, r, o->params.viscosity);
+        nlohmann::json j = permeability_json(p, r, o->params.viscosity);
         if (!o->band_csv.empty()) {
           j["band_a_star"] = o->band;
           j["band_max_rel_error_away"] = bc.max_rel_error;

@@ -1,5 +1,6 @@
 #include "app/plot.hpp"
 
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <spawn.h>
@@ -26,6 +27,14 @@ fs::path find_plot_script(const std::string& name) {
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   std::vector<fs::path> dirs;
   if (!ec) dirs.push_back(exe.parent_path() / ".." / "share" / "fluidize" / "tools" / "plot");
+  // Loaded as the Python module (P/lib/python3/dist-packages/fluidize*.so): the process is python,
+  // so look up from the shared object's own folder for P/share.
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&find_plot_script), &info) != 0 && info.dli_fname) {
+    fs::path dir = fs::absolute(info.dli_fname, ec).parent_path();
+    for (int up = 0; up < 4 && !dir.empty(); ++up, dir = dir.parent_path())
+      dirs.push_back(dir / "share" / "fluidize" / "tools" / "plot");
+  }
   if (*FLUIDIZE_SOURCE_DIR) dirs.push_back(fs::path(FLUIDIZE_SOURCE_DIR) / "tools" / "plot");
   for (const auto& d : dirs)
     if (fs::is_regular_file(d / name, ec)) return (d / name).lexically_normal();

@@ -9,7 +9,9 @@
 namespace fluidize::app {
 
 /// tools/plot/<name>: first <executable's folder>/../share/fluidize/tools/plot (an installed
-/// fluidize), then the source tree this binary was built from. Empty when neither has it.
+/// fluidize), then share/fluidize/tools/plot in the folders above the shared object that holds
+/// this code (the installed Python module), then the source tree this binary was built from.
+/// Empty when none has it.
 std::filesystem::path find_plot_script(const std::string& name);
 
 /// Runs `python script args...` (python: $FLUIDIZE_PYTHON, else /usr/bin/python3). Its standard

@@ -7,9 +7,17 @@
 
 namespace fluidize {
 
+InputError::InputError(const std::string& where, const std::string& key, const std::string& value,
+                       const std::string& rule)
+    : std::runtime_error(fmt::format("{}: {} = {}: {}", where, key, value, rule)),
+      where_(where),
+      key_(key),
+      value_(value),
+      rule_(rule) {}
+
 InputError bad_input(const std::string& where, const std::string& key, const std::string& value,
                      const std::string& rule) {
-  return InputError(fmt::format("{}: {} = {}: {}", where, key, value, rule));
+  return InputError(where, key, value, rule);
 }
 
 std::string format_number(double v) {

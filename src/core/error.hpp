@@ -13,6 +13,17 @@ namespace fluidize {
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  /// The standard message "<where>: <key> = <value>: <rule>" with its parts kept (bad_input).
+  InputError(const std::string& where, const std::string& key, const std::string& value,
+             const std::string& rule);
+  /// The parts of the message; empty when the error was made from a message alone.
+  [[nodiscard]] const std::string& where() const { return where_; }
+  [[nodiscard]] const std::string& key() const { return key_; }
+  [[nodiscard]] const std::string& value() const { return value_; }
+  [[nodiscard]] const std::string& rule() const { return rule_; }
+
+ private:
+  std::string where_, key_, value_, rule_;
 };
 
 /// Builds the project's standard bad-input message:

@@ -7,6 +7,7 @@ add_library(fluidize_coupling
   records.cpp
   run_measures.cpp
   schedule.cpp
+  session.cpp
 )
 target_link_libraries(fluidize_coupling
   PUBLIC fluidize_core fluidize_io fluidize_measure fluidize_dem fluidize_pfv fluidize_analytic

@@ -10,6 +10,7 @@
 #include "analytic/band.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "core/version.hpp"
 #include "coupling/adapters.hpp"
 #include "coupling/run_measures.hpp"
 #include "dem/deposit.hpp"
@@ -66,10 +67,13 @@ class FileObserver final : public LoopObserver {
   }
 
   void on_progress(const ProgressInfo& p) override {
+    if (poll) poll();
     progress_.update(p.fraction, p.levels,
                      fmt::format("level {}/{}  q*={:.3e}  p*={:.3f}  {:.0f} steps/s  t={:.3f} s",
                                  p.level + 1, p.levels, p.q_star, p.p_star, p.steps_per_s, p.sim_time_s));
   }
+
+  std::function<void()> poll;  ///< InjectOptions::poll
 
   void finish(const std::string& text) {
     measures_.close();
@@ -223,6 +227,7 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
       peak_q = r.q_star;
     }
   nlohmann::json j;
+  j["fluidize_version"] = kVersion;
   j["packing"] = layer.source;
   j["particles"] = res.particles;
   j["walls"] = std::string(c.granular.boundaries.periodic_x ? "" : "x") + (c.granular.boundaries.periodic_z ? "" : "z");
@@ -265,40 +270,56 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
 
 }  // namespace
 
-InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
+InjectSetup prepare_inject(const InjectConfig& c, const InjectOptions& opt) {
+  InjectSetup st;
   // --- inputs, checked before any output ------------------------------------------------------
   Layer layer = load_layer(c, opt);
+  st.packing_source = layer.source;
+  st.deposit_record = layer.deposit;
   const Packing& packing = layer.packing;
   const double l = packing.period_x, s = packing.period_z;
   const double D = measure::mean_diameter(packing.radii);
-  const pfv::Injection inlet = inlet_on(c.injection, packing, layer.source);
-  InjectResult res;
+  st.inlet = inlet_on(c.injection, packing, layer.source);
+  InjectResult& res = st.result;
   res.particles = packing.size();
   res.scales = Scales{sigma0_from_weight(packing.radii, c.granular.density, c.granular.fluid_density, l, s), D,
                       c.flow.viscosity, s};
   res.scales.check();
-  res.aperture_star = inlet.width / l;
-  LoopSettings ls = loop_settings(c, res.scales, D, inlet, l);
-  io::ensure_output_dir(opt.out);
+  res.aperture_star = st.inlet.width / l;
+  st.settings = loop_settings(c, res.scales, D, st.inlet, l);
+  if (!opt.out.empty()) io::ensure_output_dir(opt.out);
 
   // --- models ---------------------------------------------------------------------------------
   dem::sort_spatially(layer.packing, D);
-  DemGranular granular(packing, c.granular);
-  res.dt = granular.time_step();
-  const BedState bed0 = measure_bed(ls, granular);
+  st.granular = std::make_unique<DemGranular>(packing, c.granular);
+  res.dt = st.granular->time_step();
+  const BedState bed0 = measure_bed(st.settings, *st.granular);
   res.aspect = bed0.height / l;
   // the pore model's box: the periods, or walls on the axes the layer was made walled on
   const pfv::FlowBox flow_box{l, s, 0.0, c.granular.boundaries.periodic_x, c.granular.boundaries.periodic_z};
-  const Calibration cal = calibrate(c.flow, flow_box, granular, bed0.porosity);
+  const Calibration cal = calibrate(c.flow, flow_box, *st.granular, bed0.porosity);
+  st.permeability = cal.perm;
   res.kappa0_pfv = cal.perm.K * c.flow.viscosity / (D * D);  // D of the packing as read
   res.kappa0_kc = cal.kappa0_kc;
   res.scales.kc_factor = res.kappa0_pfv / res.kappa0_kc;
-  ls.scales = res.scales;
-  PfvFlow flow(c.flow, inlet, flow_box);
+  st.settings.scales = res.scales;
+  st.flow = std::make_unique<PfvFlow>(c.flow, st.inlet, flow_box);
   if (c.injection.shape == InletShape::band)
     res.analytic_slope = analytic::band_inlet_pressure(
         analytic::make_band(res.aperture_star, std::clamp(res.aspect, 0.02, 50.0), 1.0));
+  return st;
+}
 
+InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
+  InjectSetup st = prepare_inject(c, opt);
+  InjectResult& res = st.result;
+  const pfv::Injection& inlet = st.inlet;
+  LoopSettings& ls = st.settings;
+  DemGranular& granular = *st.granular;
+  PfvFlow& flow = *st.flow;
+  Layer layer;
+  layer.source = st.packing_source;
+  layer.deposit = st.deposit_record;
   // --- run ------------------------------------------------------------------------------------
   RunInfo info;
   info.scales = res.scales;
@@ -319,10 +340,11 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   FileObserver obs(opt.out, c.output.vtk_levels, c.output.vtk_network, opt.quiet,
                    static_cast<int>(ls.levels_Q.size()), measures);
   InjectionLoop loop(ls, granular, flow);
+  if (opt.poll) obs.poll = opt.poll;
   res.summary = loop.run(obs);
 
   // --- summary --------------------------------------------------------------------------------
-  res.json = summary_json(res, layer, c, cal.perm, flow, opt);
+  res.json = summary_json(res, layer, c, st.permeability, flow, opt);
   if (c.measure.fields) {
     res.json["cavity_onset_q_star"] = measures.cavity_onset_q();
     res.json["chimney_q_star"] = measures.chimney_q();

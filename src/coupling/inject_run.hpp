@@ -8,8 +8,11 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
+#include <string>
 #include <nlohmann/json.hpp>
 
+#include "coupling/adapters.hpp"
 #include "coupling/config.hpp"
 #include "coupling/dimensionless.hpp"
 #include "coupling/loop.hpp"
@@ -22,6 +25,10 @@ struct InjectOptions {
   /// The merged scenario the configuration was read from (io::Scenario::record()), recorded in
   /// summary.json under "scenario" (null: not recorded).
   nlohmann::json scenario;
+  /// Called every 100 steps (with the progress line); may throw to stop the run (the Python
+  /// module raises KeyboardInterrupt through it on Ctrl-C). The outputs then hold the levels
+  /// finished so far, each file complete; summary.json is not written.
+  std::function<void()> poll;
 };
 
 struct InjectResult {
@@ -40,5 +47,21 @@ struct InjectResult {
 /// Reads the packing (InputError naming the file if unusable) and checks it against the
 /// configuration before any output is written.
 InjectResult run_inject(const InjectConfig& config, const InjectOptions& options);
+
+/// What run_inject builds before the loop: the layer, the inlet, the loop settings, the two
+/// models, the permeability calibration; `result` holds the scales and the figures known before
+/// the run. Shared with InjectSession (coupling/session.hpp), so both run the same models.
+/// `options.out` may be empty unless the layer is deposited (packing.deposit: it is written there).
+struct InjectSetup {
+  std::string packing_source;      ///< the packing file read or written
+  nlohmann::json deposit_record;   ///< the deposit scenario's record (null for a file)
+  pfv::Injection inlet;
+  LoopSettings settings;
+  std::unique_ptr<DemGranular> granular;
+  std::unique_ptr<PfvFlow> flow;
+  pfv::PermeabilityResult permeability;
+  InjectResult result;
+};
+InjectSetup prepare_inject(const InjectConfig& config, const InjectOptions& options);
 
 }  // namespace fluidize::coupling

@@ -156,110 +156,134 @@ void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_in
   }
 }
 
-RunSummary InjectionLoop::run(LoopObserver& obs) {
-  const auto start = Clock::now();
-  RunSummary sum;
+void InjectionLoop::begin(LoopObserver& obs) {
+  if (begun_) throw std::logic_error("InjectionLoop::begin: called twice");
+  begun_ = true;
+  start_ = Clock::now();
   remesh();
   since_solve_ = 0;
-  double p_inlet = 0.0;
+  p_inlet_ = 0.0;
   const double dt = g_.time_step();
 
   // Zero-flux settling before the first level (series level = -1).
   f_.set_injection(0.0);
+  current_Q_ = 0.0;
   const auto settle_steps = static_cast<long>(std::floor(s_.settle / dt + 0.5));
-  for (long k = 0; k < settle_steps; ++k) do_step(0.0, -1, obs, p_inlet);
+  for (long k = 0; k < settle_steps; ++k) do_step(0.0, -1, obs, p_inlet_);
 
   const BedState initial = measure_bed(s_, g_);
   obs.on_start(g_, f_);
-  sum.initial_porosity = initial.porosity;
-  sum.initial_height = initial.height;
+  sum_.initial_porosity = initial.porosity;
+  sum_.initial_height = initial.height;
+}
 
-  const int nlev = static_cast<int>(s_.levels_Q.size());
-  double previous = 0.0;
+void InjectionLoop::step(double Q, LoopObserver& obs) {
+  if (!begun_) throw std::logic_error("InjectionLoop::step: begin() first");
+  if (Q != current_Q_) {
+    f_.set_injection(Q);
+    since_solve_ = 0;  // the new flux takes effect at once
+    current_Q_ = Q;
+  }
+  do_step(Q, level_, obs, p_inlet_);
+}
+
+LevelRecord InjectionLoop::hold_level(double Q, LoopObserver& obs) {
+  if (!begun_) throw std::logic_error("InjectionLoop::hold_level: begin() first");
+  const double dt = g_.time_step();
+  const int lev = level_;
+  const int nlev = std::max(static_cast<int>(s_.levels_Q.size()), lev + 1);
   // Progress in simulated time: a level held "until steady" often ends before its cap, so the
   // remaining levels are expected to last the mean share of the cap the finished ones used (the
   // full cap before any has finished).
-  double sim_done = 0.0, share_used = 0.0;
   const double cap = s_.hold.mode == HoldSpec::Mode::Duration ? s_.hold.duration : s_.hold.max_duration;
-  for (int lev = 0; lev < nlev; ++lev) {
-    const double Q = s_.levels_Q[static_cast<std::size_t>(lev)];
-    f_.set_injection(Q);
-    since_solve_ = 0;  // the new flux takes effect at once
-    LevelClock clock(s_.hold, s_.scales.sigma0);
-    const long steps0 = t_.steps;
-    const auto wall0 = Clock::now();
-    long k = 0;  // steps in this level; time = k dt without accumulated round-off
-    while (!clock.done()) {
-      const bool solving = since_solve_ == 0 || since_solve_ >= s_.fluid_interval;
-      do_step(Q, lev, obs, p_inlet);
-      const double t = static_cast<double>(++k) * dt;
-      if (solving) clock.add(t, p_inlet);
-      if (t_.steps % 100 == 0) {
-        ProgressInfo pi;
-        pi.level = lev;
-        pi.levels = nlev;
-        const double tl = clock.time(), rem = std::max(0.0, cap - tl);
-        const double expect = lev > 0 ? cap * share_used / lev : cap;
-        const double left = std::max(0.0, std::min(rem, expect - tl)) + (nlev - lev - 1) * expect;
-        const double done = sim_done + tl;
-        pi.fraction = done + left > 0 ? nlev * done / (done + left) : lev;
-        pi.q_star = s_.scales.q_star(Q);
-        pi.p_star = s_.scales.p_star(p_inlet);
-        const double w = seconds_since(wall0);
-        pi.steps_per_s = w > 0 ? static_cast<double>(t_.steps - steps0) / w : 0.0;
-        pi.sim_time_s = sim_time_;
-        obs.on_progress(pi);
-      }
+  f_.set_injection(Q);
+  current_Q_ = Q;
+  since_solve_ = 0;  // the new flux takes effect at once
+  LevelClock clock(s_.hold, s_.scales.sigma0);
+  const long steps0 = t_.steps;
+  const auto wall0 = Clock::now();
+  long k = 0;  // steps in this level; time = k dt without accumulated round-off
+  while (!clock.done()) {
+    const bool solving = since_solve_ == 0 || since_solve_ >= s_.fluid_interval;
+    do_step(Q, lev, obs, p_inlet_);
+    const double t = static_cast<double>(++k) * dt;
+    if (solving) clock.add(t, p_inlet_);
+    if (t_.steps % 100 == 0) {
+      ProgressInfo pi;
+      pi.level = lev;
+      pi.levels = nlev;
+      const double tl = clock.time(), rem = std::max(0.0, cap - tl);
+      const double expect = lev > 0 ? cap * share_used_ / lev : cap;
+      const double left = std::max(0.0, std::min(rem, expect - tl)) + (nlev - lev - 1) * expect;
+      const double done = sim_done_ + tl;
+      pi.fraction = done + left > 0 ? nlev * done / (done + left) : lev;
+      pi.q_star = s_.scales.q_star(Q);
+      pi.p_star = s_.scales.p_star(p_inlet_);
+      const double w = seconds_since(wall0);
+      pi.steps_per_s = w > 0 ? static_cast<double>(t_.steps - steps0) / w : 0.0;
+      pi.sim_time_s = sim_time_;
+      obs.on_progress(pi);
     }
-    if (since_solve_ == 0) {
-      // A remesh at the level's last step leaves the new mesh without pressures: solve it now so
-      // that the level's outputs (pore network VTK) hold them. The next step solves the same
-      // positions and velocities again, so the run itself is unchanged.
-      const auto ts = Clock::now();
-      if (!std::isfinite(f_.solve(g_.positions(), g_.velocities())))
-        throw std::runtime_error(fmt::format("inject: non-finite inlet pressure at t = {:g} s (level {})", sim_time_, lev));
-      t_.solve_s += seconds_since(ts);  // timed with the solves, not counted as a step's solve
-    }
-    {
-      const double tl = static_cast<double>(k) * dt;
-      sim_done += tl;
-      share_used += cap > 0 ? std::min(1.0, tl / cap) : 1.0;
-    }
-    const auto t0 = Clock::now();
-    const BedState bed = measure_bed(s_, g_);
-    t_.other_s += seconds_since(t0);
-    const WindowStats w = clock.level_stats();
-    LevelRecord r;
-    r.q_star = s_.scales.q_star(Q);
-    r.Q = Q;
-    r.p_inlet_pa = w.mean;
-    r.p_star = s_.scales.p_star(w.mean);
-    r.p_star_std = w.std / s_.scales.sigma0;
-    r.p_star_sem = std::isfinite(w.sem) ? w.sem / s_.scales.sigma0 : 0.0;
-    r.oscillation_period_s = w.period;
-    r.extended = w.extended;
-    r.porosity = bed.porosity;
-    r.height = bed.height;
-    r.qk_star = s_.scales.qk_star(Q, bed.porosity);
-    r.qk_pfv_star = s_.scales.qk_pfv_star(Q, bed.porosity);
-    r.steady = clock.steady();
-    r.sim_time_s = sim_time_;
-    r.wall_time_s = seconds_since(start);
-    r.level = lev;
-    r.direction = level_direction(previous, Q);
-    r.steps = t_.steps;
-    previous = Q;
-    sum.levels.push_back(r);
-    obs.on_level(r, g_, f_, force_);
   }
+  if (since_solve_ == 0) {
+    // A remesh at the level's last step leaves the new mesh without pressures: solve it now so
+    // that the level's outputs (pore network VTK) hold them. The next step solves the same
+    // positions and velocities again, so the run itself is unchanged.
+    const auto ts = Clock::now();
+    if (!std::isfinite(f_.solve(g_.positions(), g_.velocities())))
+      throw std::runtime_error(fmt::format("inject: non-finite inlet pressure at t = {:g} s (level {})", sim_time_, lev));
+    t_.solve_s += seconds_since(ts);  // timed with the solves, not counted as a step's solve
+  }
+  {
+    const double tl = static_cast<double>(k) * dt;
+    sim_done_ += tl;
+    share_used_ += cap > 0 ? std::min(1.0, tl / cap) : 1.0;
+  }
+  const auto t0 = Clock::now();
+  const BedState bed = measure_bed(s_, g_);
+  t_.other_s += seconds_since(t0);
+  const WindowStats w = clock.level_stats();
+  LevelRecord r;
+  r.q_star = s_.scales.q_star(Q);
+  r.Q = Q;
+  r.p_inlet_pa = w.mean;
+  r.p_star = s_.scales.p_star(w.mean);
+  r.p_star_std = w.std / s_.scales.sigma0;
+  r.p_star_sem = std::isfinite(w.sem) ? w.sem / s_.scales.sigma0 : 0.0;
+  r.oscillation_period_s = w.period;
+  r.extended = w.extended;
+  r.porosity = bed.porosity;
+  r.height = bed.height;
+  r.qk_star = s_.scales.qk_star(Q, bed.porosity);
+  r.qk_pfv_star = s_.scales.qk_pfv_star(Q, bed.porosity);
+  r.steady = clock.steady();
+  r.sim_time_s = sim_time_;
+  r.wall_time_s = seconds_since(start_);
+  r.level = lev;
+  r.direction = level_direction(previous_Q_, Q);
+  r.steps = t_.steps;
+  previous_Q_ = Q;
+  ++level_;
+  sum_.levels.push_back(r);
+  obs.on_level(r, g_, f_, force_);
+  return r;
+}
+
+RunSummary InjectionLoop::summary() {
   const BedState fin = measure_bed(s_, g_);
-  sum.final_porosity = fin.porosity;
-  sum.final_height = fin.height;
-  sum.max_mass_residual = max_residual_;
-  sum.sim_time_s = sim_time_;
-  t_.total_s = seconds_since(start);
-  sum.timings = t_;
-  return sum;
+  sum_.final_porosity = fin.porosity;
+  sum_.final_height = fin.height;
+  sum_.max_mass_residual = max_residual_;
+  sum_.sim_time_s = sim_time_;
+  t_.total_s = seconds_since(start_);
+  sum_.timings = t_;
+  return sum_;
+}
+
+RunSummary InjectionLoop::run(LoopObserver& obs) {
+  begin(obs);
+  for (double Q : s_.levels_Q) hold_level(Q, obs);
+  return summary();
 }
 
 }  // namespace fluidize::coupling

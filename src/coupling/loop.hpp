@@ -14,6 +14,7 @@
 // LevelRecord is produced.
 #pragma once
 
+#include <chrono>
 #include <span>
 #include <string>
 #include <vector>
@@ -91,15 +92,43 @@ double max_displacement(std::span<const Vec3> a, std::span<const Vec3> b, double
                         double period_z);
 
 class InjectionLoop {
+  using Clock_point = std::chrono::steady_clock::time_point;
+
  public:
   /// The models must outlive the loop; `settings.check()` is called.
   InjectionLoop(LoopSettings settings, GranularModel& granular, FlowModel& flow);
   /// Runs the whole schedule. Throws std::runtime_error if a pressure or force is not finite.
+  /// The same as begin(), hold_level() for each of settings.levels_Q, summary().
   RunSummary run(LoopObserver& observer);
+
+  // --- Driving the loop by hand (coupling/session.hpp, the Python module) ---------------------
+  /// First remesh, then the zero-flux settle (settings.settle); calls on_start. Once, first.
+  void begin(LoopObserver& observer);
+  /// One coupled step at flux Q [m^3/s] (the injection is reset when Q changes), outside any level
+  /// (series rows carry the index of the next level).
+  void step(double Q, LoopObserver& observer);
+  /// A whole level at flux Q, ended by the hold rule (settings.hold); calls on_level and returns
+  /// its record.
+  LevelRecord hold_level(double Q, LoopObserver& observer);
+  /// What run() returns, for the levels held so far.
+  [[nodiscard]] RunSummary summary();
+  [[nodiscard]] bool begun() const { return begun_; }
+  /// Fluid force on each particle [N], from the last solve (held between solves).
+  [[nodiscard]] std::span<const Vec3> fluid_force() const { return force_; }
+  [[nodiscard]] double inlet_pressure() const { return p_inlet_; }  ///< last solve [Pa]
+  [[nodiscard]] double time() const { return sim_time_; }           ///< simulated [s]
+  [[nodiscard]] const Timings& timings() const { return t_; }
+  [[nodiscard]] const LoopSettings& settings() const { return s_; }
 
  private:
   void do_step(double Q, int level, LoopObserver& obs, double& p_inlet);
   void remesh();
+  bool begun_ = false;
+  double p_inlet_ = 0.0, current_Q_ = 0.0, previous_Q_ = 0.0;
+  int level_ = 0;  // levels held so far
+  double sim_done_ = 0.0, share_used_ = 0.0;  // for the progress estimate
+  Clock_point start_{};
+  RunSummary sum_;
   LoopSettings s_;
   GranularModel& g_;
   FlowModel& f_;

@@ -53,6 +53,9 @@ struct SeriesRecord {
 /// Column names, in order.
 const std::vector<std::string>& level_columns();
 const std::vector<std::string>& series_columns();
+/// A record's values in the order of its columns (what a CSV row holds).
+std::vector<double> level_values(const LevelRecord& r);
+std::vector<double> series_values(const SeriesRecord& r);
 
 /// levels.csv; each row is visible on disk once written (checkpoint).
 class LevelsWriter {

@@ -129,6 +129,19 @@ void write_packing(const std::filesystem::path& path, const Packing& p) {
   f.commit();
 }
 
+void write_xyzr_text(const std::filesystem::path& path, const Packing& p) {
+  AtomicFile f(path);
+  auto& o = f.stream();
+  std::string buf;
+  for (std::size_t i = 0; i < p.size(); ++i) {  // z up: file (x, y, z) = fluidize (x, z, y)
+    buf.clear();
+    fmt::format_to(std::back_inserter(buf), "{:.17g} {:.17g} {:.17g} {:.17g}\n", p.centers[i].x, p.centers[i].z,
+                   p.centers[i].y, p.radii[i]);
+    o << buf;
+  }
+  f.commit();
+}
+
 Packing read_xyzr_text(const std::filesystem::path& path, char up_axis, double period_x,
                        double period_z, double bottom_gap) {
   const std::string file = path.string();

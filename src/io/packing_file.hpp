@@ -37,4 +37,9 @@ void write_packing(const std::filesystem::path& path, const Packing& packing);
 Packing read_xyzr_text(const std::filesystem::path& path, char up_axis, double period_x,
                        double period_z, double bottom_gap = 0.0);
 
+/// Writes `x y z r` lines with z up (YADE's convention: file x = x, file y = z, file z = y;
+/// 17 significant digits, atomically). The box is not in the file: read_xyzr_text(path, 'z', l, s)
+/// reads it back (shifted so that the lowest sphere touches y = 0).
+void write_xyzr_text(const std::filesystem::path& path, const Packing& packing);
+
 }  // namespace fluidize::io

@@ -18,7 +18,7 @@ add_library(fluidize_pfv
   tessellation.cpp
   triangulation.cpp
 )
-target_include_directories(fluidize_pfv PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(fluidize_pfv PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 target_include_directories(fluidize_pfv SYSTEM PRIVATE ${FLUIDIZE_CHOLMOD_INCLUDE} ${FLUIDIZE_METIS_INCLUDE})
 target_link_libraries(fluidize_pfv
   PUBLIC fluidize_core

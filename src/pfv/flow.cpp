@@ -331,6 +331,8 @@ const std::vector<double>& FlowSolver::solve() {
   return m.pressure;
 }
 
+const std::vector<double>& FlowSolver::pressures() const { return impl_->pressure; }
+
 double FlowSolver::inlet_pressure() const {
   const Impl& m = *impl_;
   double qp = 0.0, q = 0.0;

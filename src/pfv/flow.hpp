@@ -126,6 +126,9 @@ class FlowSolver {
   /// Solves for the pore pressures; returns them (size = pores()).
   const std::vector<double>& solve();
 
+  /// The pore pressures of the last solve [Pa] (size = pores(); reallocated by remesh()).
+  [[nodiscard]] const std::vector<double>& pressures() const;
+
   /// Flux-weighted mean pressure of the injection pores after the last solve [Pa]
   /// (for Aperture::uniform: the bottom pressure that drives the flux).
   [[nodiscard]] double inlet_pressure() const;

@@ -1,5 +1,5 @@
 # Command-line behaviour common to every verb: help, version, unknown verbs and options.
-add_test(NAME cli.root COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/root_cli.sh $<TARGET_FILE:fluidize>)
+add_test(NAME cli.root COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/root_cli.sh $<TARGET_FILE:fluidize> ${PROJECT_VERSION})
 set_tests_properties(cli.root PROPERTIES LABELS "unit;cli")
 
 # The README's worked example, run as written on the smoke scenarios (DESIGN: literate examples

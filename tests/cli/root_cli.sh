@@ -3,6 +3,7 @@
 # input (exit status 2, one message on stderr naming it, nothing on stdout).
 set -u
 bin="$1"
+version="$2"  # project(VERSION) of CMakeLists.txt
 fail=0
 expect() {  # expect <status> <stderr-substring> -- args...
   local want="$1" needle="$2"; shift 3
@@ -18,7 +19,7 @@ expect() {  # expect <status> <stderr-substring> -- args...
   echo "ok: fluidize $* -> $status"
 }
 expect 0 "fluidize" -- --help
-expect 0 "fluidize 0.1.0" -- --version
+expect 0 "fluidize $version" -- --version
 expect 2 "nosuchverb" -- nosuchverb
 expect 2 "--nosuchoption" -- --nosuchoption
 expect 2 "" --
