@@ -1,6 +1,10 @@
 # The Python module `fluidize` (pybind11, Debian pybind11-dev / python3-pybind11), built for
 # Debian's /usr/bin/python3 (FLUIDIZE_PYTHON), with its pytest suite (python3-pytest) in ctest.
 # The build tree's module is build/python/fluidize.cpython-*.so (PYTHONPATH=build/python).
+# Without pybind11's link-time optimization: the bindings only call into the library (the hot
+# loops are in the static libraries, compiled as usual), and LTO of the module took minutes of
+# each build and of CI (a serial 11-job LTRANS link).
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(fluidize_python MODULE module.cpp)
 set_target_properties(fluidize_python PROPERTIES OUTPUT_NAME fluidize
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)

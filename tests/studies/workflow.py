@@ -92,13 +92,22 @@ def resume(binary, out):
     # one job at a time, so that the kill lands while the second point runs
     cmd = ["snakemake", "-s", SNAKEFILE, "--configfile", SMOKE, "--config", f"out={out}", f"fluidize={binary}",
            "--directory", out, "-c", "1", "runs"]
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    log = os.path.join(out, "first.log")
+    with open(log, "w") as lf:
+        p = subprocess.Popen(cmd, stdout=lf, stderr=subprocess.STDOUT, start_new_session=True)
+
+    def first_done():
+        # the point's summary.json is written before snakemake records the job as finished; a kill
+        # in between rightly marks the point incomplete, so wait for snakemake's own "done" line
+        with open(log, encoding="utf-8", errors="replace") as f:
+            return bool(summaries(out)) and "steps (" in f.read()
+
     deadline = time.time() + 300
-    while time.time() < deadline and not summaries(out):
+    while time.time() < deadline and not first_done():
         if p.poll() is not None:
             fail("snakemake ended before the first point was done")
         time.sleep(0.2)
-    if not summaries(out):
+    if not first_done():
         fail("no point finished within 300 s")
     first = summaries(out)[0]
     stamp = (os.path.getmtime(first), open(first).read())
