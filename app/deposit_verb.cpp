@@ -32,18 +32,20 @@ io::VtkPolyData particles_vtk(const dem::System& sys) {
   io::VtkPolyData d;
   const std::size_t n = sys.size();
   d.points.assign(sys.positions().begin(), sys.positions().end());
-  io::VtkArray rad{"radius", 1, {}}, vel{"velocity", 3, {}}, frc{"force", 3, {}},
-      coord{"coordination", 1, {}};
+  io::VtkArray id{"id", 1, {}}, rad{"radius", 1, {}}, vel{"velocity", 3, {}}, spin{"spin", 3, {}},
+      frc{"force", 3, {}}, coord{"coordination", 1, {}};
   rad.values.assign(sys.radii().begin(), sys.radii().end());
   vel.values.reserve(3 * n);
   frc.values.reserve(3 * n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 v = sys.velocities()[i], f = sys.forces()[i];
+    const Vec3 v = sys.velocities()[i], f = sys.forces()[i], w = sys.angular_velocities()[i];
+    id.values.push_back(static_cast<double>(i));
     vel.values.insert(vel.values.end(), {v.x, v.y, v.z});
+    spin.values.insert(spin.values.end(), {w.x, w.y, w.z});
     frc.values.insert(frc.values.end(), {f.x, f.y, f.z});
   }
   for (int c : sys.contact_counts()) coord.values.push_back(c);
-  d.point_data = {rad, vel, frc, coord};
+  d.point_data = {id, rad, vel, spin, frc, coord};
   d.field_data = {{"time", sys.time()}};
   return d;
 }
@@ -120,7 +122,7 @@ dem::DepositResult deposit_with_outputs(const dem::DepositParams& p, const std::
   };
   obs.snapshot = [&](const dem::System& sys, long step) {
     const std::string name = fmt::format("deposit_{:09d}.vtp", step);
-    io::write_vtp(out / "vtk" / name, particles_vtk(sys));
+    io::write_vtp(out / "vtk" / name, particles_vtk(sys), p.vtk_ascii ? io::VtkFormat::ascii : io::VtkFormat::binary);
     pvd->add(sys.time(), name);
   };
   dem::DepositResult res = dem::deposit(p, obs);

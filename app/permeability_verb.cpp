@@ -94,6 +94,9 @@ nlohmann::json permeability_json(const Packing& p, const pfv::PermeabilityResult
   j["K"] = r.K;
   j["kappa0"] = r.kappa0;
   j["porosity"] = r.porosity;
+  j["porosity_note"] =
+      "pore model: fluid volume / volume of all pores, from the bottom to the top plane (the free surface "
+      "region included, hence above the deposit's slab porosity)";
   j["cells"] = r.cells;
   j["throats"] = r.throats;
   j["spheres"] = p.size();
@@ -121,6 +124,7 @@ void register_permeability(CLI::App& parent, Action& action) {
     pfv::FlowParams params;
     bool json = false;
     std::string vtk;
+    bool vtk_ascii = false;
     bool xyzr = false;
     std::string up = "z";
     double period_x = 0.0, period_z = 0.0;
@@ -140,7 +144,10 @@ void register_permeability(CLI::App& parent, Action& action) {
   add_param_option(cmd, "--permeability-factor", pfv::fluid_table(), "fluid.permeability_factor",
                    o->params.permeability_factor);
   cmd->add_flag("--json", o->json, "print a JSON summary on stdout");
-  cmd->add_option("--vtk", o->vtk, "write the pore network DIR/pore_network.vtp for ParaView");
+  cmd->add_option("--vtk", o->vtk,
+                  "write the pore network for ParaView: DIR/pore_network.vtp (pores as points, throats as lines) "
+                  "and DIR/pores.vtu (pores as tetrahedra, pressure per cell)");
+  cmd->add_flag("--vtk-ascii", o->vtk_ascii, "write the VTK arrays as ASCII text (default: raw binary, appended)");
   cmd->add_option("--band-check", o->band_csv,
                   "also inject through a band a* (--band) at the box centre and write the "
                   "bin-averaged PFV vs analytic pressures to this CSV");
@@ -171,7 +178,12 @@ void register_permeability(CLI::App& parent, Action& action) {
       // names (walls=); a centred band sees the same problem in both by symmetry
       flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0, p.periodic_x, p.periodic_z});
       const pfv::PermeabilityResult r = pfv::measure_permeability(flow, p.radii, p.period_x, p.period_z);
-      if (!o->vtk.empty()) io::write_network_vtp(std::filesystem::path(o->vtk) / "pore_network.vtp", flow.network());
+      if (!o->vtk.empty()) {
+        const PoreNetwork net = flow.network();
+        const auto format = o->vtk_ascii ? io::VtkFormat::ascii : io::VtkFormat::binary;
+        io::write_network_vtp(std::filesystem::path(o->vtk) / "pore_network.vtp", net, {}, format);
+        io::write_pores_vtu(std::filesystem::path(o->vtk) / "pores.vtu", net, {}, format);
+      }
       BandCheck bc;
       if (!o->band_csv.empty()) bc = band_check(flow, p, r.K_bulk, r.height_equivalent, o->band, o->band_csv);
       if (o->json) {

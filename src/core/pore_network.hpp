@@ -15,6 +15,9 @@ struct PoreNetwork {
   std::vector<double> pore_fluid_volume;  ///< fluid part of it [m^3]
   std::vector<double> pore_pressure;   ///< excess pressure [Pa]
   std::vector<int> pore_kind;          ///< 0 interior, 1 bottom, 2 top (p = 0)
+  /// The four corners of each pore's tetrahedron [m]: the sphere centres (periodic copies where
+  /// the pore crosses a period), and for a box plane the projection of the pore centre on it.
+  std::vector<std::array<Vec3, 4>> pore_corner;
   std::vector<std::array<int, 2>> throat_pores;  ///< pore ids (i, j); j may be a periodic image
   std::vector<double> throat_conductance;        ///< g [m^3/(Pa s)]
   std::vector<double> throat_flux;               ///< g (p_i - p_j) [m^3/s], i -> j

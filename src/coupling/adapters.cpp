@@ -55,8 +55,12 @@ double PfvFlow::mass_residual() const {
   return std::abs(mb.injected - mb.outflow_top - mb.volume_rate) / scale;
 }
 
-void PfvFlow::write_network_vtk(const std::filesystem::path& file) const {
-  io::write_network_vtp(file, flow_.network());
+void PfvFlow::write_network_vtk(const std::filesystem::path& network_vtp, const std::filesystem::path& pores_vtu,
+                                bool ascii) const {
+  const PoreNetwork net = flow_.network();
+  const auto format = ascii ? io::VtkFormat::ascii : io::VtkFormat::binary;
+  io::write_network_vtp(network_vtp, net, {}, format);
+  io::write_pores_vtu(pores_vtu, net, {}, format);
 }
 
 }  // namespace fluidize::coupling

@@ -23,6 +23,7 @@ class DemGranular final : public GranularModel {
   [[nodiscard]] std::span<const Vec3> positions() const override { return sys_.positions(); }
   [[nodiscard]] std::span<const Vec3> velocities() const override { return sys_.velocities(); }
   [[nodiscard]] std::span<const double> radii() const override { return sys_.radii(); }
+  [[nodiscard]] std::span<const Vec3> spins() const override { return sys_.angular_velocities(); }
   void set_external(std::span<const Vec3> force, std::span<const Vec3> torque) override;
   void step() override { sys_.step(); }
   [[nodiscard]] double kinetic_energy() const override { return sys_.kinetic_energy(); }
@@ -46,7 +47,8 @@ class PfvFlow final : public FlowModel {
   void forces(std::vector<Vec3>& force, std::vector<Vec3>& torque) override;
   [[nodiscard]] double mass_residual() const override;
   [[nodiscard]] std::size_t cells() const override { return flow_.pores(); }
-  void write_network_vtk(const std::filesystem::path& file) const override;
+  void write_network_vtk(const std::filesystem::path& network_vtp, const std::filesystem::path& pores_vtu,
+                         bool ascii) const override;
   [[nodiscard]] pfv::FlowSolver& solver() { return flow_; }
   [[nodiscard]] const pfv::FlowSolver& solver() const { return flow_; }
   /// Times the ghost band had to be widened at a remesh, and the band now used (pfv's policy).

@@ -112,7 +112,10 @@ const ParamTable<OutputParams>& output_table() {
           .integer("series_interval", &OutputParams::series_interval, closed(1, 1e9), "DEM steps between series.csv rows")
           .integer("vtk_levels", &OutputParams::vtk_levels, closed(0, 1e9),
                    "VTK files at the end of every k-th level (0 = none)")
-          .flag("vtk_network", &OutputParams::vtk_network, "VTK of the pore network too (pressure per pore)")
+          .flag("vtk_network", &OutputParams::vtk_network,
+                "VTK of the pore network too: throats network_NNNN.vtp, pores as tetrahedra pores_NNNN.vtu (pressure per pore)")
+          .choice("vtk_format", &OutputParams::vtk_ascii, {{"binary", false}, {"ascii", true}},
+                  "encoding of the VTK arrays: binary (raw appended, exact, smaller) or ascii (text, 9 digits)")
           .flag("plots", &OutputParams::plots,
                 "PNG figures at the end (tools/plot/inject_levels.py; a failure is reported, the run's files stay)");
   return t;

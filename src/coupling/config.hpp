@@ -77,6 +77,7 @@ struct OutputParams {
   long series_interval = 50;  ///< steps between series.csv rows
   long vtk_levels = 1;        ///< VTK at the end of every k-th level (0 = none)
   bool vtk_network = true;    ///< also the pore network
+  bool vtk_ascii = false;     ///< output.vtk_format = "ascii" (default "binary")
   bool plots = true;          ///< PNG figures at the end (tools/plot)
 };
 

@@ -27,15 +27,17 @@ namespace {
 /// Writes the tables and VTK files as the loop produces them, and drives the progress line.
 class FileObserver final : public LoopObserver {
  public:
-  FileObserver(const std::filesystem::path& out, long vtk_levels, bool vtk_network, bool quiet,
+  FileObserver(const std::filesystem::path& out, long vtk_levels, bool vtk_network, bool vtk_ascii, bool quiet,
                int nlevels, RunMeasures& measures)
       : out_(out),
         levels_(out / "levels.csv"),
         series_(out / "series.csv"),
         particles_pvd_(out / "particles.pvd"),
         network_pvd_(out / "network.pvd"),
+        pores_pvd_(out / "pores.pvd"),
         vtk_levels_(vtk_levels),
         vtk_network_(vtk_network),
+        vtk_ascii_(vtk_ascii),
         progress_("inject", "levels", quiet),
         nlevels_(nlevels),
         measures_(measures) {}
@@ -56,12 +58,15 @@ class FileObserver final : public LoopObserver {
     series_.checkpoint();
     if (vtk_levels_ > 0 && (r.level % vtk_levels_ == 0 || r.level + 1 == nlevels_)) {
       const std::string pname = fmt::format("particles_{:04}.vtp", r.level);
-      write_particles(out_ / pname, g, fluid_force, r.sim_time_s, pf);
+      write_particles(out_ / pname, g, fluid_force, r.sim_time_s, pf,
+                      vtk_ascii_ ? io::VtkFormat::ascii : io::VtkFormat::binary);
       particles_pvd_.add(r.sim_time_s, pname);
       if (vtk_network_) {
         const std::string nname = fmt::format("network_{:04}.vtp", r.level);
-        f.write_network_vtk(out_ / nname);
+        const std::string tname = fmt::format("pores_{:04}.vtu", r.level);
+        f.write_network_vtk(out_ / nname, out_ / tname, vtk_ascii_);
         network_pvd_.add(r.sim_time_s, nname);
+        pores_pvd_.add(r.sim_time_s, tname);
       }
     }
   }
@@ -85,7 +90,7 @@ class FileObserver final : public LoopObserver {
  private:
   static void write_particles(const std::filesystem::path& file, const GranularModel& g,
                               std::span<const Vec3> fluid_force, double time,
-                              const measure::ParticleFields* pf) {
+                              const measure::ParticleFields* pf, io::VtkFormat format) {
     io::VtkPolyData d;
     const auto pos = g.positions();
     d.points.assign(pos.begin(), pos.end());
@@ -97,19 +102,26 @@ class FileObserver final : public LoopObserver {
       const Vec3 x = i < fluid_force.size() ? fluid_force[i] : Vec3{};
       ff.values.insert(ff.values.end(), {x.x, x.y, x.z});
     }
-    d.point_data = {r, v, ff};
+    io::VtkArray id{"id", 1, {}};
+    for (std::size_t i = 0; i < pos.size(); ++i) id.values.push_back(static_cast<double>(i));
+    d.point_data = {id, r, v, ff};
+    if (const auto w = g.spins(); w.size() == pos.size()) {
+      io::VtkArray spin{"spin", 3, {}};
+      for (const auto& x : w) spin.values.insert(spin.values.end(), {x.x, x.y, x.z});
+      d.point_data.push_back(std::move(spin));
+    }
     if (pf)  // per-particle Laguerre porosity and Love-Weber stress (measure.fields)
       for (auto& a : measure::particle_vtk_arrays(*pf)) d.point_data.push_back(std::move(a));
     d.field_data.emplace_back("time", time);
-    io::write_vtp(file, d);
+    io::write_vtp(file, d, format);
   }
 
   std::filesystem::path out_;
   LevelsWriter levels_;
   SeriesWriter series_;
-  io::PvdWriter particles_pvd_, network_pvd_;
+  io::PvdWriter particles_pvd_, network_pvd_, pores_pvd_;
   long vtk_levels_;
-  bool vtk_network_;
+  bool vtk_network_, vtk_ascii_;
   Progress progress_;
   int nlevels_;
   RunMeasures& measures_;
@@ -337,7 +349,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   info.height_column = ls.height_column;
   info.velocity_window = c.schedule.hold.window;
   RunMeasures measures(opt.out, c, info, granular, flow);
-  FileObserver obs(opt.out, c.output.vtk_levels, c.output.vtk_network, opt.quiet,
+  FileObserver obs(opt.out, c.output.vtk_levels, c.output.vtk_network, c.output.vtk_ascii, opt.quiet,
                    static_cast<int>(ls.levels_Q.size()), measures);
   InjectionLoop loop(ls, granular, flow);
   if (opt.poll) obs.poll = opt.poll;

@@ -29,6 +29,8 @@ class GranularModel {
   [[nodiscard]] virtual std::span<const Vec3> positions() const = 0;   ///< centres, wrapped [m]
   [[nodiscard]] virtual std::span<const Vec3> velocities() const = 0;  ///< [m/s]
   [[nodiscard]] virtual std::span<const double> radii() const = 0;     ///< [m]
+  /// Angular velocities [rad/s] (empty: the model has none to report).
+  [[nodiscard]] virtual std::span<const Vec3> spins() const { return {}; }
   /// Sets the external force and torque applied to every particle until the next call.
   virtual void set_external(std::span<const Vec3> force, std::span<const Vec3> torque) = 0;
   /// Advances one time step.
@@ -56,8 +58,10 @@ class FlowModel {
   [[nodiscard]] virtual double mass_residual() const = 0;
   /// Number of pores of the current mesh.
   [[nodiscard]] virtual std::size_t cells() const = 0;
-  /// Writes the pore network with its pressures as a VTK .vtp file (may do nothing).
-  virtual void write_network_vtk(const std::filesystem::path& file) const = 0;
+  /// Writes the pore network with its pressures: the throat graph as a VTK .vtp file and the pores
+  /// as tetrahedra as a .vtu file (io::write_network_vtp, io::write_pores_vtu; may do nothing).
+  virtual void write_network_vtk(const std::filesystem::path& network_vtp, const std::filesystem::path& pores_vtu,
+                                 bool ascii) const = 0;
 };
 
 }  // namespace fluidize::coupling

@@ -37,6 +37,7 @@ struct DepositParams {
   double max_time = 20.0;        ///< simulated time limit per phase [s]
   long check_interval = 200;     ///< steps between equilibrium checks / series rows
   long vtk_interval = 0;         ///< steps between VTK snapshots (0 = none)
+  bool vtk_ascii = false;        ///< deposit.vtk_format = "ascii" (default "binary")
   // Engine (material, contact law, boundaries, time step, threads).
   SystemConfig system;
 };

@@ -48,7 +48,9 @@ const ParamTable<DepositParams>& deposit_table() {
       .real("max_time", &DepositParams::max_time, "s", open_closed(0, 1e4), "simulated time limit of each phase")
       .integer("check_interval", &DepositParams::check_interval, closed(1, 1e9),
                "steps between equilibrium checks and series rows")
-      .integer("vtk_interval", &DepositParams::vtk_interval, closed(0, 1e12), "steps between VTK snapshots (0 = none)");
+      .integer("vtk_interval", &DepositParams::vtk_interval, closed(0, 1e12), "steps between VTK snapshots (0 = none)")
+      .choice("vtk_format", &DepositParams::vtk_ascii, {{"binary", false}, {"ascii", true}},
+              "encoding of the VTK arrays: binary (raw appended, exact, smaller) or ascii (text, 9 digits)");
   return t;
 }
 

@@ -1,6 +1,10 @@
-// VTK XML output for ParaView and Python (vtk's XMLPolyDataReader): `.vtp` PolyData for particles
-// and pore networks, `.pvd` collections for time series. Arrays are Float64 in ASCII; every point
-// is also a vertex cell so ParaView shows it without a filter. Written atomically.
+// VTK XML output for ParaView and Python (vtk's XMLPolyDataReader / XMLUnstructuredGridReader):
+// `.vtp` PolyData for particles and pore networks, `.vtu` UnstructuredGrid for the pores as
+// tetrahedra, `.pvd` collections for time series. Arrays are Float64 (ids and connectivity
+// Int32), written as raw binary in the file's appended section by default (little-endian, UInt64
+// block sizes; exact, and 0.74-0.77 of the ASCII size for the 1000-sphere pore network of
+// tests/outputs) or as ASCII text on request (9 significant digits). Every point of a .vtp is also a vertex cell so ParaView shows it without
+// a filter. Written atomically.
 #pragma once
 
 #include <array>
@@ -13,6 +17,9 @@
 #include "core/vec3.hpp"
 
 namespace fluidize::io {
+
+/// Encoding of the data arrays (the scenario keys output.vtk_format, deposit.vtk_format).
+enum class VtkFormat { binary, ascii };
 
 struct VtkArray {
   std::string name;
@@ -31,7 +38,8 @@ struct VtkPolyData {
 /// Writes `data` to `path`. Throws std::runtime_error on a non-finite value or a size mismatch.
 /// Cells are the vertices (one per point) followed by the lines; the cell data of vertex cells is
 /// 0 for line arrays, so a line array has one value per line in the second block.
-void write_vtp(const std::filesystem::path& path, const VtkPolyData& data);
+void write_vtp(const std::filesystem::path& path, const VtkPolyData& data,
+               VtkFormat format = VtkFormat::binary);
 
 /// The pore network as a `.vtp` (every program that writes one uses this): points = pore
 /// centres with `pressure_Pa`, `volume_m3`, `fluid_volume_m3`, `kind` (0 interior, 1 bottom,
@@ -39,7 +47,16 @@ void write_vtp(const std::filesystem::path& path, const VtkPolyData& data);
 /// `conductance_m3_per_Pa_s` and `flux_m3_per_s`; field data `top_m` and the `extra` values
 /// (e.g. {"time", t}).
 void write_network_vtp(const std::filesystem::path& path, const PoreNetwork& network,
-                       const std::vector<std::pair<std::string, double>>& extra = {});
+                       const std::vector<std::pair<std::string, double>>& extra = {},
+                       VtkFormat format = VtkFormat::binary);
+
+/// The pores as tetrahedra, a `.vtu` to slice and contour in ParaView (as YADE's saveVtk): one
+/// VTK_TETRA cell per pore on its four corners (PoreNetwork::pore_corner; shared corners are one
+/// point), cell data `pressure_Pa`, `volume_m3`, `fluid_volume_m3`, `kind`, `pore_id`; field
+/// data `top_m` and `extra`. Throws std::runtime_error when the network has no corners.
+void write_pores_vtu(const std::filesystem::path& path, const PoreNetwork& network,
+                     const std::vector<std::pair<std::string, double>>& extra = {},
+                     VtkFormat format = VtkFormat::binary);
 
 /// A `.pvd` collection: a list of (time, file relative to the .pvd) rewritten on each add.
 class PvdWriter {

@@ -450,6 +450,7 @@ PoreNetwork FlowSolver::network() const {
   const auto& g = m.geo;
   PoreNetwork net;
   net.pore_center = g.center;
+  net.pore_corner = g.corner;
   net.pore_volume = g.volume;
   net.pore_fluid_volume = g.fluid_volume;
   net.pore_pressure = m.pressure;

@@ -617,6 +617,11 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
       else if (x > hi) { x = hi; ++g.clamped; }
     }
   }
+  // corners of the pore tetrahedra, for output: sphere copies, and the centre projected on a plane
+  g.corner.assign(nc, {});
+  for (std::size_t c = 0; c < nc; ++c)
+    for (std::size_t k = 0; k < 4; ++k)
+      g.corner[c][k] = mesh.vertex[c][k] >= 0 ? position(c, k) : project(g.center[c], mesh.vertex[c][k]);
   return g;
 }
 

@@ -43,6 +43,7 @@ struct Geometry {
   std::vector<std::array<int, 4>> vertex;               ///< sphere ids or plane ids
   std::vector<std::array<Vec3, 4>> volume_gradient;     ///< dV/dx_k (zero for planes)
   std::vector<Vec3> center;                             ///< weighted circumcentre
+  std::vector<std::array<Vec3, 4>> corner;              ///< tetrahedron corners (output; PoreNetwork)
   std::vector<double> volume, fluid_volume;
   std::vector<PoreKind> kind;
   std::vector<WallFace> wall_face;                      ///< in pore order

@@ -69,7 +69,7 @@ class Resistor final : public FlowModel {
   }
   double mass_residual() const override { return 1e-14; }
   std::size_t cells() const override { return 1; }
-  void write_network_vtk(const std::filesystem::path&) const override {}
+  void write_network_vtk(const std::filesystem::path&, const std::filesystem::path&, bool) const override {}
   [[nodiscard]] bool solved_since_remesh() const { return solves_at_remesh_ < solves; }
   int remeshes = 0, solves = 0;
   Vec3 seen_velocity;
