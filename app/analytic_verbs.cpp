@@ -69,12 +69,22 @@ struct Kappa {
 
 struct BandOpts {
   double aperture = 0.1, aspect = 0.6;
+  CLI::Option* aperture_opt = nullptr;
+  CLI::Option* aspect_opt = nullptr;
   void add(CLI::App* c, bool need_aperture = true) {
-    auto* o = c->add_option("--aperture", aperture, "normalised aperture a* = a/l [-], in (0, 1]")
-                  ->check(in_range(0.0, 1.0, true, false));
-    if (need_aperture) o->required();
-    c->add_option("--aspect", aspect, "aspect ratio H/l [-], in [0.02, 50]; default 0.6")
-        ->check(in_range(0.02, 50.0));
+    aperture_opt = c->add_option("--aperture", aperture,
+                                 need_aperture ? "normalised aperture a* = a/l [-], in (0, 1]; required"
+                                               : "normalised aperture a* = a/l [-], in (0, 1]")
+                       ->check(in_range(0.0, 1.0, true, false));
+    aspect_opt = c->add_option("--aspect", aspect, "aspect ratio H/l [-], in [0.02, 50]; default 0.6")
+                     ->check(in_range(0.02, 50.0));
+  }
+  /// The required --aperture, checked in the verb's body (after CLI11 has named unknown options,
+  /// so that a misspelt --apperture is reported as such).
+  void require_aperture(const std::string& why = "") const {
+    if (aperture_opt->count() == 0)
+      throw bad_input("option", "--aperture", "(missing)",
+                      "is required" + why + ": the normalised aperture a* = a/l, in (0, 1]");
   }
 };
 
@@ -106,6 +116,7 @@ void register_field(CLI::App& parent, Action& action) {
   c->add_flag("--json", *as_json, "print the JSON summary on stdout");
   c->callback([=, &action] {
     action = [=] {
+      band->require_aperture();
       if (*qk < 0.0 && *qstar < 0.0)
         throw bad_input("option", "--qk", "(missing)", "give --qk or --qstar, a finite number >= 0");
       const double kappa0 = kap->value();
@@ -168,6 +179,7 @@ void register_thresholds(CLI::App& parent, Action& action) {
   c->add_flag("--json", *as_json, "print a JSON object instead of text");
   c->callback([=, &action] {
     action = [=] {
+      band->require_aperture();
       const an::Band b = an::make_band(band->aperture, band->aspect, 0.0, "option");
       const double kappa0 = kap->value();
       const an::BandThresholds t = an::band_thresholds(b.aperture, b.aspect);
@@ -208,6 +220,9 @@ void register_diagram(CLI::App& parent, Action& action) {
   c->add_flag("--no-plot", *no_plot, "write the CSV only");
   c->callback([=, &action] {
     action = [=] {
+      if (band->aperture_opt->count() > 0)
+        throw bad_input("option", "--aperture", format_number(band->aperture),
+                        "is not an option of the diagram (it spans the apertures from --amin to 1)");
       const double kappa0 = kap->value();
       an::make_band(1.0, band->aspect, 0.0, "option");
       io::ensure_output_dir(*out);
@@ -253,14 +268,18 @@ void register_cavity(CLI::App& parent, Action& action) {
       ->check(CLI::IsMember({"band", "disc"}));
   band->add(c, false);
   kap->add(c);
-  c->add_option("--width", disc->L, "disc: box width [m], > 0; default 0.20")->check(positive("m"));
-  c->add_option("--depth", disc->S, "disc: box depth [m], > 0; default 0.08")->check(positive("m"));
-  c->add_option("--height", disc->H, "disc: layer height [m], > 0; default 0.12")->check(positive("m"));
-  c->add_option("--orifice", disc->d, "disc: orifice diameter [m], in (0, min(L, S)); default 0.014")->check(positive("m"));
-  c->add_option("--bead", disc->D, "disc: bead diameter [m], > 0; default 0.005")->check(positive("m"));
-  c->add_option("--rho-s", disc->rho_s, "disc: solid density [kg/m^3], > 0")->check(positive("kg/m^3"))->capture_default_str();
-  c->add_option("--rho-f", disc->rho_f, "disc: fluid density [kg/m^3], > 0, < rho_s")->check(positive("kg/m^3"))->capture_default_str();
-  c->add_option("--mu", disc->mu, "disc: viscosity [Pa s], > 0")->check(positive("Pa s"))->capture_default_str();
+  std::vector<CLI::Option*> disc_opts = {
+      c->add_option("--width", disc->L, "disc: box width [m], > 0; default 0.20")->check(positive("m")),
+      c->add_option("--depth", disc->S, "disc: box depth [m], > 0; default 0.08")->check(positive("m")),
+      c->add_option("--height", disc->H, "disc: layer height [m], > 0; default 0.12")->check(positive("m")),
+      c->add_option("--orifice", disc->d, "disc: orifice diameter [m], in (0, min(--width, --depth)); default 0.014")
+          ->check(positive("m")),
+      c->add_option("--bead", disc->D, "disc: bead diameter [m], > 0; default 0.005")->check(positive("m")),
+      c->add_option("--rho-s", disc->rho_s, "disc: solid density [kg/m^3], > --rho-f")->check(positive("kg/m^3"))
+          ->capture_default_str(),
+      c->add_option("--rho-f", disc->rho_f, "disc: fluid density [kg/m^3], > 0, < --rho-s")->check(positive("kg/m^3"))
+          ->capture_default_str(),
+      c->add_option("--mu", disc->mu, "disc: viscosity [Pa s], > 0")->check(positive("Pa s"))->capture_default_str()};
   c->add_option("--points", *points, "flux values [-], in [2, 10000]; default 60")->check(CLI::Range(2, 10000));
   c->add_option("--span", *span, "largest flux / chimney flux [-], in (0, 100]; default 1.3")->check(in_range(0.0, 100.0, true));
   c->add_option("--out", *out, "output folder (created)")->required();
@@ -269,6 +288,28 @@ void register_cavity(CLI::App& parent, Action& action) {
   c->add_flag("--no-plot", *no_plot, "write the CSV only");
   c->callback([=, &action] {
     action = [=] {
+      // an option of the other geometry would be silently ignored: refuse it
+      if (*geometry == "band") {
+        for (const CLI::Option* o : disc_opts)
+          if (o->count() > 0)
+            throw bad_input("option", o->get_name(), o->as<std::string>(),
+                            "applies to --geometry disc only (this run is --geometry band)");
+        band->require_aperture(" with --geometry band");
+      } else {
+        for (const CLI::Option* o : {band->aperture_opt, band->aspect_opt})
+          if (o->count() > 0)
+            throw bad_input("option", o->get_name(), o->as<std::string>(),
+                            "applies to --geometry band only (a disc box is set by --width, --depth, --height)");
+        // the rules between options, named by their options (DiscModel names its own symbols)
+        const an::DiscSetup& d = *disc;
+        if (!(d.d < std::min(d.L, d.S)))
+          throw bad_input("option", "--orifice", format_number(d.d),
+                          fmt::format("must be in (0, {}) m, below the smaller of --width = {} m and --depth = {} m",
+                                      format_number(std::min(d.L, d.S)), format_number(d.L), format_number(d.S)));
+        if (!(d.rho_f < d.rho_s))
+          throw bad_input("option", "--rho-f", format_number(d.rho_f),
+                          fmt::format("must be below --rho-s = {} kg/m^3 (grains must sink)", format_number(d.rho_s)));
+      }
       const double kappa0 = kap->value();
       json j;
       if (*geometry == "band") {

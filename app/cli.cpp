@@ -52,6 +52,15 @@ void add_scenario_options(CLI::App* cmd, ScenarioOptions& o) {
   cmd->add_option("--out", o.out, "output folder (created)");
   cmd->add_flag("--quiet", o.quiet, "no progress line on stderr");
   cmd->add_flag("--json", o.json, "print summary.json on stdout");
+  cmd->add_option("--threads", o.threads,
+                  "OpenMP threads [-], in [1, 256] (sets run.threads)")
+      ->check(CLI::Range(1, 256));
+}
+
+std::vector<std::string> ScenarioOptions::overrides() const {
+  std::vector<std::string> v = sets;
+  if (threads > 0) v.push_back(fmt::format("run.threads={}", threads));
+  return v;
 }
 
 bool print_help_or_check(const ScenarioOptions& o, const Schema& schema, const std::string& title) {

@@ -20,6 +20,7 @@ using Action = std::function<int()>;
 void register_analytic(CLI::App& parent, Action& action);
 void register_deposit(CLI::App& parent, Action& action);
 void register_permeability(CLI::App& parent, Action& action);
+void register_import(CLI::App& parent, Action& action);
 void register_inject(CLI::App& parent, Action& action);
 void register_measure(CLI::App& parent, Action& action);
 void register_bench_dem(CLI::App& bench, Action& action);
@@ -44,6 +45,9 @@ struct ScenarioOptions {
   bool help = false;
   std::string out;
   bool quiet = false, json = false;
+  int threads = 0;  ///< --threads (0: not given; the scenario's run.threads)
+  /// The --set list, then run.threads from --threads when given (the option wins over the files).
+  [[nodiscard]] std::vector<std::string> overrides() const;
 };
 void add_scenario_options(CLI::App* cmd, ScenarioOptions& o);
 /// With --help-scenario: prints `title` (if any) and the tables of `schema`, returns true.

@@ -138,7 +138,10 @@ void register_deposit(CLI::App& parent, Action& action) {
   cmd->callback([o, &action] {
     action = [o] {
       if (print_help_or_check(*o, dem::deposit_schema(), "# fluidize deposit scenario keys")) return 0;
-      const io::Scenario sc(o->file, dem::deposit_schema(), o->sets);
+      const io::Scenario sc(o->file, dem::deposit_schema(), o->overrides());
+      if (sc.none_given() && !o->quiet)
+        fmt::print(stderr, "fluidize deposit: note: {} sets no key: every key takes its default (the paper's "
+                           "layer; see --help-scenario)\n", o->file);
       const dem::DepositParams p = dem::deposit_params(sc);
       const std::filesystem::path out(o->out);
       io::ensure_output_dir(out);

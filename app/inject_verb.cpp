@@ -27,12 +27,13 @@ void register_inject(CLI::App& parent, Action& action) {
   cmd->callback([o, &action] {
     action = [o] {
       if (print_help_or_check(*o, coupling::inject_schema())) return 0;
-      const io::Scenario sc(o->file, coupling::inject_schema(), o->sets);
+      const io::Scenario sc(o->file, coupling::inject_schema(), o->overrides());
       const auto config = coupling::read_inject_config(sc);
       coupling::InjectOptions opt;
       opt.out = o->out;
       opt.quiet = o->quiet;
       opt.scenario = sc.record();
+      opt.source = &sc;
       const auto res = coupling::run_inject(config, opt);
       if (config.output.plots) (void)run_plot("inject_levels.py", {opt.out.string()}, o->quiet);
       if (o->json) fmt::print("{}\n", res.json.dump(2));

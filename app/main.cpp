@@ -2,15 +2,34 @@
 // *_verb(s).cpp files beside this one). Exit status: 0 success, 2 bad input (before any work),
 // 1 failure during the run.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <exception>
 
 #include "app/cli.hpp"
 #include "core/error.hpp"
 
+namespace {
+
+/// OpenMP threads that wait at a barrier spin on their core by default (libgomp: some 300 000
+/// iterations before sleeping). With the DEM's thousands of barriers per second, one other busy
+/// process on the node made two threads 25-60 times slower than one (issue 16). libgomp reads its
+/// wait policy from the environment when it is loaded, before main: so, unless the user chose one
+/// (OMP_WAIT_POLICY or GOMP_SPINCOUNT), the program starts itself again once with
+/// OMP_WAIT_POLICY=passive (threads sleep at once). Cost and effect: docs/benchmarks.md.
+void ensure_wait_policy(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
+  if (setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
+  execv("/proc/self/exe", argv);  // returns only on failure: then run on with libgomp's default
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace fluidize;
+  ensure_wait_policy(argv);
   CLI::App app{
       "fluidize: localized fluidization of granular layers (closed-form Darcy model, coupled "
       "DEM-PFV particle model, measurements).\nUnits are SI throughout."};
@@ -21,6 +40,7 @@ int main(int argc, char** argv) {
   app::register_analytic(app, action);
   app::register_deposit(app, action);
   app::register_permeability(app, action);
+  app::register_import(app, action);
   app::register_inject(app, action);
   app::register_measure(app, action);
   auto* bench = app.add_subcommand("bench", "Benchmarks (timings; not tests)");

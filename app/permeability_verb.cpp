@@ -145,14 +145,28 @@ void register_permeability(CLI::App& parent, Action& action) {
   cmd->add_flag("--xyzr", o->xyzr, "read a whitespace `x y z r` file (YADE export)");
   cmd->add_option("--up", o->up, "vertical axis of the --xyzr file")
       ->check(CLI::IsMember({"x", "y", "z"}))->capture_default_str();
-  cmd->add_option("--period-x", o->period_x, "period along x for --xyzr [m] (0: extent + D)")
-      ->check(non_negative("m"))->capture_default_str();
-  cmd->add_option("--period-z", o->period_z, "period along z for --xyzr [m] (0: extent + D)")
-      ->check(non_negative("m"))->capture_default_str();
+  cmd->add_option("--period-x", o->period_x, "period along x for --xyzr [m] (required with --xyzr)")
+      ->check(positive("m"));
+  cmd->add_option("--period-z", o->period_z, "period along z for --xyzr [m] (required with --xyzr)")
+      ->check(positive("m"));
+  cmd->add_option("--threads", o->params.threads, "OpenMP threads [-], in [1, 256]; default 1")
+      ->check(CLI::Range(1, 256))->default_val(1);
   cmd->callback([o, &action] {
     action = [o] {
-      // output locations are checked before any work
-      if (!o->vtk.empty()) io::ensure_output_dir(o->vtk, "--vtk");
+      if (o->xyzr) {
+        // the box of an `x y z r` file is not in the file: a guess from the extent of the
+        // centres gave K 11x off on a YADE packing, so the periods must be given
+        if (!(o->period_x > 0)) throw bad_input("option", "--period-x", "(missing)", "is required with --xyzr (the box width, m)");
+        if (!(o->period_z > 0)) throw bad_input("option", "--period-z", "(missing)", "is required with --xyzr (the box depth, m)");
+      } else {
+        for (const auto& [flag, given] : {std::pair{"--period-x", o->period_x > 0}, std::pair{"--period-z", o->period_z > 0}})
+          if (given) throw bad_input("option", flag, "(given)", "applies to --xyzr files only (a v1 packing has its periods in its header)");
+        if (o->up != "z") throw bad_input("option", "--up", o->up, "applies to --xyzr files only");
+      }
+      // output locations are checked before any work, the --vtk folder made once the packing is read
+      std::error_code ec;
+      if (!o->vtk.empty() && std::filesystem::exists(o->vtk, ec) && !std::filesystem::is_directory(o->vtk, ec))
+        throw bad_input("option", "--vtk", o->vtk, "must be a folder (it names a file)");
       if (!o->band_csv.empty()) {
         const auto csv_dir = std::filesystem::path(o->band_csv).parent_path();
         if (!csv_dir.empty() && !std::filesystem::is_directory(csv_dir))
@@ -162,6 +176,7 @@ void register_permeability(CLI::App& parent, Action& action) {
                                 : io::read_packing(o->packing);
       if (p.size() < 4)
         throw bad_input(o->packing, "spheres", std::to_string(p.size()), "must be >= 4");
+      if (!o->vtk.empty()) io::ensure_output_dir(o->vtk, "--vtk");
       pfv::FlowSolver flow(o->params);
       // the one triangulation, in the packing's box: periodic, or walled on the axes its header
       // names (walls=); a centred band sees the same problem in both by symmetry
@@ -187,6 +202,45 @@ void register_permeability(CLI::App& parent, Action& action) {
                      o->band, bc.max_rel_error, bc.bins, bc.p_inlet_pfv, bc.p_inlet_analytic);
         print_text(p, r);
       }
+      return 0;
+    };
+  });
+}
+
+void register_import(CLI::App& parent, Action& action) {
+  struct Opts {
+    std::string file, out, up = "z";
+    double period_x = 0.0, period_z = 0.0, gap = 0.0;
+    bool walls_x = false, walls_z = false;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = parent.add_subcommand(
+      "import",
+      "Converts a whitespace `x y z r` text file (YADE's export) into a fluidize v1 packing: the "
+      "vertical axis becomes y, the lowest sphere bottom goes to y = --bottom-gap, centres are wrapped "
+      "into the periods. The packing is validated as every reader does (radii, periods, overlaps).");
+  cmd->add_option("file", o->file, "the `x y z r` file")->required();
+  cmd->add_option("--out", o->out, "the packing file to write (fluidize packing v1)")->required();
+  cmd->add_option("--up", o->up, "vertical axis of the file")->check(CLI::IsMember({"x", "y", "z"}))->capture_default_str();
+  cmd->add_option("--period-x", o->period_x, "box width along x [m], > 0")->check(positive("m"))->required();
+  cmd->add_option("--period-z", o->period_z, "box depth along z [m], > 0")->check(positive("m"))->required();
+  cmd->add_option("--bottom-gap", o->gap, "height of the lowest sphere bottom [m], >= 0; default 0")
+      ->check(non_negative("m"));
+  cmd->add_flag("--walls-x", o->walls_x, "the box has walls at x = 0 and x = period_x (not periodic)");
+  cmd->add_flag("--walls-z", o->walls_z, "the box has walls at z = 0 and z = period_z (not periodic)");
+  cmd->callback([o, &action] {
+    action = [o] {
+      const std::filesystem::path out(o->out);
+      const auto dir = out.parent_path();
+      if (!dir.empty() && !std::filesystem::is_directory(dir))
+        throw bad_input("option", "--out", o->out, "its folder must exist");
+      Packing p = io::read_xyzr_text(o->file, o->up[0], o->period_x, o->period_z, o->gap);
+      p.periodic_x = !o->walls_x;
+      p.periodic_z = !o->walls_z;
+      io::validate_packing(p, o->file);
+      io::write_packing(out, p);
+      fmt::print(stderr, "import: {} spheres, period_x {} m, period_z {} m -> {}\n", p.size(),
+                 format_number(p.period_x), format_number(p.period_z), o->out);
       return 0;
     };
   });

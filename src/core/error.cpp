@@ -7,9 +7,16 @@
 
 namespace fluidize {
 
+std::string cut_text(const std::string& text, std::size_t max_chars) {
+  if (text.size() <= max_chars) return text;
+  return fmt::format("{}... ({} characters)", text.substr(0, max_chars), text.size());
+}
+
 InputError bad_input(const std::string& where, const std::string& key, const std::string& value,
                      const std::string& rule) {
-  return InputError(fmt::format("{}: {} = {}: {}", where, key, value, rule));
+  // a value (a line of a file, a --set text) is quoted at most 120 characters long: a 200 MB line
+  // must not be echoed whole on stderr
+  return InputError(fmt::format("{}: {} = {}: {}", where, cut_text(key, 120), cut_text(value, 120), rule));
 }
 
 std::string format_number(double v) {

@@ -21,6 +21,9 @@ class InputError : public std::runtime_error {
 [[nodiscard]] InputError bad_input(const std::string& where, const std::string& key,
                                    const std::string& value, const std::string& rule);
 
+/// `text` itself when at most `max_chars` long, else its first `max_chars` characters followed by
+/// "... (N characters)": the form of a quoted value in a message.
+[[nodiscard]] std::string cut_text(const std::string& text, std::size_t max_chars = 120);
 /// Shortest text that reads back to the same double ("0.2", "1e-10", "2230", "inf"): the form of
 /// every number in a message.
 [[nodiscard]] std::string format_number(double v);

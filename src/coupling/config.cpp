@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "core/error.hpp"
 #include "dem/params.hpp"
 #include "io/scenario.hpp"
@@ -138,6 +140,12 @@ namespace {
 void check_schedule(const ParamSource& s, const ScheduleParams& c) {
   if (c.levels.empty() && c.step > c.max)
     throw s.error("schedule.step", fmt::format("must be <= schedule.max = {}", format_number(c.max)));
+  if (c.levels.empty() && !(c.max / c.step <= kMaxLevels))
+    throw s.error("schedule.step", fmt::format("must be >= schedule.max / {} = {}: the ramp would have {} levels",
+                                               format_number(kMaxLevels), format_number(c.max / kMaxLevels),
+                                               format_number(std::floor(c.max / c.step))));
+  if (static_cast<double>(c.levels.size()) > kMaxLevels)
+    throw s.error("schedule.levels", fmt::format("must hold at most {} levels", format_number(kMaxLevels)));
   const HoldSpec& h = c.hold;
   if (h.mode == HoldSpec::Mode::Duration && h.window > h.duration)
     throw s.error("schedule.window", fmt::format("must be <= schedule.duration = {} s", format_number(h.duration)));

@@ -13,6 +13,7 @@
 #include "coupling/adapters.hpp"
 #include "coupling/run_measures.hpp"
 #include "dem/deposit.hpp"
+#include "dem/params.hpp"
 #include "io/atomic_file.hpp"
 #include "io/scenario.hpp"
 #include "io/packing_file.hpp"
@@ -115,6 +116,9 @@ class FileObserver final : public LoopObserver {
 
 namespace {
 
+constexpr double kMaxQStar = 1.0;     ///< largest q* of a level
+constexpr double kMaxQkStar = 1000.0;  ///< largest q*_k = q* / kappa0 of a level
+
 /// The initial layer: read from packing.file, or deposited from packing.deposit (its scenario
 /// is validated first; the deposit runs once the output folder exists).
 struct Layer {
@@ -143,6 +147,13 @@ Layer load_layer(const InjectConfig& c, const InjectOptions& opt) {
   const PackingSource& src = c.packing;
   Layer layer;
   if (src.deposit.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(src.file, ec)) {
+      const std::string rule = "must name a readable packing file (fluidize packing v1; relative paths are "
+                               "relative to the scenario file that sets the key)";
+      if (opt.source) throw opt.source->error("packing.file", rule);
+      throw bad_input("scenario", "packing.file", src.file.string(), rule);
+    }
     layer.packing = io::read_packing(src.file);
     layer.source = src.file.string();
     check_same_box(c, layer.source, layer.packing.periodic_x, layer.packing.periodic_z);
@@ -160,6 +171,54 @@ Layer load_layer(const InjectConfig& c, const InjectOptions& opt) {
   if (layer.packing.size() < 4)
     throw bad_input(layer.source, "spheres", std::to_string(layer.packing.size()), "must be at least 4");
   return layer;
+}
+
+/// The run's size against what the engine can do, before any work (opt.source given): the time
+/// step of the packing's smallest sphere and the steps of the whole schedule, the layer's weight
+/// against its stiffness, the rows and files written, the largest flux.
+void check_run_size(const ParamSource& s, const InjectConfig& c, const Packing& p, const Scales& scales) {
+  double rmin = 1e300, top = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    rmin = std::min(rmin, p.radii[i]);
+    top = std::max(top, p.centers[i].y + p.radii[i]);
+  }
+  const double D = measure::mean_diameter(p.radii);
+  const ScheduleParams& sch = c.schedule;
+  const std::vector<double> levels = c.level_values();
+  const auto& h = sch.hold;
+  const bool duration = h.mode == HoldSpec::Mode::Duration;
+  const double per_level = duration ? h.duration : (h.sem_bound > 0.0 ? h.sem_max_duration : h.max_duration);
+  const char* level_key = duration ? "schedule.duration"
+                                   : (h.sem_bound > 0.0 ? "schedule.sem_max_duration" : "schedule.max_duration");
+  const double dt = dem::estimated_time_step(c.granular, rmin);
+  const double level_time = per_level * static_cast<double>(levels.size());
+  // the time key: settle when it alone is too long, else the hold of the levels
+  const bool settle_long = !(sch.settle / dt <= dem::kMaxSteps) && std::isfinite(dt) && dt > 0;
+  dem::check_run_size(s, c.granular, rmin, D, top, sch.settle + level_time,
+                      settle_long ? "schedule.settle" : level_key,
+                      c.packing.deposit.empty() ? "packing.file" : "packing.deposit");
+  const double steps = (sch.settle + level_time) / dt;
+  if (steps / static_cast<double>(c.output.series_interval) > dem::kMaxSeriesRows)
+    throw s.error("output.series_interval",
+                  fmt::format("would write up to {} series.csv rows ({} steps); at most {}: raise it to {} or more",
+                              format_number(std::round(steps / static_cast<double>(c.output.series_interval))),
+                              format_number(std::round(steps)), format_number(dem::kMaxSeriesRows),
+                              format_number(std::ceil(steps / dem::kMaxSeriesRows))));
+  if (c.output.vtk_levels > 0) {
+    const double files = (c.output.vtk_network ? 2.0 : 1.0) * static_cast<double>(levels.size()) /
+                         static_cast<double>(c.output.vtk_levels);
+    if (files > dem::kMaxOutputFiles)
+      throw s.error("output.vtk_levels", fmt::format("would write {} VTK files for {} levels; at most {}",
+                                                     format_number(std::round(files)), levels.size(),
+                                                     format_number(dem::kMaxOutputFiles)));
+  }
+  // fluxes: q* up to kMaxQStar, far above the paper's chimney (q* = 1.45e-3)
+  double qmax = 0.0;
+  for (double v : levels) qmax = std::max(qmax, sch.unit == FluxUnit::q_star ? v : scales.q_star(v));
+  if (!(qmax <= kMaxQStar))
+    throw s.error(sch.levels.empty() ? "schedule.max" : "schedule.levels",
+                  fmt::format("reaches q* = {}; at most q* = {} ({} times the paper's chimney flux q* = 1.45e-3)",
+                              format_number(qmax), format_number(kMaxQStar), format_number(kMaxQStar / 1.45e-3)));
 }
 
 /// The inlet on this packing (shape, centre, width; the flux is set level by level).
@@ -236,7 +295,8 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
   j["viscosity_pa_s"] = c.flow.viscosity;
   j["aperture_star"] = res.aperture_star;
   j["aspect"] = res.aspect;
-  j["analytic_inlet_slope"] = res.analytic_slope;
+  // the closed form is the band's: a disc run has none
+  j["analytic_inlet_slope"] = c.injection.shape == InletShape::band ? nlohmann::json(res.analytic_slope) : nlohmann::json(nullptr);
   j["kappa0_pfv"] = res.kappa0_pfv;
   j["kappa0_kc"] = res.kappa0_kc;
   const double D = res.scales.diameter;
@@ -279,7 +339,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   res.scales.check();
   res.aperture_star = inlet.width / l;
   LoopSettings ls = loop_settings(c, res.scales, D, inlet, l);
-  io::ensure_output_dir(opt.out);
+  if (opt.source) check_run_size(*opt.source, c, packing, res.scales);
 
   // --- models ---------------------------------------------------------------------------------
   dem::sort_spatially(layer.packing, D);
@@ -294,6 +354,22 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   res.kappa0_kc = cal.kappa0_kc;
   res.scales.kc_factor = res.kappa0_pfv / res.kappa0_kc;
   ls.scales = res.scales;
+  if (opt.source) {
+    // the excess pressure at the inlet grows as q*_k = q* / kappa0 (the analytic slope is of
+    // order one): a pore model so tight that it exceeds kMaxQkStar lifts the layer at once
+    double qmax = 0.0;
+    for (double Q : ls.levels_Q) qmax = std::max(qmax, res.scales.q_star(Q));
+    const double qk = qmax / res.kappa0_pfv;
+    if (!(qk <= kMaxQkStar) || !(res.kappa0_pfv > 0.0))
+      throw opt.source->error(
+          c.flow.permeability_factor != 1.0 ? "fluid.permeability_factor"
+                                            : (c.schedule.levels.empty() ? "schedule.max" : "schedule.levels"),
+          fmt::format("makes the largest flux q*_k = q* / kappa0 = {} (kappa0 = {} measured on the packing with "
+                      "fluid.permeability_factor = {}); at most {}: the inlet pressure would be about that many "
+                      "times the weight of the layer", format_number(qk), format_number(res.kappa0_pfv),
+                      format_number(c.flow.permeability_factor), format_number(kMaxQkStar)));
+  }
+  io::ensure_output_dir(opt.out);
   PfvFlow flow(c.flow, inlet, flow_box);
   if (c.injection.shape == InletShape::band)
     res.analytic_slope = analytic::band_inlet_pressure(

@@ -6,6 +6,8 @@
 // Used by `fluidize inject` and by the smoke tests.
 #pragma once
 
+#include "core/params.hpp"
+
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -22,6 +24,9 @@ struct InjectOptions {
   /// The merged scenario the configuration was read from (io::Scenario::record()), recorded in
   /// summary.json under "scenario" (null: not recorded).
   nlohmann::json scenario;
+  /// The scenario itself: with it, the run's size (steps, files, fluxes) is checked against the
+  /// packing before any work and a bad value is reported naming its key and file (InputError).
+  const ParamSource* source = nullptr;
 };
 
 struct InjectResult {

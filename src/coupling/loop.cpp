@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/error.hpp"
 #include "measure/bed.hpp"
 
 namespace fluidize::coupling {
@@ -149,8 +150,16 @@ void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_in
     r.q_star = s_.scales.q_star(Q);
     r.p_inlet_pa = p_inlet;
     r.p_star = s_.scales.p_star(p_inlet);
-    r.height = measure::bed_height(g_.positions(), g_.radii(), g_.period_x(), g_.period_z(), s_.height_column);
     r.kinetic_energy_j = g_.kinetic_energy();
+    // the DEM state, checked once per series row (cheap): a NaN must stop the run with a message,
+    // not reach a measure or a file
+    bool finite = std::isfinite(r.kinetic_energy_j);
+    for (const Vec3& x : g_.positions()) finite = finite && std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z);
+    if (!finite)
+      throw std::runtime_error(fmt::format("inject: the particle state became non-finite at t = {} s (level {}, "
+                                           "step {}, dt = {} s)", format_number(sim_time_), level, t_.steps,
+                                           format_number(dt)));
+    r.height = measure::bed_height(g_.positions(), g_.radii(), g_.period_x(), g_.period_z(), s_.height_column);
     obs.on_series(r);
     t_.other_s += seconds_since(t0);
   }
@@ -166,7 +175,10 @@ RunSummary InjectionLoop::run(LoopObserver& obs) {
 
   // Zero-flux settling before the first level (series level = -1).
   f_.set_injection(0.0);
-  const auto settle_steps = static_cast<long>(std::floor(s_.settle / dt + 0.5));
+  const double settle_n = std::floor(s_.settle / dt + 0.5);
+  if (!(settle_n < 1e15))  // the inject verb refuses this before the run (check_run_size)
+    throw std::invalid_argument("InjectionLoop: settle time / dt is not a step count");
+  const auto settle_steps = static_cast<long>(settle_n);
   for (long k = 0; k < settle_steps; ++k) do_step(0.0, -1, obs, p_inlet);
 
   const BedState initial = measure_bed(s_, g_);

@@ -10,7 +10,10 @@ namespace fluidize::coupling {
 std::vector<double> ramp_levels(double max, double step, bool down) {
   if (!(step > 0.0) || !(max >= step) || !std::isfinite(max))
     throw std::invalid_argument("ramp_levels: need max >= step > 0");
-  const auto n = static_cast<long>(std::floor(max / step * (1.0 + 1e-12)));
+  const double count = std::floor(max / step * (1.0 + 1e-12));
+  if (!(count <= kMaxLevels))
+    throw std::invalid_argument("ramp_levels: more than 100000 levels (max / step too large)");
+  const auto n = static_cast<long>(count);
   std::vector<double> v;
   for (long k = 1; k <= n; ++k) v.push_back(static_cast<double>(k) * step);
   if (down)

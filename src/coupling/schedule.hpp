@@ -33,7 +33,10 @@
 
 namespace fluidize::coupling {
 
-/// Ramp Δ..NΔ (then back to 0 if `down`). max ≥ step > 0. Each value is k·step, no accumulation.
+/// Upper bound on the number of levels of a schedule (a ramp max / step, or a list).
+inline constexpr double kMaxLevels = 1e5;
+/// Ramp Δ..NΔ (then back to 0 if `down`). max ≥ step > 0, at most kMaxLevels. Each value is
+/// k·step, no accumulation.
 std::vector<double> ramp_levels(double max, double step, bool down);
 
 struct HoldSpec {

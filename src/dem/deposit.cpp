@@ -8,7 +8,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "core/constants.hpp"
+#include "core/error.hpp"
 #include "core/rng.hpp"
 
 namespace fluidize::dem {
@@ -95,6 +98,16 @@ double top_of(const System& s) {
 
 }  // namespace
 
+void check_finite(const System& s, double kinetic) {
+  bool ok = std::isfinite(kinetic);
+  for (const Vec3& x : s.positions()) ok = ok && std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z);
+  if (!ok)
+    throw std::runtime_error(fmt::format(
+        "dem: the particle state became non-finite at step {} (t = {} s, dt = {} s): the contact law cannot "
+        "be integrated with these parameters (contact.young, particles.density, particles.diameter, "
+        "time.dt_factor)", s.steps(), format_number(s.time()), format_number(s.dt())));
+}
+
 DepositResult deposit(const DepositParams& p, const DepositObserver& observer) {
   const auto wall0 = std::chrono::steady_clock::now();
   if (p.check_interval < 1) throw std::invalid_argument("deposit: check_interval must be >= 1");
@@ -132,6 +145,7 @@ DepositResult deposit(const DepositParams& p, const DepositObserver& observer) {
       smp.unbalanced = sys.unbalanced_force();
       smp.top = top_of(sys);
       smp.contacts = sys.pair_contact_count();
+      check_finite(sys, smp.kinetic);
       if (observer.sample) observer.sample(sys, smp);
       if (smp.unbalanced < p.unbalanced && smp.kinetic_translation < p.kinetic * ke_scale) done = true;
       if (!done && sys.time() >= t_end) {

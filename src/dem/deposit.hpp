@@ -96,4 +96,8 @@ Packing random_cloud(const DepositParams& p);
 /// Runs the protocol. Throws std::invalid_argument on unusable parameters.
 DepositResult deposit(const DepositParams& p, const DepositObserver& observer = {});
 
+/// Throws std::runtime_error naming the step and the keys involved when a position or the
+/// kinetic energy is not finite (checked once per check interval / output row: cheap).
+void check_finite(const System& system, double kinetic);
+
 }  // namespace fluidize::dem

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <utility>
 
 #include "core/run.hpp"
 #include "dem/deposit.hpp"
@@ -74,6 +75,44 @@ DepositParams deposit_params(const ParamSource& sc) {
   };
   min_period("box.period_x", p.period_x, p.system.boundaries.periodic_x);
   min_period("box.period_z", p.period_z, p.system.boundaries.periodic_z);
+  // sizes the engine can hold: the box and the cloud in cells of one diameter
+  for (const auto& [key, v] : {std::pair{"box.period_x", p.period_x}, std::pair{"box.period_z", p.period_z}})
+    if (!(v <= kMaxBoxDiameters * p.diameter))
+      throw sc.error(key, fmt::format("must be at most {} mean diameters ({} m with particles.diameter = {} m)",
+                                      format_number(kMaxBoxDiameters), format_number(kMaxBoxDiameters * p.diameter),
+                                      format_number(p.diameter)));
+  const double vsolid = static_cast<double>(p.count) * std::acos(-1.0) / 6.0 * p.diameter * p.diameter *
+                        p.diameter * (1.0 + p.spread * p.spread);
+  const double cloud_height = vsolid / (p.cloud_fraction * p.period_x * p.period_z);
+  const double cells = (p.period_x / dmax) * (p.period_z / dmax) * (cloud_height / dmax + 1.0);
+  if (!(cells <= kMaxCloudCells))
+    throw sc.error("particles.count",
+                   fmt::format("makes a cloud {} m high in this box ({} cells of one diameter, more than {}): "
+                               "widen the box or raise deposit.cloud_fraction",
+                               format_number(cloud_height), format_number(std::round(cells)),
+                               format_number(kMaxCloudCells)));
+  // time step, number of steps and the layer's weight (H at a settled solid fraction of 0.6)
+  const double layer = vsolid / (0.6 * p.period_x * p.period_z);
+  if (!(layer <= kMaxBoxDiameters * p.diameter))
+    throw sc.error("particles.count", fmt::format("would make a layer {} m high in this box ({} mean diameters, "
+                                                  "more than {}): widen the box or use fewer spheres",
+                                                  format_number(layer), format_number(std::round(layer / p.diameter)),
+                                                  format_number(kMaxBoxDiameters)));
+  const double rmin = 0.5 * p.diameter * (1.0 - p.spread);
+  check_run_size(sc, p.system, rmin, p.diameter, vsolid / (0.6 * p.period_x * p.period_z), 2.0 * p.max_time,
+                 "deposit.max_time");
+  const double steps = 2.0 * p.max_time / estimated_time_step(p.system, rmin);
+  if (p.vtk_interval > 0 && steps / static_cast<double>(p.vtk_interval) > kMaxOutputFiles)
+    throw sc.error("deposit.vtk_interval",
+                   fmt::format("would write up to {} VTK files ({} steps at most); at most {}: raise it to {} or more",
+                               format_number(std::round(steps / static_cast<double>(p.vtk_interval))),
+                               format_number(std::round(steps)), format_number(kMaxOutputFiles),
+                               format_number(std::ceil(steps / kMaxOutputFiles))));
+  if (steps / static_cast<double>(p.check_interval) > kMaxSeriesRows)
+    throw sc.error("deposit.check_interval",
+                   fmt::format("would write up to {} series.csv rows ({} steps at most); at most {}",
+                               format_number(std::round(steps / static_cast<double>(p.check_interval))),
+                               format_number(std::round(steps)), format_number(kMaxSeriesRows)));
   if (p.system.boundaries.lid) {
     const double vs = static_cast<double>(p.count) * std::acos(-1.0) / 6.0 * p.diameter *
                       p.diameter * p.diameter * (1.0 + p.spread * p.spread);

@@ -4,6 +4,12 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "core/constants.hpp"
 #include "core/run.hpp"
 
@@ -83,6 +89,63 @@ SystemConfig system_config(const ParamSource& s) {
     throw s.error("fluid.density", fmt::format("must be below particles.density = {} kg/m^3 (grains must sink)",
                                                format_number(c.density)));
   return c;
+}
+
+double estimated_time_step(const SystemConfig& c, double rmin) {
+  const double m = c.density * 4.0 / 3.0 * kPi * rmin * rmin * rmin;
+  return c.dt_factor * std::sqrt(m / (c.contact.young * rmin));
+}
+
+void check_run_size(const ParamSource& s, const SystemConfig& c, double rmin, double diameter, double height,
+                    double sim_time, const std::string& time_key, const std::string& diameter_key) {
+  const SystemConfig d0;
+  const double D0 = 0.0166;  // the paper's mean diameter, DepositParams' default
+  // how far each key moved the time step down (< 1) or up (> 1) from its default: dt grows as
+  // dt_factor r sqrt(rho / E)
+  struct Factor {
+    std::string key;
+    double dt_ratio;
+  };
+  const std::vector<Factor> f = {{"contact.young", std::sqrt(c.contact.young > 0 ? d0.contact.young / c.contact.young : 0.0)},
+                                 {"time.dt_factor", c.dt_factor / d0.dt_factor},
+                                 {"particles.density", std::sqrt(c.density / d0.density)},
+                                 {diameter_key, diameter / D0}};
+  auto farthest = [&](bool down) {
+    std::string key = f.front().key;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& x : f) {
+      const double r = down ? x.dt_ratio : 1.0 / x.dt_ratio;
+      if (!std::isfinite(r) || r == 0.0) return x.key;
+      if (r < best) {
+        best = r;
+        key = x.key;
+      }
+    }
+    return key;
+  };
+  const double dt = estimated_time_step(c, rmin);
+  const std::string dt_text = "dt = time.dt_factor sqrt(m / (E r)) of the smallest sphere";
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw s.error(farthest(!(dt > 1.0)), fmt::format("gives no usable time step ({} = {} s)", dt_text, format_number(dt)));
+  const double steps = sim_time / dt;
+  if (!(steps <= kMaxSteps)) {
+    const double dt_default = estimated_time_step(d0, 0.5 * D0 * (rmin / (0.5 * diameter)));
+    const std::string key = dt < 1e-2 * dt_default ? farthest(true) : time_key;
+    throw s.error(key, fmt::format("makes the run impossible: {} = {} s and {} s of simulated time ({}) "
+                                   "would take {} steps, more than {}",
+                                   dt_text, format_number(dt), format_number(sim_time), time_key,
+                                   format_number(std::round(steps)), format_number(kMaxSteps)));
+  }
+  // the weight of the layer on its bottom grains against their stiffness
+  const double overlap = (c.density - c.fluid_density) * c.gravity * height / c.contact.young;
+  if (!(overlap <= kMaxLayerOverlap)) {
+    const double soft = d0.contact.young / c.contact.young, heavy = c.density / d0.density;
+    const std::string key = soft >= heavy ? "contact.young" : "particles.density";
+    throw s.error(key, fmt::format("makes the grains overlap by about {} of their radius under the weight of "
+                                   "the layer ((rho_s - rho_f) g H / E with H = {} m); at most {} is a "
+                                   "granular layer", format_number(overlap), format_number(height),
+                                   format_number(kMaxLayerOverlap)));
+  }
 }
 
 std::optional<ParamViolation> check_config(const SystemConfig& c) {

@@ -1,7 +1,11 @@
 #include "io/atomic_file.hpp"
 
 #include <fmt/format.h>
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -13,23 +17,38 @@ namespace fluidize::io {
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
   temp_ = target_;
   temp_ += fmt::format(".tmp{}", static_cast<long>(getpid()));
-  out_.open(temp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw std::runtime_error(fmt::format("cannot open {} for writing", temp_.string()));
   out_.precision(17);
 }
 
 AtomicFile::~AtomicFile() {
   if (!committed_) {
-    out_.close();
     std::error_code ec;
     std::filesystem::remove(temp_, ec);
   }
 }
 
 void AtomicFile::commit() {
-  out_.flush();
-  if (!out_) throw std::runtime_error(fmt::format("write error on {}", temp_.string()));
-  out_.close();
+  const std::string text = out_.str();
+  auto fail = [&](int err) {
+    std::error_code ec;
+    std::filesystem::remove(temp_, ec);
+    committed_ = true;  // nothing left to remove
+    throw std::runtime_error(fmt::format("cannot write {}: {}", target_.string(), std::strerror(err)));
+  };
+  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(errno);
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : EIO;
+      ::close(fd);
+      fail(err);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) fail(errno);
   std::error_code ec;
   std::filesystem::rename(temp_, target_, ec);
   if (ec)

@@ -3,7 +3,7 @@
 #pragma once
 
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json_fwd.hpp>
@@ -17,14 +17,17 @@ class AtomicFile {
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
+  /// The text goes to memory; commit() writes it to the temporary file with plain write(2), so a
+  /// failure is reported with its reason (a full disk: "No space left on device").
   std::ostream& stream() { return out_; }
-  /// Flushes, closes and renames onto the target. Throws std::runtime_error on I/O failure.
+  /// Writes, closes and renames onto the target. Throws std::runtime_error naming the target and
+  /// the reason on I/O failure (the temporary is removed).
   void commit();
   [[nodiscard]] const std::filesystem::path& target() const { return target_; }
 
  private:
   std::filesystem::path target_, temp_;
-  std::ofstream out_;
+  std::ostringstream out_;
   bool committed_ = false;
 };
 

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
@@ -17,6 +19,11 @@ namespace fluidize::io {
 namespace {
 
 constexpr double kMaxBottomOverlap = 0.01;  // fraction of the radius
+
+/// Strips a UTF-8 byte order mark (editors on Windows write one) from the first line.
+void strip_bom(std::string& line) {
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+}
 
 double parse_number(const std::string& file, int line, const std::string& what,
                     std::string_view text) {
@@ -39,7 +46,7 @@ double header_value(const std::string& file, const std::string& header, const st
   const auto start = pos + key.size() + 1;
   const auto end = header.find_first_of(" \t\r", start);
   const double v = parse_number(file, 1, key, std::string_view(header).substr(start, end - start));
-  if (!(v > 0)) throw bad_input(file, "line 1 " + key, fmt::format("{}", v), "must be > 0 m");
+  if (!(v > 0)) throw bad_input(file, "line 1 " + key, format_number(v), "must be > 0 m");
   return v;
 }
 
@@ -50,10 +57,12 @@ Packing read_packing(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw bad_input(file, "packing", file, "must be a readable file");
   std::string line;
-  if (!std::getline(in, line) || line.rfind("# fluidize packing v1", 0) != 0)
+  const bool got = static_cast<bool>(std::getline(in, line));
+  strip_bom(line);
+  if (!got || line.rfind("# fluidize packing v1", 0) != 0)
     throw bad_input(file, "line 1", line.substr(0, 60),
-                    "must be '# fluidize packing v1 period_x=<l> period_z=<s>' (for an 'x y z r' "
-                    "file, use 'fluidize import')");
+                    "must be '# fluidize packing v1 period_x=<l> period_z=<s>' (for a YADE 'x y z r' "
+                    "file, convert it with 'fluidize import FILE --period-x L --period-z S --out packing.csv')");
   Packing p;
   p.period_x = header_value(file, line, "period_x");
   p.period_z = header_value(file, line, "period_z");
@@ -90,17 +99,17 @@ Packing read_packing(const std::filesystem::path& path) {
       if (k < 3) v.remove_prefix(comma + 1);
     }
     if (!(vals[3] > 0))
-      throw bad_input(file, fmt::format("line {} radius", lineno), fmt::format("{}", vals[3]), "must be > 0 m");
+      throw bad_input(file, fmt::format("line {} radius", lineno), format_number(vals[3]), "must be > 0 m");
     if (vals[0] < 0 || vals[0] >= p.period_x)
-      throw bad_input(file, fmt::format("line {} x", lineno), fmt::format("{}", vals[0]),
-                      fmt::format("must be in [0, period_x={})", p.period_x));
+      throw bad_input(file, fmt::format("line {} x", lineno), format_number(vals[0]),
+                      fmt::format("must be in [0, period_x={})", format_number(p.period_x)));
     if (vals[2] < 0 || vals[2] >= p.period_z)
-      throw bad_input(file, fmt::format("line {} z", lineno), fmt::format("{}", vals[2]),
-                      fmt::format("must be in [0, period_z={})", p.period_z));
+      throw bad_input(file, fmt::format("line {} z", lineno), format_number(vals[2]),
+                      fmt::format("must be in [0, period_z={})", format_number(p.period_z)));
     // A settled layer presses on the bottom: its elastic overlap (a fraction of a percent of a
     // radius) is accepted; a sphere sunk deeper is a defect of the file.
     if (vals[1] < (1.0 - kMaxBottomOverlap) * vals[3])
-      throw bad_input(file, fmt::format("line {} y", lineno), fmt::format("{}", vals[1]),
+      throw bad_input(file, fmt::format("line {} y", lineno), format_number(vals[1]),
                       fmt::format("must be >= {} x radius ({}): spheres rest on the bottom y = 0 "
                                   "with an overlap of at most {} % of their radius",
                                   1.0 - kMaxBottomOverlap, vals[3], 100 * kMaxBottomOverlap));
@@ -109,6 +118,7 @@ Packing read_packing(const std::filesystem::path& path) {
   }
   if (!have_columns || p.centers.empty())
     throw bad_input(file, "spheres", "0", "the file must hold at least one sphere row");
+  validate_packing(p, file);
   return p;
 }
 
@@ -143,6 +153,7 @@ Packing read_xyzr_text(const std::filesystem::path& path, char up_axis, double p
   int lineno = 0;
   while (std::getline(in, line)) {
     ++lineno;
+    if (lineno == 1) strip_bom(line);
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
     std::istringstream ss(line);
@@ -178,7 +189,106 @@ Packing read_xyzr_text(const std::filesystem::path& path, char up_axis, double p
     if (c.x >= p.period_x) c.x = 0.0;
     if (c.z >= p.period_z) c.z = 0.0;
   }
+  validate_packing(p, file);
   return p;
+}
+
+void validate_packing(const Packing& p, const std::string& file) {
+  const std::size_t n = p.size();
+  if (n == 0) throw bad_input(file, "spheres", "0", "the file must hold at least one sphere");
+  double rmin = 1e300, rmax = 0.0, rsum = 0.0;
+  std::size_t imin = 0, imax = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = p.radii[i];
+    const Vec3 c = p.centers[i];
+    if (!std::isfinite(r) || !std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
+      throw bad_input(file, fmt::format("sphere {}", i + 1), "nan/inf", "must have finite coordinates and radius");
+    if (!(r >= kMinRadius && r <= kMaxRadius))
+      throw bad_input(file, fmt::format("sphere {} radius", i + 1), format_number(r),
+                      fmt::format("must be in [{}, {}] m", format_number(kMinRadius), format_number(kMaxRadius)));
+    if (r < rmin) { rmin = r; imin = i; }
+    if (r > rmax) { rmax = r; imax = i; }
+    rsum += r;
+  }
+  if (rmax > kMaxRadiusRatio * rmin)
+    throw bad_input(file, fmt::format("sphere {} radius", imin + 1), format_number(rmin),
+                    fmt::format("must be at least 1/{} of the largest radius {} m (sphere {}): the time step is "
+                                "set by the smallest sphere and the neighbour cells by the largest",
+                                format_number(kMaxRadiusRatio), format_number(rmax), imax + 1));
+  const double D = 2.0 * rsum / static_cast<double>(n);
+  for (const auto& [key, period] : {std::pair{"period_x", p.period_x}, std::pair{"period_z", p.period_z}}) {
+    if (!(period > 2.0 * 2.0 * rmax) || !std::isfinite(period))
+      throw bad_input(file, std::string("line 1 ") + key, format_number(period),
+                      fmt::format("must exceed twice the largest diameter, {} m", format_number(4.0 * rmax)));
+    if (period > kMaxSizeInDiameters * D)
+      throw bad_input(file, std::string("line 1 ") + key, format_number(period),
+                      fmt::format("must be at most {} mean diameters ({} m)", format_number(kMaxSizeInDiameters),
+                                  format_number(kMaxSizeInDiameters * D)));
+  }
+  // the layer: no sphere above 1000 diameters, no empty slab thicker than 10 diameters under a sphere
+  std::vector<std::pair<double, double>> spans(n);  // (bottom, top) of each sphere
+  for (std::size_t i = 0; i < n; ++i) {
+    spans[i] = {p.centers[i].y - p.radii[i], p.centers[i].y + p.radii[i]};
+    if (spans[i].second > kMaxSizeInDiameters * D)
+      throw bad_input(file, fmt::format("sphere {} y", i + 1), format_number(p.centers[i].y),
+                      fmt::format("must be at most {} mean diameters ({} m) above the bottom",
+                                  format_number(kMaxSizeInDiameters), format_number(kMaxSizeInDiameters * D)));
+  }
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return spans[a].first < spans[b].first; });
+  double reach = spans[order[0]].second;
+  for (std::size_t k = 1; k < n; ++k) {
+    const auto [bot, top] = spans[order[k]];
+    if (bot - reach > kMaxGapInDiameters * D)
+      throw bad_input(file, fmt::format("sphere {} y", order[k] + 1), format_number(p.centers[order[k]].y),
+                      fmt::format("floats {} m above the spheres below it: a layer has no empty slab thicker "
+                                  "than {} mean diameters ({} m)",
+                                  format_number(bot - reach), format_number(kMaxGapInDiameters),
+                                  format_number(kMaxGapInDiameters * D)));
+    reach = std::max(reach, top);
+  }
+  // overlaps between spheres, on a hash grid of cells one largest diameter wide
+  const double cell = 2.0 * rmax;
+  auto wrap = [](double d, double period, bool periodic) {
+    return periodic ? d - period * std::floor(d / period + 0.5) : d;
+  };
+  const long nx = std::max(1L, static_cast<long>(p.period_x / cell));
+  const long nz = std::max(1L, static_cast<long>(p.period_z / cell));
+  auto key_of = [&](long cx, long cy, long cz) { return (cy * nz + cz) * nx + cx; };
+  std::unordered_map<long, std::vector<std::size_t>> grid;
+  auto cx_of = [&](double x) { return std::clamp(static_cast<long>(x / p.period_x * static_cast<double>(nx)), 0L, nx - 1); };
+  auto cz_of = [&](double z) { return std::clamp(static_cast<long>(z / p.period_z * static_cast<double>(nz)), 0L, nz - 1); };
+  auto cy_of = [&](double y) { return std::max(0L, static_cast<long>(y / cell)); };
+  for (std::size_t i = 0; i < n; ++i)
+    grid[key_of(cx_of(p.centers[i].x), cy_of(p.centers[i].y), cz_of(p.centers[i].z))].push_back(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long cx = cx_of(p.centers[i].x), cy = cy_of(p.centers[i].y), cz = cz_of(p.centers[i].z);
+    for (long dy = -1; dy <= 1; ++dy)
+      for (long dz = -1; dz <= 1; ++dz)
+        for (long dx = -1; dx <= 1; ++dx) {
+          if (cy + dy < 0) continue;
+          const long xx = (cx + dx + nx) % nx, zz = (cz + dz + nz) % nz;
+          if ((nx < 3 && dx != 0 && xx == cx) || (nz < 3 && dz != 0 && zz == cz)) continue;  // a cell seen twice
+          const auto it = grid.find(key_of(xx, cy + dy, zz));
+          if (it == grid.end()) continue;
+          for (std::size_t j : it->second) {
+            if (j <= i) continue;
+            const double ddx = wrap(p.centers[j].x - p.centers[i].x, p.period_x, p.periodic_x);
+            const double ddz = wrap(p.centers[j].z - p.centers[i].z, p.period_z, p.periodic_z);
+            const double ddy = p.centers[j].y - p.centers[i].y;
+            const double dist = std::sqrt(ddx * ddx + ddy * ddy + ddz * ddz);
+            const double overlap = p.radii[i] + p.radii[j] - dist;
+            const double rs = std::min(p.radii[i], p.radii[j]);
+            if (overlap > kMaxOverlap * rs)
+              throw bad_input(file, fmt::format("spheres {} and {}", i + 1, j + 1),
+                              fmt::format("overlap {} m", format_number(overlap)),
+                              fmt::format("must overlap by at most {} % of the smaller radius ({} m){}",
+                                          format_number(100 * kMaxOverlap), format_number(kMaxOverlap * rs),
+                                          dist < 1e-12 * rs ? " (a duplicated sphere)" : ""));
+          }
+        }
+  }
 }
 
 }  // namespace fluidize::io

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "core/packing.hpp"
 
@@ -25,6 +26,22 @@ namespace fluidize::io {
 /// (missing header, non-numeric or non-finite value, radius <= 0, period <= 0, sphere outside
 /// the period or sunk into the bottom by more than 1 % of its radius).
 Packing read_packing(const std::filesystem::path& path);
+
+/// Limits of a packing a run can use (validate_packing): radii, their spread, the box and layer
+/// size in mean diameters, the thickest empty slab under a sphere, and the overlap of two spheres
+/// (a settled layer overlaps by ~0.1 % of a radius; a duplicated sphere by 200 %).
+inline constexpr double kMinRadius = 1e-6, kMaxRadius = 10.0;  // m
+inline constexpr double kMaxRadiusRatio = 10.0;
+inline constexpr double kMaxSizeInDiameters = 1000.0;
+inline constexpr double kMaxGapInDiameters = 10.0;
+inline constexpr double kMaxOverlap = 0.05;  // fraction of the smaller radius
+
+/// Checks a packing read from `file` (both readers call it): finite values, radii in
+/// [kMinRadius, kMaxRadius] within a factor kMaxRadiusRatio, periods above twice the largest
+/// diameter and below kMaxSizeInDiameters mean diameters, no sphere higher than that nor above an
+/// empty slab of kMaxGapInDiameters, overlaps at most kMaxOverlap of the smaller radius. Throws
+/// InputError naming the file, the sphere (1-based) and the rule.
+void validate_packing(const Packing& p, const std::string& file);
 
 /// Writes a fluidize v1 packing atomically (17 significant digits).
 void write_packing(const std::filesystem::path& path, const Packing& packing);

@@ -108,7 +108,8 @@ void read_layer(const std::string& text, const std::string& name, const fs::path
                                   "through others)", cycle, file.string()));
     }
     std::string base_text;
-    if (!read_text(file, base_text))
+    std::error_code ec;
+    if (fs::is_directory(file, ec) || !read_text(file, base_text))
       throw bad_input(name, "extends", node_text(*ext),
                       fmt::format("must name a readable TOML file ({} not found; the path is "
                                   "relative to the folder of {})", file.string(), name));
@@ -185,6 +186,9 @@ std::size_t key_distance(const std::string& a, const std::string& b) {
 
 Scenario::Scenario(const fs::path& path, const Schema& schema, const std::vector<std::string>& overrides) {
   std::string text;
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw bad_input(path.string(), "scenario", path.string(), "must be a readable TOML file (it is a folder)");
   if (!read_text(path, text))
     throw bad_input(path.string(), "scenario", path.string(), "must be a readable TOML file");
   std::vector<ScenarioLayer> layers;

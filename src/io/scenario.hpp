@@ -48,6 +48,8 @@ class Scenario final : public ParamSource {
   [[nodiscard]] std::vector<double> reals(const std::string& key) const;
   /// True when a file or `--set` sets `key` (false when it takes the default).
   [[nodiscard]] bool given(const std::string& key) const { return origin_.count(key) != 0; }
+  /// True when no file of the chain and no --set gave any key (every key takes its default).
+  [[nodiscard]] bool none_given() const { return origin_.empty(); }
   /// The file (or "--set") that set `key`; the scenario file itself for a default.
   [[nodiscard]] std::string origin(const std::string& key) const override;
   /// The scenario file, as named by the caller.

@@ -143,10 +143,12 @@ double bed_height(std::span<const Vec3> centers, std::span<const double> radii, 
   const int nz = std::max(1, static_cast<int>(std::floor(period_z / column)));
   std::vector<double> top(static_cast<std::size_t>(nx) * nz, -1.0);
   for (std::size_t i = 0; i < centers.size(); ++i) {
+    if (!std::isfinite(centers[i].x) || !std::isfinite(centers[i].z) || !std::isfinite(centers[i].y))
+      throw std::invalid_argument("bed_height: non-finite sphere position");
     double x = centers[i].x - period_x * std::floor(centers[i].x / period_x);
     double z = centers[i].z - period_z * std::floor(centers[i].z / period_z);
-    const int ix = std::min(nx - 1, static_cast<int>(x / period_x * nx));
-    const int iz = std::min(nz - 1, static_cast<int>(z / period_z * nz));
+    const int ix = std::clamp(static_cast<int>(x / period_x * nx), 0, nx - 1);
+    const int iz = std::clamp(static_cast<int>(z / period_z * nz), 0, nz - 1);
     auto& t = top[static_cast<std::size_t>(ix) * nz + iz];
     t = std::max(t, centers[i].y + radii[i]);
   }

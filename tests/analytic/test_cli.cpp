@@ -56,7 +56,7 @@ TEST(AnalyticCli, BadValuesExit2BeforeWriting) {
   expect_bad("analytic field --aperture 0.1 --aspect -0.6 --qk 1", "--aspect", "-0.6", "[0.02, 50]", out);
   expect_bad("analytic field --aperture 0.1 --qk 1 --bogus 3", "--bogus", "3", "", out);
   expect_bad("analytic diagram --aspect -1", "--aspect", "-1", "[0.02, 50]", out);
-  expect_bad("analytic cavity --geometry disc --orifice 0.5", "d", "0.5", "(0, 0.08)", out);
+  expect_bad("analytic cavity --geometry disc --orifice 0.5", "--orifice", "0.5", "(0, 0.08)", out);
   const CliRun r = run("analytic thresholds --aperture 0");
   EXPECT_EQ(r.status, 2) << "thresholds: a* = 0 refused\n" << r.out;
 }

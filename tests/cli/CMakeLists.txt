@@ -16,3 +16,11 @@ add_test(NAME cli.scenario_and_plots
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_and_plots.py
                  $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scenario_and_plots)
 set_tests_properties(cli.scenario_and_plots PROPERTIES LABELS "smoke;cli" TIMEOUT 300)
+
+# Bad input on every verb (issue 16): the issue's list one by one and every scenario key out of
+# range; each must exit 2 with one message naming file/option, key and value, and write nothing.
+# Prints the counts (tried / refused cleanly / other).
+add_test(NAME cli.bad_inputs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py
+                 $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
+set_tests_properties(cli.bad_inputs PROPERTIES LABELS "unit;cli" TIMEOUT 600)

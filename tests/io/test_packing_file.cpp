@@ -98,3 +98,29 @@ TEST(PackingFile, ImportXyzrZUp) {
   EXPECT_NEAR(p.centers[1].x, 0.25, 1e-15) << "file x wrapped into [0, period_x)";
   EXPECT_NEAR(p.centers[1].z, 0.75, 1e-15) << "file y becomes z, wrapped into [0, period_z)";
 }
+
+TEST(PackingFile, ValidatedOnReading) {
+  const auto path = temp("validate.csv");
+  const std::string head = "# fluidize packing v1 period_x=1 period_z=1\nx,y,z,radius\n";
+  write(path, "\xEF\xBB\xBF" + head + "0.5,0.1,0.5,0.1\n");
+  EXPECT_EQ(message_of(path), "") << "a UTF-8 byte order mark before the header is accepted";
+  write(path, head + "0.5,0.1,0.5,0.1\n0.5,0.1,0.5,0.1\n");
+  EXPECT_EQ(message_of(path), path.string() + ": spheres 1 and 2 = overlap 0.2 m: must overlap by at most 5 % of the "
+                                             "smaller radius (0.005000000000000001 m) (a duplicated sphere)");
+  write(path, head + "0.5,0.1,0.5,0.1\n0.69,0.1,0.5,0.1\n");
+  EXPECT_NE(message_of(path).find("spheres 1 and 2"), std::string::npos) << "an overlap of 10 % of a radius is refused";
+  write(path, head + "0.5,0.1,0.5,0.1\n0.699,0.1,0.5,0.1\n");
+  EXPECT_EQ(message_of(path), "") << "an overlap of 0.5 % of a radius (a settled layer's) is accepted";
+  write(path, head + "0.95,0.1,0.5,0.1\n0.04,0.1,0.5,0.1\n");
+  EXPECT_NE(message_of(path).find("spheres 1 and 2"), std::string::npos) << "overlaps across the period are seen";
+  write(path, "# fluidize packing v1 period_x=0.3 period_z=1\nx,y,z,radius\n0.1,0.1,0.5,0.1\n");
+  EXPECT_NE(message_of(path).find("line 1 period_x = 0.3: must exceed twice the largest diameter"), std::string::npos);
+  write(path, head + "0.5,0.1,0.5,0.1\n0.2,5,0.5,0.1\n");
+  EXPECT_NE(message_of(path).find("sphere 2 y = 5: floats"), std::string::npos) << "a sphere above an empty slab";
+  write(path, head + "0.5,0.1,0.5,0.1\n0.2,0.1,0.5,0.001\n");
+  EXPECT_NE(message_of(path).find("sphere 2 radius = 0.001: must be at least 1/10 of the largest"), std::string::npos);
+  write(path, head + "0.5," + std::string(1000, '1') + ",0.5,0.1\n");
+  const std::string m = message_of(path);
+  EXPECT_LT(m.size(), 400u) << "a long value is cut in the message: " << m;
+  EXPECT_NE(m.find("(1000 characters)"), std::string::npos) << m;
+}

@@ -66,7 +66,7 @@ def main(out):
     if "qk_pfv_star" in lv:
         qp = lv["qk_pfv_star"]
         ax.plot([qp[i] for i in up], [p[i] for i in up], "^-", ms=3, label="DEM-PFV, K of the PFV (calibrated KC)")
-    slope = sm.get("analytic_inlet_slope", 0.0)
+    slope = sm.get("analytic_inlet_slope") or 0.0  # null for a disc run
     if slope > 0:
         xmax = max(max(qk), max(lv.get("qk_pfv_star", [0])))
         ax.plot([0, xmax], [0, slope * xmax], "r-", lw=1.2, label="analytic band model, slope {:.3f}".format(slope))
@@ -96,6 +96,11 @@ def main(out):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit("usage: inject_levels.py OUTDIR")
+    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__.strip())
+        sys.exit(0)
+    if len(sys.argv) != 2 or sys.argv[1].startswith("-"):
+        sys.exit("usage: inject_levels.py OUTDIR  (--help: what it reads and writes)")
+    if not os.path.isfile(os.path.join(sys.argv[1], "levels.csv")):
+        sys.exit("inject_levels.py: %s has no levels.csv (give the --out folder of a fluidize inject run)" % sys.argv[1])
     main(sys.argv[1])
