@@ -56,6 +56,7 @@ struct WallHist {
   Vec3 fs;
   double fn = 0.0;
   double un = 0.0;
+  Vec3 f, t;  ///< force and torque on the particle this step (valid while un != 0)
 };
 
 struct Wall {
@@ -93,7 +94,12 @@ struct System::Impl {
   std::vector<std::uint8_t> fixed;  // bit 0 translation, bit 1 rotation
 
   int T = 1;
-  std::vector<std::vector<Vec3>> fbuf, tbuf;
+  // Per contact k of the Verlet list: the force on the owner i (the partner j gets -cf) and the
+  // torques on i and j, valid while hist[k].un != 0. Each particle sums its contacts in one fixed
+  // order (as partner by increasing k, then as owner by increasing k, then the walls), so the
+  // result does not depend on the number of threads, bit for bit.
+  std::vector<Vec3> cf, cti, ctj;
+  std::vector<std::uint32_t> rev_start, rev_k;  ///< contacts where a particle is the partner j
 
   // Verlet list (CSR) and history.
   std::vector<std::uint32_t> nstart, nj, old_start, old_j;
@@ -192,8 +198,6 @@ struct System::Impl {
     }
 
     T = c.threads;
-    fbuf.assign(static_cast<std::size_t>(T), std::vector<Vec3>(n));
-    tbuf.assign(static_cast<std::size_t>(T), std::vector<Vec3>(n));
     nstart.assign(n + 1, 0);
     owner_split.assign(static_cast<std::size_t>(T) + 1, 0);
     dt = c.dt_factor * critical_dt();
@@ -341,6 +345,18 @@ struct System::Impl {
         }
       }
     }
+    // Per-contact forces and the reverse lists (contacts by partner, in increasing k).
+    cf.resize(nj.size());
+    cti.resize(nj.size());
+    ctj.resize(nj.size());
+    rev_start.assign(n + 1, 0);
+    for (std::uint32_t j : nj) ++rev_start[j + 1];
+    for (std::size_t p = 0; p < n; ++p) rev_start[p + 1] += rev_start[p];
+    rev_k.resize(nj.size());
+    {
+      std::vector<std::uint32_t> fill(rev_start.begin(), rev_start.end() - 1);
+      for (std::size_t k = 0; k < nj.size(); ++k) rev_k[fill[nj[k]]++] = static_cast<std::uint32_t>(k);
+    }
     // Thread ranges balanced by work (entries + a share for the particle itself).
     const double total = static_cast<double>(nj.size() + 2 * n);
     owner_split[0] = 0;
@@ -368,8 +384,9 @@ struct System::Impl {
   // ---------------------------------------------------------------------------------------
   template <bool PX, bool PZ, bool VISC>
   [[gnu::always_inline]] inline void pair_forces(int t) {
-    Vec3* __restrict F = fbuf[static_cast<std::size_t>(t)].data();
-    Vec3* __restrict Tq = tbuf[static_cast<std::size_t>(t)].data();
+    Vec3* __restrict CF = cf.data();
+    Vec3* __restrict CTI = cti.data();
+    Vec3* __restrict CTJ = ctj.data();
     const PosRad* __restrict P = xr.data();
     const Vec3* __restrict V = v.data();
     const Vec3* __restrict W = w.data();
@@ -385,7 +402,6 @@ struct System::Impl {
       const PosRad pi = P[i];
       const Vec3 vi = V[i], wi = W[i];
       const double ri = pi.r;
-      Vec3 Fi{}, Ti{};
       const std::uint32_t k1 = nstart[i + 1];
       for (std::uint32_t k = nstart[i]; k < k1; ++k) {
         const std::uint32_t j = J[k];
@@ -417,22 +433,16 @@ struct System::Impl {
         h.n = nr;
         h.fn = fn;
         h.un = un;
-        const Vec3 fc = fs - fn * nr;
-        Fi += fc;
-        F[j] -= fc;
         const Vec3 tc = cross(nr, fs);
-        Ti += ai * tc;
-        Tq[j] += aj * tc;
+        CF[k] = fs - fn * nr;
+        CTI[k] = ai * tc;
+        CTJ[k] = aj * tc;
       }
-      F[i] += Fi;
-      Tq[i] += Ti;
     }
   }
 
   template <bool VISC>
   [[gnu::always_inline]] inline void wall_forces(int t) {
-    Vec3* __restrict F = fbuf[static_cast<std::size_t>(t)].data();
-    Vec3* __restrict Tq = tbuf[static_cast<std::size_t>(t)].data();
     const ContactLaw law{0.5 * dt, ks_ratio * dt, tanphi, beta2};
     for (Wall& wl : walls) {
       const std::size_t nc = wl.candidates.size();
@@ -461,8 +471,8 @@ struct System::Impl {
         h.fs = fs;
         h.fn = fn;
         h.un = un;
-        F[i] += fs - fn * nr;
-        Tq[i] += arm * cross(nr, fs);
+        h.f = fs - fn * nr;
+        h.t = arm * cross(nr, fs);
       }
     }
   }
@@ -477,9 +487,22 @@ struct System::Impl {
       Vec3 F = ext_f[i];
       F.y -= weight[i];
       Vec3 Tt = ext_t[i];
-      for (int b = 0; b < T; ++b) {
-        F += fbuf[static_cast<std::size_t>(b)][i];
-        Tt += tbuf[static_cast<std::size_t>(b)][i];
+      for (std::uint32_t q = rev_start[i]; q < rev_start[i + 1]; ++q) {
+        const std::uint32_t k = rev_k[q];
+        if (hist[k].un == 0.0) continue;
+        F -= cf[k];
+        Tt += ctj[k];
+      }
+      for (std::uint32_t k = nstart[i]; k < nstart[i + 1]; ++k) {
+        if (hist[k].un == 0.0) continue;
+        F += cf[k];
+        Tt += cti[k];
+      }
+      for (const Wall& wl : walls) {
+        const WallHist& wh = wl.hist[i];
+        if (wh.un == 0.0) continue;
+        F += wh.f;
+        Tt += wh.t;
       }
       f_out[i] = F;
       t_out[i] = Tt;
@@ -517,8 +540,6 @@ struct System::Impl {
 
   // Compiled twice (baseline x86-64 and x86-64-v3 with AVX2/FMA), chosen at load time.
   FLUIDIZE_DEM_CLONES void forces(int t) {
-    std::fill(fbuf[static_cast<std::size_t>(t)].begin(), fbuf[static_cast<std::size_t>(t)].end(), Vec3{});
-    std::fill(tbuf[static_cast<std::size_t>(t)].begin(), tbuf[static_cast<std::size_t>(t)].end(), Vec3{});
     const bool visc = beta2 > 0.0;
     if (visc) {
       if (px && pz) pair_forces<true, true, true>(t);

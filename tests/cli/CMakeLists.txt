@@ -24,3 +24,10 @@ add_test(NAME cli.bad_inputs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py
                  $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
 set_tests_properties(cli.bad_inputs PROPERTIES LABELS "unit;cli" TIMEOUT 600)
+
+# Results independent of the thread count, bit for bit: smoke deposit and inject with 1 and 2
+# threads (issue 16).
+add_test(NAME cli.thread_independence
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/thread_independence.py
+                 $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/thread_independence)
+set_tests_properties(cli.thread_independence PROPERTIES LABELS "smoke;cli" TIMEOUT 600)

@@ -113,26 +113,36 @@ TEST(DemInvariants, MomentumConservedWithoutWallsAndGravity) {
 }
 
 TEST(DemInvariants, ParallelStepMatchesSerial) {
-  DepositParams dp;
-  dp.count = 400;
-  dp.diameter = 0.01;
-  dp.period_x = 0.08;
-  dp.period_z = 0.08;
-  dp.cloud_fraction = 0.25;
-  Packing p = random_cloud(dp);
-  SystemConfig c;
-  c.local_damping = 0.2;
-  System a(p, c);
-  c.threads = 2;
-  System b(p, c);
-  a.run(1500);  // the cloud falls and first contacts form
-  b.run(1500);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, norm(a.positions()[i] - b.positions()[i]));
-  // Summation order differs between one and two threads, and granular dynamics amplify rounding
-  // differences exponentially; 1500 steps keep them far below the micrometre.
-  EXPECT_GT(a.pair_contact_count(), 0u) << "the test needs contacts";
-  EXPECT_LT(worst, 1e-9) << "two threads give the serial trajectory (same sums up to rounding)";
+  // Every particle sums its contact forces in one fixed order (partner contacts, own contacts,
+  // walls), whatever the thread ranges: 1, 2 and 3 threads give the same trajectory bit for bit,
+  // periodic and walled, through contacts forming, sliding and Verlet rebuilds.
+  for (const bool walled : {false, true}) {
+    DepositParams dp;
+    dp.count = 400;
+    dp.diameter = 0.01;
+    dp.period_x = 0.08;
+    dp.period_z = 0.08;
+    dp.cloud_fraction = 0.25;
+    dp.system.boundaries.periodic_x = !walled;
+    Packing p = random_cloud(dp);
+    SystemConfig c;
+    c.local_damping = 0.2;
+    c.boundaries.periodic_x = !walled;
+    System a(p, c);
+    a.run(3000);  // the cloud falls and first contacts form
+    EXPECT_GT(a.pair_contact_count(), 0u) << "the test needs contacts";
+    for (const int threads : {2, 3}) {
+      c.threads = threads;
+      System b(p, c);
+      b.run(3000);
+      std::size_t differ = 0;
+      for (std::size_t i = 0; i < a.size(); ++i)
+        differ += a.positions()[i].x != b.positions()[i].x || a.positions()[i].y != b.positions()[i].y ||
+                  a.positions()[i].z != b.positions()[i].z || a.angular_velocities()[i].x != b.angular_velocities()[i].x;
+      EXPECT_EQ(differ, 0u) << threads << " threads give the serial trajectory bit for bit (walls: " << walled << ")";
+      EXPECT_EQ(a.timings().rebuilds, b.timings().rebuilds) << "same Verlet rebuilds";
+    }
+  }
 }
 
 TEST(DemDeposit, SmokeReachesEquilibriumDenseAndWithoutLargeOverlap) {

@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""Results do not depend on the thread count (issue 16): the smoke deposit and the smoke inject
+cycle with run.threads = 1 and 2 give the same files bit for bit (packing.csv, series.csv;
+levels.csv except its wall-time column; summary.json's steps and porosity).
+Usage: thread_independence.py FLUIDIZE_BIN SOURCE_DIR WORK_DIR
+"""
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+fb, src, work = sys.argv[1:4]
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+fails = []
+
+
+def check(cond, msg):
+    print(("ok:   " if cond else "FAIL: ") + msg, file=sys.stderr)
+    if not cond:
+        fails.append(msg)
+
+
+def run(verb, scenario, threads, *sets):
+    out = os.path.join(work, "%s_%d" % (verb, threads))
+    args = [fb, verb, os.path.join(src, scenario), "--out", out, "--quiet", "--threads", str(threads)]
+    for s in sets:
+        args += ["--set", s]
+    r = subprocess.run(args, capture_output=True, text=True)
+    check(r.returncode == 0, "%s --threads %d: exit 0 (%s)" % (verb, threads, r.stderr[-300:]))
+    return out
+
+
+def same_bytes(a, b, name):
+    check(open(os.path.join(a, name), "rb").read() == open(os.path.join(b, name), "rb").read(),
+          "%s identical with 1 and 2 threads" % name)
+
+
+d1 = run("deposit", "studies/deposit/smoke.toml", 1, "deposit.vtk_interval=0")
+d2 = run("deposit", "studies/deposit/smoke.toml", 2, "deposit.vtk_interval=0")
+same_bytes(d1, d2, "packing.csv")
+same_bytes(d1, d2, "series.csv")
+s1, s2 = (json.load(open(os.path.join(d, "summary.json"))) for d in (d1, d2))
+check(s1["steps"] == s2["steps"] and s1["porosity"] == s2["porosity"],
+      "deposit steps %s/%s and porosity %s/%s equal" % (s1["steps"], s2["steps"], s1["porosity"], s2["porosity"]))
+
+i1 = run("inject", "studies/inject/smoke.toml", 1)
+i2 = run("inject", "studies/inject/smoke.toml", 2)
+same_bytes(i1, i2, "series.csv")
+rows = [list(csv.DictReader(open(os.path.join(d, "levels.csv")))) for d in (i1, i2)]
+differ = [(k, r[k], q[k]) for r, q in zip(*rows) for k in r if "wall_time" not in k and r[k] != q[k]]
+check(len(rows[0]) == len(rows[1]) > 0 and not differ,
+      "levels.csv identical except wall time (%d rows; differing cells %s)" % (len(rows[0]), differ[:3]))
+print("thread_independence: %d failure(s)" % len(fails), file=sys.stderr)
+sys.exit(1 if fails else 0)
