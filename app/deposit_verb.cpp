@@ -159,7 +159,10 @@ void register_deposit(CLI::App& parent, Action& action) {
   cmd->callback([o, &action] {
     action = [o] {
       if (print_help_or_check(*o, dem::deposit_schema(), "# fluidize deposit scenario keys")) return 0;
-      const io::Scenario sc(o->file, dem::deposit_schema(), o->sets);
+      const io::Scenario sc(o->file, dem::deposit_schema(), o->overrides());
+      if (sc.none_given() && !o->quiet)
+        fmt::print(stderr, "fluidize deposit: note: {} sets no key: every key takes its default (the paper's "
+                           "layer; see --help-scenario)\n", o->file);
       const nlohmann::json j = deposit_run(sc, o->out, o->quiet);
       if (o->json) fmt::print("{}\n", j.dump(2));
       return 0;

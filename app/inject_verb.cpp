@@ -25,6 +25,7 @@ nlohmann::json inject_run(const io::Scenario& sc, const std::filesystem::path& o
   opt.quiet = quiet;
   opt.scenario = sc.record();
   opt.poll = poll;
+  opt.source = &sc;  // the run's size is checked against the packing before any work
   auto res = coupling::run_inject(config, opt);
   if (config.output.plots) (void)run_plot("inject_levels.py", {opt.out.string()}, quiet);
   return std::move(res.json);
@@ -40,7 +41,7 @@ void register_inject(CLI::App& parent, Action& action) {
   cmd->callback([o, &action] {
     action = [o] {
       if (print_help_or_check(*o, coupling::inject_schema())) return 0;
-      const io::Scenario sc(o->file, coupling::inject_schema(), o->sets);
+      const io::Scenario sc(o->file, coupling::inject_schema(), o->overrides());
       const nlohmann::json j = inject_run(sc, o->out, o->quiet);
       if (o->json) fmt::print("{}\n", j.dump(2));
       return 0;

@@ -6,6 +6,8 @@
 // Used by `fluidize inject` and by the smoke tests.
 #pragma once
 
+#include "core/params.hpp"
+
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -29,6 +31,9 @@ struct InjectOptions {
   /// module raises KeyboardInterrupt through it on Ctrl-C). The outputs then hold the levels
   /// finished so far, each file complete; summary.json is not written.
   std::function<void()> poll;
+  /// The scenario itself: with it, the run's size (steps, files, fluxes) is checked against the
+  /// packing before any work and a bad value is reported naming its key and file (InputError).
+  const ParamSource* source = nullptr;
 };
 
 struct InjectResult {
