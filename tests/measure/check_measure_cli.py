@@ -52,7 +52,7 @@ p = run(["inject", os.path.join(src, "studies/inject/smoke.toml"), "--out", runs
 check(p.returncode == 0, "inject smoke exits 0 (%s)" % p.stderr[-300:])
 levels = table(os.path.join(runs, "levels.csv"))
 check(len(levels) == 6, "six levels in levels.csv")
-for col in ("porosity_laguerre", "cavity_height", "regime", "bubbling"):
+for col in ("porosity_laguerre", "cavity_height", "regime", "bubbling", "cavity_height_motion"):
     check(col in levels[0], "levels.csv has column " + col)
 for r in levels:
     check(abs(float(r["porosity_laguerre"]) - float(r["porosity"])) < 0.01,
@@ -112,7 +112,8 @@ check(q.returncode == 0 and [l["level"] for l in json.loads(q.stdout)["levels"]]
 bad = [(["measure", work, "--out", os.path.join(work, "bad1")], "must be an inject run directory"),
        (["measure", runs, "--levels", "9", "--out", os.path.join(work, "bad2")], "--levels = 9: must be a level"),
        (["measure", runs, "--kernel-width", "0", "--out", os.path.join(work, "bad3")], "--kernel-width"),
-       (["measure", runs, "--q-star", "-1", "--out", os.path.join(work, "bad4")], "--q-star = -1")]
+       (["measure", runs, "--q-star", "-1", "--out", os.path.join(work, "bad4")], "--q-star = -1"),
+       (["measure", runs, "--motion-threshold", "0", "--out", os.path.join(work, "bad5")], "--motion-threshold")]
 for k, (args, msg) in enumerate(bad, 1):
     b = run(args)
     check(b.returncode == 2 and msg in b.stderr, "bad input %s: exit 2 naming it (%s)" % (" ".join(args[2:4]), b.stderr.strip()))
