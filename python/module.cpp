@@ -323,6 +323,29 @@ py::dict level_dict(const coupling::LevelRecord& r) {
   return d;
 }
 
+/// Runs a verb of the command line in this process (the CLI's own registration and parsing).
+int run_cli(const std::vector<std::string>& args) {
+  CLI::App app{"fluidize"};
+  app.require_subcommand(1, 1);
+  app::Action action;
+  app::register_analytic(app, action);
+  app::register_deposit(app, action);
+  app::register_permeability(app, action);
+  app::register_inject(app, action);
+  app::register_measure(app, action);
+  std::vector<std::string> argv(args.rbegin(), args.rend());  // CLI11 takes them reversed
+  try {
+    app.parse(argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help: printed, status 0
+    throw InputError(std::string("option: ") + e.what());
+  }
+  StderrOrder order;
+  const int rc = action ? action() : 0;
+  std::fflush(stdout);
+  return rc;
+}
+
 struct Injection {
   std::unique_ptr<coupling::InjectSession> s;
   py::object on_level = py::none();
@@ -547,31 +570,34 @@ PYBIND11_MODULE(fluidize, m) {
         "bottom. `fluid`: keys of the scenario's [fluid] table, e.g. {\"viscosity\": 0.0183}.");
 
   // --- the CLI in process, and the measures ---------------------------------------------------
-  m.def("cli",
-        [](const std::vector<std::string>& args) {
-          CLI::App app{"fluidize"};
-          app.require_subcommand(1, 1);
-          app::Action action;
-          app::register_analytic(app, action);
-          app::register_deposit(app, action);
-          app::register_permeability(app, action);
-          app::register_inject(app, action);
-          app::register_measure(app, action);
-          std::vector<std::string> argv(args.rbegin(), args.rend());  // CLI11 takes them reversed
-          try {
-            app.parse(argv);
-          } catch (const CLI::ParseError& e) {
-            if (e.get_exit_code() == 0) return app.exit(e);  // --help: printed, status 0
-            throw InputError(std::string("option: ") + e.what());
-          }
-          StderrOrder order;
-          const int rc = action ? action() : 0;
-          std::fflush(stdout);
-          return rc;
-        },
+  m.def("cli", &run_cli,
         "args"_a,
         "Runs a verb of the command line in this process, e.g. cli([\"measure\", run, \"--quiet\"]) (analytic, "
         "deposit, permeability, inject, measure). Returns the exit status; bad input raises InputError.");
+  m.def("measure",
+        [](const py::object& run, const py::object& out, const py::object& levels, const py::object& q_star,
+           bool quiet, bool plots) {
+          const std::string dir = py::module_::import("os").attr("fspath")(run).cast<std::string>();
+          std::vector<std::string> args{"measure", dir};
+          auto list = [](const py::object& v) {
+            std::string s;
+            for (auto x : v) s += (s.empty() ? "" : ",") + py::str(x).cast<std::string>();
+            return s;
+          };
+          if (!out.is_none()) args.insert(args.end(), {"--out", py::module_::import("os").attr("fspath")(out).cast<std::string>()});
+          if (!levels.is_none()) args.insert(args.end(), {"--levels", list(levels)});
+          if (!q_star.is_none()) args.insert(args.end(), {"--q-star", list(q_star)});
+          if (quiet) args.emplace_back("--quiet");
+          if (!plots) args.emplace_back("--no-plots");
+          run_cli(args);
+          const fs::path json = (out.is_none() ? fs::path(dir) / "measure" : fs::path(args[3])) / "measure.json";
+          return py::module_::import("json").attr("loads")(
+              py::module_::import("pathlib").attr("Path")(json.string()).attr("read_text")());
+        },
+        "run"_a, "out"_a = py::none(), "levels"_a = py::none(), "q_star"_a = py::none(), "quiet"_a = false,
+        "plots"_a = false,
+        "`fluidize measure` on an inject run directory (its snapshots/): writes out (default run/measure) and "
+        "returns measure.json as a dict. levels / q_star: lists as the CLI's --levels / --q-star.");
   m.def("measure_snapshot",
         [](const fs::path& snapshot, const py::object& reference, const py::dict& options) {
           const measure::MeasureParams p = measure_params(options);
@@ -698,6 +724,25 @@ PYBIND11_MODULE(fluidize, m) {
              return copy_vec3(i.s->network().pore_center);
            }, "Weighted circumcentre of each pore [m], pores x 3 (a COPY of the current mesh's, in the order of "
               "pore_pressures).")
+      .def("network",
+           [](const Injection& i) {
+             const PoreNetwork n = i.s->network();
+             std::vector<double> kind(n.pore_kind.begin(), n.pore_kind.end());
+             py::array_t<std::int64_t> throats({static_cast<py::ssize_t>(n.throat_pores.size()), py::ssize_t{2}});
+             auto t = throats.mutable_unchecked<2>();
+             for (std::size_t k = 0; k < n.throat_pores.size(); ++k) {
+               t(static_cast<py::ssize_t>(k), 0) = n.throat_pores[k][0];
+               t(static_cast<py::ssize_t>(k), 1) = n.throat_pores[k][1];
+             }
+             return py::dict("pore_center"_a = copy_vec3(n.pore_center), "pore_pressure"_a = copy_doubles(n.pore_pressure),
+                             "pore_volume"_a = copy_doubles(n.pore_volume),
+                             "pore_fluid_volume"_a = copy_doubles(n.pore_fluid_volume), "pore_kind"_a = copy_doubles(kind),
+                             "throat_pores"_a = throats, "throat_conductance"_a = copy_doubles(n.throat_conductance),
+                             "throat_flux"_a = copy_doubles(n.throat_flux), "top"_a = n.top);
+           },
+           "The current pore network as COPIES (what network_NNNN.vtp holds): pore centres, pressures [Pa], "
+           "volumes [m^3], kinds (0 interior, 1 bottom, 2 top: p = 0), throats (pore pairs), conductances "
+           "[m^3/(Pa s)], fluxes [m^3/s], top plane [m].")
       .def_property_readonly("inlet_pressure", [](const Injection& i) { return i.s->inlet_pressure(); },
                              "Inlet pressure of the last solve [Pa].")
       .def_property_readonly("p_star", [](const Injection& i) { return i.s->scales().p_star(i.s->inlet_pressure()); },

@@ -37,8 +37,14 @@ def test_flux_changes_pressure(run):
     centers = run.pore_centers
     assert pp.shape[0] == centers.shape[0] > 0
     assert pp.max() > 0 and run.inlet_pressure <= pp.max() * (1 + 1e-12), "inlet mean within the pore pressures"
-    assert np.all(np.abs(pp[centers[:, 1] > centers[:, 1].max() - 1e-12]) < 1e-9) or pp.min() >= -1e-6 * pp.max(), \
-        "excess pressure p >= 0 with an upward flux"
+    net = run.network()
+    assert np.array_equal(net["pore_pressure"], pp), "the view and the copy hold the same solve"
+    assert np.array_equal(net["pore_center"], centers)
+    top = net["pore_kind"] == 2
+    assert top.any() and np.all(pp[top] == 0.0), "p = 0 in the pores of the free top"
+    q = net["throat_flux"]
+    i, j = net["throat_pores"][:, 0], net["throat_pores"][:, 1]
+    assert np.allclose(q, net["throat_conductance"] * (pp[i] - pp[j]), rtol=1e-12, atol=0), "q = g (p_i - p_j)"
 
 
 def test_hold_level_and_callback(run):

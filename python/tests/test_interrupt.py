@@ -39,3 +39,31 @@ def test_sigint_stops_cleanly(tmp_path):
     assert 2 <= len(lines) < 9, "levels.csv holds whole rows of the finished levels only"
     width = len(lines[0].split(","))
     assert all(len(l.split(",")) == width for l in lines)
+
+
+SESSION = r"""
+import sys, fluidize
+run = fluidize.Injection(sys.argv[1], quiet=True, set=["schedule.duration=0.2", "measure.fields=false"])
+run.hold_level(q_star=2e-4)
+print("level", flush=True)
+try:
+    while True:
+        run.hold_level(q_star=4e-4)
+except KeyboardInterrupt:
+    levels = len(run.levels)
+    run.step(2)  # the run can still be driven after the interrupt
+    print("KeyboardInterrupt", levels, len(run.levels), flush=True)
+    sys.exit(3)
+"""
+
+
+def test_sigint_during_driven_level():
+    p = subprocess.Popen([sys.executable, "-c", SESSION, SMOKE_INJECT], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env=os.environ)
+    assert p.stdout.readline().strip() == "level", p.stderr.read()
+    time.sleep(0.3)  # inside a later level
+    p.send_signal(signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 3, f"rc {p.returncode}\n{stdout}\n{stderr}"
+    words = stdout.split()
+    assert words[0] == "KeyboardInterrupt" and words[1] == words[2], "the interrupted level is not recorded"

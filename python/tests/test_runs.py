@@ -94,6 +94,11 @@ def test_measure_run_dir(fluidize, tmp_path):
     assert fluidize.cli(["measure", str(tmp_path / "run"), "--quiet", "--no-plots"]) == 0
     m = load_json(tmp_path / "run" / "measure" / "measure.json")
     assert m["levels_measured"] == 3 and m["fluidize_version"] == fluidize.__version__
+    m2 = fluidize.measure(tmp_path / "run", out=tmp_path / "m2", levels=[0, 2], quiet=True)
+    assert m2["levels_measured"] == 2 and [x["level"] for x in m2["levels"]] == [0, 2]
+    assert [x for x in m["levels"] if x["level"] in (0, 2)] == m2["levels"], "same level measures, bit for bit"
+    cli("measure", str(tmp_path / "run"), "--out", str(tmp_path / "m3"), "--levels", "0,2", "--quiet", "--no-plots")
+    assert load_json(tmp_path / "m3" / "measure.json")["levels"] == m2["levels"], "fluidize.measure == the CLI's"
     snap = tmp_path / "run" / "snapshots"
     one = fluidize.measure_snapshot(snap / "level_0001.snap", reference=snap / "start.snap")
     lev = [x for x in m["levels"] if x["level"] == 1][0]

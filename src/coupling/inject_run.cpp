@@ -260,6 +260,13 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
   j["kappa0_pfv_bulk"] = perm.K_bulk * c.flow.viscosity / (D * D);
   j["height_equivalent_m"] = perm.height_equivalent;
   j["porosity_pfv"] = perm.porosity;
+  j["porosity_note"] = {
+      {"initial_porosity, final_porosity, levels.csv porosity",
+       "slab porosity of the band above the inlet (measure.region_width), measure.exclude_bottom D above the bottom "
+       "to measure.exclude_top D below the bed height"},
+      {"porosity_pfv", "pore model: fluid volume / volume of all pores, bottom to the top plane (the surface region "
+                       "included)"},
+      {"levels.csv porosity_laguerre", "mean Laguerre-cell porosity of the particles in the same band"}};
   j["initial_porosity"] = sum.initial_porosity;
   j["final_porosity"] = sum.final_porosity;
   j["initial_height_m"] = sum.initial_height;
