@@ -93,9 +93,12 @@ py::array_t<double> copy_doubles(const std::vector<double>& v) {
 
 std::vector<Vec3> vec3_from(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
                             const char* name) {
-  if (a.ndim() != 2 || a.shape(1) != 3)
-    throw bad_input("argument", name, "array of shape " + std::to_string(a.ndim() ? a.shape(0) : 0) + "...",
+  if (a.ndim() != 2 || a.shape(1) != 3) {
+    std::string shape;
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) shape += (d ? " x " : "") + std::to_string(a.shape(d));
+    throw bad_input("argument", name, "an array of shape " + (shape.empty() ? std::string("()") : shape),
                     "must be an N x 3 array");
+  }
   std::vector<Vec3> out(static_cast<std::size_t>(a.shape(0)));
   auto r = a.unchecked<2>();
   for (py::ssize_t i = 0; i < a.shape(0); ++i) out[static_cast<std::size_t>(i)] = Vec3{r(i, 0), r(i, 1), r(i, 2)};

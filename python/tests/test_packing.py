@@ -39,7 +39,7 @@ def test_construct_and_bad_shapes(fluidize):
     assert len(p) == 3
     with pytest.raises(fluidize.InputError) as e:
         fluidize.Packing(np.zeros((3, 2)), [0.1] * 3, 1.0, 1.0)
-    assert e.value.key == "centers"
+    assert e.value.key == "centers" and e.value.value == "an array of shape 3 x 2", str(e.value)
     with pytest.raises(fluidize.InputError) as e:
         fluidize.Packing(np.zeros((3, 3)), [0.1] * 2, 1.0, 1.0)
     assert e.value.key == "radii"
