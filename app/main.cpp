@@ -19,10 +19,15 @@ namespace {
 /// wait policy from the environment when it is loaded, before main: so, unless the user chose one
 /// (OMP_WAIT_POLICY or GOMP_SPINCOUNT), the program starts itself again once with
 /// OMP_WAIT_POLICY=passive (threads sleep at once). Cost and effect: docs/benchmarks.md.
+/// OpenBLAS (under CHOLMOD) likewise starts its worker threads when loaded; fluidize uses it on one
+/// thread, and threads started before main do not inherit the signal mask of the inject verb, so
+/// OPENBLAS_NUM_THREADS=1 is set the same way.
 void ensure_wait_policy(char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
-  if (setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
-  execv("/proc/self/exe", argv);  // returns only on failure: then run on with libgomp's default
+  bool again = false;
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr && std::getenv("GOMP_SPINCOUNT") == nullptr)
+    again = setenv("OMP_WAIT_POLICY", "passive", 1) == 0 || again;
+  if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) again = setenv("OPENBLAS_NUM_THREADS", "1", 1) == 0 || again;
+  if (again) execv("/proc/self/exe", argv);  // returns only on failure: then run on as started
 }
 
 }  // namespace

@@ -16,6 +16,7 @@ FLUIDIZE_PACKAGES=(
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libsuitesparse-dev libmetis-dev
   python3 python3-numpy python3-matplotlib python3-vtk9
   snakemake slurm-wlm munge
+  clang
 )
 
 fluidize_install() {
@@ -37,4 +38,18 @@ fluidize_install() {
 fluidize_build() {
   cmake -S "$FLUIDIZE_ROOT" -B "$FLUIDIZE_BUILD" -DCMAKE_BUILD_TYPE=Release >&2
   cmake --build "$FLUIDIZE_BUILD" -j "$(nproc)" >&2
+}
+
+# The sanitizer build (scripts/test --sanitize): AddressSanitizer and UndefinedBehaviorSanitizer,
+# plus float-cast-overflow (a NaN or huge double cast to an integer), which GCC's `undefined` leaves
+# out; every finding stops the program (no recovery), so the test that met it fails. Its own build
+# folder, optimised (-O1) so that the suite stays within CI's time.
+FLUIDIZE_SANITIZE_BUILD="${FLUIDIZE_SANITIZE_BUILD:-$FLUIDIZE_ROOT/build-sanitize}"
+FLUIDIZE_SANITIZE_FLAGS="-O1 -g -DNDEBUG -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all"
+fluidize_build_sanitize() {
+  cmake -S "$FLUIDIZE_ROOT" -B "$FLUIDIZE_SANITIZE_BUILD" -DCMAKE_BUILD_TYPE=None \
+        -DCMAKE_CXX_FLAGS="$FLUIDIZE_SANITIZE_FLAGS" -DCMAKE_C_FLAGS="$FLUIDIZE_SANITIZE_FLAGS" \
+        -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow" \
+        -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow" >&2
+  cmake --build "$FLUIDIZE_SANITIZE_BUILD" -j "$(nproc)" >&2
 }

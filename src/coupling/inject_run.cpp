@@ -41,6 +41,7 @@ class FileObserver final : public LoopObserver {
         measures_(measures) {}
 
   void on_series(const SeriesRecord& r) override {
+    poll();
     SeriesRecord row = r;
     measures_.on_series(row);
     series_.add(row);
@@ -53,6 +54,7 @@ class FileObserver final : public LoopObserver {
     LevelRecord row = r;
     const measure::ParticleFields* pf = measures_.on_level(row, fluid_force);
     levels_.add(row);
+    ++levels_done_;
     series_.checkpoint();
     if (vtk_levels_ > 0 && (r.level % vtk_levels_ == 0 || r.level + 1 == nlevels_)) {
       const std::string pname = fmt::format("particles_{:04}.vtp", r.level);
@@ -67,10 +69,15 @@ class FileObserver final : public LoopObserver {
   }
 
   void on_progress(const ProgressInfo& p) override {
+    poll();
     progress_.update(p.fraction, p.levels,
                      fmt::format("level {}/{}  q*={:.3e}  p*={:.3f}  {:.0f} steps/s  t={:.3f} s",
                                  p.level + 1, p.levels, p.q_star, p.p_star, p.steps_per_s, p.sim_time_s));
   }
+
+  /// Levels written so far.
+  [[nodiscard]] int levels_done() const { return levels_done_; }
+  std::function<int()> poll_signal;
 
   void finish(const std::string& text) {
     measures_.close();
@@ -110,6 +117,12 @@ class FileObserver final : public LoopObserver {
   Progress progress_;
   int nlevels_;
   RunMeasures& measures_;
+  int levels_done_ = 0;
+
+  void poll() {
+    if (!poll_signal) return;
+    if (const int sig = poll_signal()) throw InjectInterrupted{sig};
+  }
 };
 
 }  // namespace
@@ -162,7 +175,7 @@ Layer load_layer(const InjectConfig& c, const InjectOptions& opt) {
     const dem::DepositParams dep = dem::deposit_params(sc);
     check_same_box(c, src.deposit.string(), dep.system.boundaries.periodic_x, dep.system.boundaries.periodic_z);
     layer.deposit = sc.record();
-    io::ensure_output_dir(opt.out);
+    io::prepare_run_dir(opt.out, opt.force);
     if (!opt.quiet) fmt::print(stderr, "inject: depositing {} spheres ({})\n", dep.count, src.deposit.string());
     layer.packing = dem::deposit(dep).packing;
     layer.source = (opt.out / "packing.csv").string();
@@ -327,6 +340,7 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
 
 InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   // --- inputs, checked before any output ------------------------------------------------------
+  io::check_run_dir(opt.out, opt.force);
   Layer layer = load_layer(c, opt);
   const Packing& packing = layer.packing;
   const double l = packing.period_x, s = packing.period_z;
@@ -369,7 +383,9 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
                       "times the weight of the layer", format_number(qk), format_number(res.kappa0_pfv),
                       format_number(c.flow.permeability_factor), format_number(kMaxQkStar)));
   }
-  io::ensure_output_dir(opt.out);
+  if (c.packing.deposit.empty()) io::prepare_run_dir(opt.out, opt.force);
+  else io::ensure_output_dir(opt.out);  // made, and emptied of an old run, by the deposit
+  io::remove_stale_temporaries(opt.out);
   PfvFlow flow(c.flow, inlet, flow_box);
   if (c.injection.shape == InletShape::band)
     res.analytic_slope = analytic::band_inlet_pressure(
@@ -394,8 +410,26 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   RunMeasures measures(opt.out, c, info, granular, flow);
   FileObserver obs(opt.out, c.output.vtk_levels, c.output.vtk_network, opt.quiet,
                    static_cast<int>(ls.levels_Q.size()), measures);
+  obs.poll_signal = opt.poll_signal;
   InjectionLoop loop(ls, granular, flow);
-  res.summary = loop.run(obs);
+  try {
+    res.summary = loop.run(obs);
+  } catch (const InjectInterrupted& e) {
+    // the step in progress has ended; the files hold the levels done so far
+    nlohmann::json j;
+    j["complete"] = false;
+    j["interrupted_by_signal"] = e.signal;
+    j["levels_done"] = obs.levels_done();
+    j["levels"] = ls.levels_Q.size();
+    j["packing"] = layer.source;
+    j["particles"] = res.particles;
+    j["dt_s"] = res.dt;
+    if (!opt.scenario.is_null()) j["scenario"] = opt.scenario;
+    obs.finish(fmt::format("interrupted by signal {} after {} of {} levels", e.signal, obs.levels_done(),
+                           ls.levels_Q.size()));
+    io::write_json_atomic(opt.out / "summary.json", j);
+    throw;
+  }
 
   // --- summary --------------------------------------------------------------------------------
   res.json = summary_json(res, layer, c, cal.perm, flow, opt);
@@ -404,6 +438,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
     res.json["chimney_q_star"] = measures.chimney_q();
   }
   res.json["measure_s"] = measures.measure_seconds();
+  res.json["complete"] = true;  // the folder holds a whole run (an interrupted one says false)
   io::write_json_atomic(opt.out / "summary.json", res.json);
   obs.finish(fmt::format("{} levels, {} steps, peak p* = {:.3f} at q* = {:.3e}", res.summary.levels.size(),
                          res.summary.timings.steps, res.json["peak_p_star"].get<double>(),

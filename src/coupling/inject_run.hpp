@@ -27,6 +27,16 @@ struct InjectOptions {
   /// The scenario itself: with it, the run's size (steps, files, fluxes) is checked against the
   /// packing before any work and a bad value is reported naming its key and file (InputError).
   const ParamSource* source = nullptr;
+  /// A non-empty `out` is refused (InputError) unless `force`: then the previous run's files go.
+  bool force = false;
+  /// Polled every few steps: a signal number (SIGINT, SIGTERM) ends the run after the current
+  /// step with the files and summary.json so far ("complete": false), then InjectInterrupted.
+  std::function<int()> poll_signal;
+};
+
+/// Thrown by run_inject after an interrupted run has written its files.
+struct InjectInterrupted {
+  int signal = 0;
 };
 
 struct InjectResult {

@@ -7,7 +7,9 @@
 #include <cerrno>
 #include <cstring>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <vector>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -74,6 +76,62 @@ void ensure_output_dir(const std::filesystem::path& dir, const std::string& opti
   std::filesystem::create_directories(dir, ec);
   if (ec || access(dir.c_str(), W_OK) != 0)
     throw bad_input("option", option, dir.string(), "must be a writable folder");
+}
+
+std::size_t remove_stale_temporaries(const std::filesystem::path& dir) {
+  std::size_t n = 0;
+  std::error_code ec;
+  for (auto it = std::filesystem::recursive_directory_iterator(dir, ec); !ec && it != std::filesystem::end(it);
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto pos = name.rfind(".tmp");
+    if (pos == std::string::npos || pos + 4 == name.size()) continue;
+    if (name.find_first_not_of("0123456789", pos + 4) != std::string::npos) continue;
+    std::error_code rm;
+    if (std::filesystem::remove(it->path(), rm)) ++n;
+  }
+  return n;
+}
+
+namespace {
+/// What a run of fluidize writes in its folder (inject and deposit), by name or prefix.
+bool is_run_output(const std::string& name) {
+  static const char* exact[] = {"levels.csv", "series.csv", "summary.json", "packing.csv", "particles.pvd",
+                                "network.pvd", "measure", "snapshots", "vtk", "inject_pq.png", "inject_pqk.png",
+                                "inject_series.png"};
+  for (const char* e : exact)
+    if (name == e) return true;
+  for (const char* prefix : {"particles_", "network_"})
+    if (name.rfind(prefix, 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".vtp") return true;
+  const auto pos = name.rfind(".tmp");
+  return pos != std::string::npos && pos + 4 < name.size() &&
+         name.find_first_not_of("0123456789", pos + 4) == std::string::npos;
+}
+}  // namespace
+
+void check_run_dir(const std::filesystem::path& dir, bool force, const std::string& option) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+    throw bad_input("option", option, dir.string(), "must be a folder (it names a file)");
+  if (force || !std::filesystem::is_directory(dir, ec) || std::filesystem::is_empty(dir, ec)) return;
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  std::string held;
+  for (std::size_t k = 0; k < names.size() && k < 4; ++k) held += (k ? ", " : "") + names[k];
+  if (names.size() > 4) held += fmt::format(", ... ({} entries)", names.size());
+  throw bad_input("option", option, dir.string(),
+                  fmt::format("is not empty (it holds {}): a new run would mix its files with the old "
+                              "ones; give a new folder, or --force to replace the run in it", held));
+}
+
+void prepare_run_dir(const std::filesystem::path& dir, bool force, const std::string& option) {
+  check_run_dir(dir, force, option);
+  std::error_code ec;
+  if (std::filesystem::is_directory(dir, ec))
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+      if (is_run_output(e.path().filename().string())) std::filesystem::remove_all(e.path(), ec);
+  ensure_output_dir(dir, option);
 }
 
 }  // namespace fluidize::io

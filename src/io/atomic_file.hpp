@@ -37,4 +37,15 @@ void write_json_atomic(const std::filesystem::path& target, const nlohmann::json
 /// Creates `dir` (and parents); throws InputError naming `option` if it is not a writable folder.
 void ensure_output_dir(const std::filesystem::path& dir, const std::string& option = "--out");
 
+/// Removes the temporaries AtomicFile leaves when a process is killed before its rename
+/// (`NAME.tmp<pid>`) in `dir` and its subfolders; returns how many.
+std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
+
+/// The output folder of a run: created when missing; an existing non-empty folder is refused
+/// (InputError naming `option`, what it holds, and --force) unless `force`, which removes the
+/// files a run writes (the patterns `run_outputs` lists, their temporaries) and nothing else.
+void prepare_run_dir(const std::filesystem::path& dir, bool force, const std::string& option = "--out");
+/// The refusal of prepare_run_dir alone (nothing removed or created): for the checks before any work.
+void check_run_dir(const std::filesystem::path& dir, bool force, const std::string& option = "--out");
+
 }  // namespace fluidize::io

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -62,7 +63,55 @@ void flatten(const toml::table& t, const std::string& prefix,
   }
 }
 
+/// TOML outside strings and comments is ASCII (bare keys, numbers, punctuation). Non-ASCII bytes
+/// there are refused before toml++ sees them: Debian's toml++ 3.x reaches an unreachable point
+/// (undefined behaviour) on some of them, found by bench/fuzz (tests/io/fuzz_cases/scenario).
+void check_ascii_outside_strings(const std::string& text, const std::string& name) {
+  enum class St { normal, comment, basic, literal, ml_basic, ml_literal } st = St::normal;
+  std::size_t i = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;  // a byte order mark
+  std::size_t line = 1, col0 = 0;
+  auto at = [&](std::size_t k, const char* w) { return text.compare(k, std::strlen(w), w) == 0; };
+  for (; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      col0 = i + 1;
+      if (st == St::comment) st = St::normal;
+      continue;
+    }
+    switch (st) {
+      case St::normal:
+        if (c == '#') st = St::comment;
+        else if (at(i, "\"\"\"")) { st = St::ml_basic; i += 2; }
+        else if (c == '"') st = St::basic;
+        else if (at(i, "'''")) { st = St::ml_literal; i += 2; }
+        else if (c == '\'') st = St::literal;
+        else if (static_cast<unsigned char>(c) >= 0x80)
+          throw InputError(fmt::format("{}: line {} column {}: TOML syntax error: a character outside the ASCII "
+                                       "set is allowed only in strings and comments",
+                                       name, line, i - col0 + 1));
+        break;
+      case St::comment: break;
+      case St::basic:
+        if (c == '\\') ++i;
+        else if (c == '"') st = St::normal;
+        break;
+      case St::ml_basic:
+        if (c == '\\') ++i;
+        else if (at(i, "\"\"\"")) { st = St::normal; i += 2; }
+        break;
+      case St::literal:
+        if (c == '\'') st = St::normal;
+        break;
+      case St::ml_literal:
+        if (at(i, "'''")) { st = St::normal; i += 2; }
+        break;
+    }
+  }
+}
+
 std::shared_ptr<toml::table> parse(const std::string& text, const std::string& name) {
+  check_ascii_outside_strings(text, name);
   try {
     return std::make_shared<toml::table>(toml::parse(text, name));
   } catch (const toml::parse_error& e) {
@@ -134,7 +183,14 @@ ScenarioLayer override_layer(const std::string& text) {
   const std::string value = trim(text.substr(eq + 1));
   ScenarioLayer layer;
   layer.name = "--set";
+  bool ascii = true;  // non-ASCII outside quotes is not a TOML value (and is kept from toml++)
   try {
+    check_ascii_outside_strings("v = " + value, "--set");
+  } catch (const InputError&) {
+    ascii = false;
+  }
+  try {
+    if (!ascii) throw toml::parse_error("non-ASCII", toml::source_region{});
     layer.table = std::make_shared<toml::table>(toml::parse("v = " + value, std::string_view("--set")));
   } catch (const toml::parse_error&) {  // not a TOML value: the text itself, as a string
     layer.table = std::make_shared<toml::table>();
@@ -344,8 +400,10 @@ InputError Scenario::error(const std::string& key, const std::string& rule) cons
 
 nlohmann::json Scenario::record() const {
   nlohmann::json values = nlohmann::json::object();
-  for (const auto& [key, v] : values_)
-    std::visit([&values, &key](const auto& x) { values[key] = x; }, v);
+  for (const auto& entry : values_) {
+    const std::string& key = entry.first;  // a named variable: clang 14 cannot capture a binding
+    std::visit([&values, &key](const auto& x) { values[key] = x; }, entry.second);
+  }
   return {{"files", files_}, {"set", overrides_}, {"values", values}};
 }
 

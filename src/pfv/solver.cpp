@@ -6,6 +6,9 @@
 #include <cholmod.h>
 #include <dlfcn.h>
 #include <metis.h>
+#include <pthread.h>
+
+#include <csignal>
 #include <omp.h>
 
 #include <algorithm>
@@ -19,6 +22,32 @@
 #include "pfv/two_way.hpp"
 
 namespace fluidize::pfv::detail {
+
+namespace {
+
+/// Blocks SIGINT and SIGTERM in the calling thread and keeps their dispositions; restores both.
+struct SignalsHeld {
+  sigset_t old_mask{};
+  struct sigaction old_int {}, old_term {};
+  SignalsHeld() {
+    sigset_t s;
+    sigemptyset(&s);
+    sigaddset(&s, SIGINT);
+    sigaddset(&s, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &s, &old_mask);
+    sigaction(SIGINT, nullptr, &old_int);
+    sigaction(SIGTERM, nullptr, &old_term);
+  }
+  ~SignalsHeld() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+    pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
+  }
+  SignalsHeld(const SignalsHeld&) = delete;
+  SignalsHeld& operator=(const SignalsHeld&) = delete;
+};
+
+}  // namespace
 
 namespace {
 
@@ -278,7 +307,15 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
     options[METIS_OPTION_NITER] = 1;
     idx_t nv = static_cast<idx_t>(nu);
     std::vector<idx_t> perm(nu), iperm(nu);
-    if (METIS_NodeND(&nv, ptr.data(), adj.data(), nullptr, options, perm.data(), iperm.data()) != METIS_OK) {
+    int status = METIS_OK;
+    {
+      // GKlib (inside METIS) installs its own SIGTERM handler and longjmps out of whatever the
+      // thread is doing when it fires (a run deadlocked in free()); SIGINT and SIGTERM wait
+      // until METIS returns, and the program's own handlers are put back after it.
+      const SignalsHeld held;
+      status = METIS_NodeND(&nv, ptr.data(), adj.data(), nullptr, options, perm.data(), iperm.data());
+    }
+    if (status != METIS_OK) {
       cholmod_free_sparse(&A, &m.cc);
       throw std::runtime_error("pfv: METIS ordering failed");
     }

@@ -31,3 +31,10 @@ add_test(NAME cli.thread_independence
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/thread_independence.py
                  $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/thread_independence)
 set_tests_properties(cli.thread_independence PROPERTIES LABELS "smoke;cli" TIMEOUT 600)
+
+# Run folders and signals of inject: complete marker, refusal of a non-empty --out, --force,
+# stale temporaries, SIGTERM/SIGINT at random moments, kill -9 (issue 16).
+add_test(NAME cli.interrupt
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.py
+                 $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/interrupt)
+set_tests_properties(cli.interrupt PROPERTIES LABELS "smoke;cli" TIMEOUT 900)

@@ -175,3 +175,14 @@ TEST(Scenario, KeyDistanceCountsEditsAndSwaps) {
   EXPECT_EQ(io::key_distance("abc", "abc"), 0u);
   EXPECT_EQ(io::key_distance("", "abc"), 3u);
 }
+
+TEST(Scenario, NonAsciiOutsideStringsIsASyntaxError) {
+  // found by bench/fuzz/run (tests/io/fuzz_cases/scenario/toml_unreachable_U+01FA): these two bytes
+  // made Debian's toml++ reach an unreachable point (undefined behaviour, UBSan)
+  EXPECT_EQ(message_of("\xC7\xBA"), "run.toml: line 1 column 1: TOML syntax error: a character outside the ASCII "
+                                    "set is allowed only in strings and comments");
+  EXPECT_NE(message_of("[fluid]\nviscosit\xC3\xA9 = 1.0\n").find("line 2 column 9"), std::string::npos);
+  EXPECT_EQ(message_of("# d\xC3\xA9j\xC3\xA0 vu\n[injection]\nfile = \"caf\xC3\xA9.csv\" # \xC3\xA9\n"), "")
+      << "non-ASCII in comments and strings is fine";
+  EXPECT_EQ(message_of("", {"injection.file=caf\xC3\xA9.csv"}), "") << "--set text with non-ASCII is a string";
+}
