@@ -9,7 +9,7 @@ fluidize_add_test(coupling_smoke_tests
 # naming the file).
 add_test(NAME inject_cli_smoke
   COMMAND fluidize inject ${PROJECT_SOURCE_DIR}/studies/inject/smoke.toml
-          --out ${PROJECT_BINARY_DIR}/tests/coupling/out/cli_smoke --quiet --json)
+          --out ${PROJECT_BINARY_DIR}/tests/coupling/out/cli_smoke --force --quiet --json)
 set_tests_properties(inject_cli_smoke PROPERTIES LABELS "smoke;coupling"
   PASS_REGULAR_EXPRESSION "\"peak_p_star\"")
 add_test(NAME inject_cli_bad_input
