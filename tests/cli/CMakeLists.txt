@@ -38,3 +38,7 @@ add_test(NAME cli.interrupt
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.py
                  $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/interrupt)
 set_tests_properties(cli.interrupt PROPERTIES LABELS "smoke;cli" TIMEOUT 900)
+
+# Every figure script answers --help (exit 0, its usage).
+add_test(NAME cli.plot_help COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_help.sh /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/plot)
+set_tests_properties(cli.plot_help PROPERTIES LABELS "unit;cli" TIMEOUT 300)

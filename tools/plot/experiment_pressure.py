@@ -53,6 +53,9 @@ def main(run, analytic, png):
 
 
 if __name__ == "__main__":
+    if len(sys.argv) > 1 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        sys.exit(0)
     if len(sys.argv) != 4:
         sys.exit("usage: experiment_pressure.py RUNDIR ANALYTIC.json OUT.png")
     main(*sys.argv[1:])

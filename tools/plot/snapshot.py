@@ -40,6 +40,9 @@ def read_snapshot(path):
 
 
 if __name__ == "__main__":
+    if len(sys.argv) > 1 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        sys.exit(0)
     s = read_snapshot(sys.argv[1])
     print(json.dumps(s["meta"], indent=1, sort_keys=True))
     for k, v in s.items():
