@@ -11,6 +11,7 @@ add_library(fluidize_verbs STATIC
   bench_measure_verb.cpp
   inject_verb.cpp
   measure_verb.cpp
+  columns_verb.cpp
 )
 target_link_libraries(fluidize_verbs PUBLIC
   fluidize_core fluidize_io fluidize_analytic fluidize_dem fluidize_pfv fluidize_measure

@@ -22,6 +22,7 @@
 #include "core/progress.hpp"
 #include "core/version.hpp"
 #include "io/atomic_file.hpp"
+#include "io/columns.hpp"
 #include "io/csv.hpp"
 
 namespace fluidize::app {
@@ -132,7 +133,7 @@ void register_field(CLI::App& parent, Action& action) {
       const auto t0 = std::chrono::steady_clock::now();
       const std::vector<double> p = an::band_pressure_grid(b, xs, ys, m);
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      io::CsvWriter csv(fs::path(*out) / "field.csv", {"x_star", "y_star", "p_star", "sigma_star"});
+      io::CsvWriter csv(fs::path(*out) / "field.csv", io::columns::analytic_field().names());
       double smax = -1e300;
       for (int j = 0; j < *ny; ++j)
         for (int i = 0; i < *nx; ++i) {
@@ -146,8 +147,8 @@ void register_field(CLI::App& parent, Action& action) {
       json j = {{"verb", "analytic field"},
                       {"aperture", b.aperture},
                       {"aspect", b.aspect},
-                      {"qk", b.qk},
-                      {"qstar", b.qk * kappa0},
+                      {"qk_star", b.qk},
+                      {"q_star", b.qk * kappa0},
                       {"kappa0", kappa0},
                       {"porosity", kap->kappa0 > 0.0 ? json(nullptr) : json(kap->porosity)},
                       {"method", *method},
@@ -156,9 +157,9 @@ void register_field(CLI::App& parent, Action& action) {
                       {"inlet_p_star", an::band_inlet_pressure(b)},
                       {"centre_p_star", an::band_centre_pressure(b)},
                       {"max_sigma_star", smax},
-                      {"cavity_height", an::band_cavity_height(b)},
-                      {"cavity_qk", t.cavity_qk},
-                      {"chimney_qk", t.chimney_qk},
+                      {"cavity_ratio", an::band_cavity_height(b)},
+                      {"cavity_qk_star", t.cavity_qk},
+                      {"chimney_qk_star", t.chimney_qk},
                       {"field_ms", ms},
                       {"csv", (fs::path(*out) / "field.csv").string()}};
       write_summary(j, *out, "field", "", true, true, *as_json);
@@ -172,7 +173,7 @@ void register_thresholds(CLI::App& parent, Action& action) {
       "thresholds",
       "Flux at cavity onset (sigma'* first reaches 0) and at the chimney (fluidized zone joins the\n"
       "inlet to the surface) for a band aperture; exact ratios of the linear-in-q field.\n"
-      "Prints cavity_qk and chimney_qk (q*_k = q/(K sigma'_0)) and q* = kappa0 q*_k.");
+      "Prints cavity_qk_star and chimney_qk_star (q*_k = q/(K sigma'_0)) and q* = kappa0 q*_k.");
   auto band = std::make_shared<BandOpts>();
   auto kap = std::make_shared<Kappa>();
   auto as_json = std::make_shared<bool>(false);
@@ -186,13 +187,13 @@ void register_thresholds(CLI::App& parent, Action& action) {
       const double kappa0 = kap->value();
       const an::BandThresholds t = an::band_thresholds(b.aperture, b.aspect);
       const json j = {{"aperture", b.aperture},  {"aspect", b.aspect},
-                      {"kappa0", kappa0},        {"cavity_qk", t.cavity_qk},
-                      {"chimney_qk", t.chimney_qk}, {"cavity_y_star", t.cavity_y},
-                      {"cavity_qstar", kappa0 * t.cavity_qk}, {"chimney_qstar", kappa0 * t.chimney_qk}};
+                      {"kappa0", kappa0},        {"cavity_qk_star", t.cavity_qk},
+                      {"chimney_qk_star", t.chimney_qk}, {"cavity_y_star", t.cavity_y},
+                      {"cavity_q_star", kappa0 * t.cavity_qk}, {"chimney_q_star", kappa0 * t.chimney_qk}};
       if (*as_json)
         std::cout << j.dump(2) << "\n";
       else
-        fmt::print("cavity_qk {:.10g}\nchimney_qk {:.10g}\ncavity_qstar {:.6g}\nchimney_qstar {:.6g}\nkappa0 {:.6g}\n",
+        fmt::print("cavity_qk_star {:.10g}\nchimney_qk_star {:.10g}\ncavity_q_star {:.6g}\nchimney_q_star {:.6g}\nkappa0 {:.6g}\n",
                    t.cavity_qk, t.chimney_qk, kappa0 * t.cavity_qk, kappa0 * t.chimney_qk, kappa0);
       return 0;
     };
@@ -229,8 +230,7 @@ void register_diagram(CLI::App& parent, Action& action) {
       an::make_band(1.0, band->aspect, 0.0, "option");
       io::ensure_output_dir(*out);
       const auto apertures = an::diagram_apertures(*count, *amin);
-      io::CsvWriter csv(fs::path(*out) / "diagram.csv",
-                        {"a_star", "cavity_qk", "chimney_qk", "cavity_qstar", "chimney_qstar", "cavity_y_star"});
+      io::CsvWriter csv(fs::path(*out) / "diagram.csv", io::columns::analytic_diagram().names());
       Progress prog("analytic diagram", "apertures", *quiet);
       const auto t0 = std::chrono::steady_clock::now();
       for (std::size_t i = 0; i < apertures.size(); ++i) {
@@ -318,7 +318,7 @@ void register_cavity(CLI::App& parent, Action& action) {
         const an::Band b0 = an::make_band(band->aperture, band->aspect, 0.0, "option");
         io::ensure_output_dir(*out);
         const an::BandThresholds t = an::band_thresholds(b0.aperture, b0.aspect);
-        io::CsvWriter csv(fs::path(*out) / "cavity.csv", {"qk", "qstar", "Hc_over_H"});
+        io::CsvWriter csv(fs::path(*out) / "cavity.csv", io::columns::analytic_cavity_band().names());
         Progress prog("analytic cavity", "fluxes", *quiet);
         for (int i = 0; i < *points; ++i) {
           const double q = *span * t.chimney_qk * i / (*points - 1);
@@ -329,9 +329,9 @@ void register_cavity(CLI::App& parent, Action& action) {
         csv.close();
         j = {{"verb", "analytic cavity"}, {"geometry", "band"}, {"aperture", b0.aperture},
              {"aspect", b0.aspect}, {"kappa0", kappa0},
-             {"porosity", kap->kappa0 > 0.0 ? json(nullptr) : json(kap->porosity)}, {"cavity_qk", t.cavity_qk},
-             {"chimney_qk", t.chimney_qk}, {"cavity_qstar", kappa0 * t.cavity_qk},
-             {"chimney_qstar", kappa0 * t.chimney_qk}};
+             {"porosity", kap->kappa0 > 0.0 ? json(nullptr) : json(kap->porosity)}, {"cavity_qk_star", t.cavity_qk},
+             {"chimney_qk_star", t.chimney_qk}, {"cavity_q_star", kappa0 * t.cavity_qk},
+             {"chimney_q_star", kappa0 * t.chimney_qk}};
       } else {
         an::DiscSetup in = *disc;
         in.porosity = kap->porosity;
@@ -340,7 +340,7 @@ void register_cavity(CLI::App& parent, Action& action) {
         io::ensure_output_dir(*out);
         const an::DiscThresholds t = m.thresholds();
         const auto& s = m.setup();
-        io::CsvWriter csv(fs::path(*out) / "cavity.csv", {"Q_m3_per_s", "Q_l_per_h", "Hc_m", "Hc_over_H"});
+        io::CsvWriter csv(fs::path(*out) / "cavity.csv", io::columns::analytic_cavity_disc().names());
         Progress prog("analytic cavity", "fluxes", *quiet);
         for (int i = 0; i < *points; ++i) {
           const double q = *span * t.chimney_Q * i / (*points - 1);

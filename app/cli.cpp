@@ -11,6 +11,21 @@
 
 namespace fluidize::app {
 
+void register_verbs(CLI::App& app, Action& action) {
+  register_analytic(app, action);
+  register_deposit(app, action);
+  register_permeability(app, action);
+  register_import(app, action);
+  register_inject(app, action);
+  register_measure(app, action);
+  register_columns(app, action);
+  auto* bench = app.add_subcommand("bench", "Benchmarks (timings; not tests)");
+  bench->require_subcommand(0, 1);  // main reports a missing verb; CLI11 then names unknown options
+  register_bench_dem(*bench, action);
+  register_bench_pfv(*bench, action);
+  register_bench_measure(*bench, action);
+}
+
 CLI::Validator in_range(double lo, double hi, bool open_lo, bool open_hi, const std::string& unit) {
   auto fmtnum = [](double v) {
     return std::isinf(v) ? std::string(v > 0 ? "inf" : "-inf") : format_number(v);

@@ -26,6 +26,12 @@ void register_measure(CLI::App& parent, Action& action);
 void register_bench_dem(CLI::App& bench, Action& action);
 void register_bench_pfv(CLI::App& bench, Action& action);
 void register_bench_measure(CLI::App& bench, Action& action);
+/// Every verb of `fluidize` on `app` (analytic, deposit, permeability, import, inject, measure,
+/// columns, bench ...): the one registration used by the executable (main.cpp) and by the Python
+/// module's fluidize.cli(), so both accept the same verbs.
+void register_verbs(CLI::App& app, Action& action);
+/// `fluidize columns`: prints the dictionary of output columns (io/columns.hpp).
+void register_columns(CLI::App& parent, Action& action);
 
 /// Number validators. `open_lo`/`open_hi` exclude the end; the error names the value and the
 /// interval, e.g. "value 1.5 must be in (0, 1]"; CLI11 prefixes the option name. NaN and inf are

@@ -18,6 +18,7 @@
 #include "core/version.hpp"
 #include "dem/deposit.hpp"
 #include "io/atomic_file.hpp"
+#include "io/columns.hpp"
 #include "io/csv.hpp"
 #include "io/packing_file.hpp"
 #include "io/scenario.hpp"
@@ -100,8 +101,7 @@ nlohmann::json deposit_summary(const dem::DepositParams& p, const dem::DepositRe
 /// Runs the protocol with its outputs: series.csv, the VTK series, the progress line.
 dem::DepositResult deposit_with_outputs(const dem::DepositParams& p, const std::filesystem::path& out, bool quiet,
                                         const Poll& poll) {
-  io::CsvWriter series(out / "series.csv", {"phase", "step", "time_s", "kinetic_J", "kinetic_translation_J",
-                                            "unbalanced", "height_m", "top_m", "contacts"});
+  io::CsvWriter series(out / "series.csv", io::columns::deposit_series().names());
   std::unique_ptr<io::PvdWriter> pvd;
   if (p.vtk_interval > 0) {
     std::filesystem::create_directories(out / "vtk");

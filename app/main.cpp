@@ -44,17 +44,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("fluidize ") + kVersion);
 
   app::Action action;
-  app::register_analytic(app, action);
-  app::register_deposit(app, action);
-  app::register_permeability(app, action);
-  app::register_import(app, action);
-  app::register_inject(app, action);
-  app::register_measure(app, action);
-  auto* bench = app.add_subcommand("bench", "Benchmarks (timings; not tests)");
-  bench->require_subcommand(0, 1);  // main reports a missing verb; CLI11 then names unknown options
-  app::register_bench_dem(*bench, action);
-  app::register_bench_pfv(*bench, action);
-  app::register_bench_measure(*bench, action);
+  app::register_verbs(app, action);
 
   try {
     app.parse(argc, argv);

@@ -164,7 +164,7 @@ void register_measure(CLI::App& parent, Action& action) {
       if (fs::exists(run / "series.csv")) {
         const io::CsvTable se = io::read_csv(run / "series.csv");
         const auto* lev = se.column("level");
-        const auto* h = se.column("column_peak_height");
+        const auto* h = se.column("column_peak_height_m");
         const auto* ps = se.column("p_star");
         if (lev && h)
           for (std::size_t r = 0; r < se.rows(); ++r)
@@ -218,14 +218,14 @@ void register_measure(CLI::App& parent, Action& action) {
                           {"direction", s.direction},
                           {"p_star", s.p_star},
                           {"regime", measure::regime_name(m.zone.regime)},
-                          {"cavity_height", m.zone.cavity_ratio},
-                          {"cavity_height_motion", m.motion.cavity_ratio},
+                          {"cavity_ratio", m.zone.cavity_ratio},
+                          {"cavity_ratio_motion", m.motion.cavity_ratio},
                           {"regime_motion", measure::regime_name(m.motion.regime)},
                           {"bubbling", bubbling},
                           {"bubble_rises", rises},
-                          {"p_fluctuation", fluct},
+                          {"p_star_fluctuation", fluct},
                           {"porosity_laguerre", m.porosity_laguerre},
-                          {"porosity_bulk", m.porosity_bulk}});
+                          {"porosity_laguerre_bulk", m.porosity_bulk}});
         ++done;
         progress.update(static_cast<double>(done), static_cast<int>(chosen.size()),
                         fmt::format("level {} q*={:.3e} {}", lev, s.q_star, measure::regime_name(m.zone.regime)));
@@ -239,7 +239,7 @@ void register_measure(CLI::App& parent, Action& action) {
       j["chimney_q_star"] = chimney_q;
       j["peak_p_star"] = peak_p;
       j["peak_q_star"] = peak_q;
-      j["start_porosity_bulk"] = m0.porosity_bulk;
+      j["start_porosity_laguerre_bulk"] = m0.porosity_bulk;
       j["start_porosity_laguerre"] = m0.porosity_laguerre;
       j["kernel_width_d"] = params.kernel_width;
       j["grid_spacing_d"] = params.grid_spacing;

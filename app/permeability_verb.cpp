@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "io/atomic_file.hpp"
+#include "io/columns.hpp"
 #include "io/csv.hpp"
 #include "io/packing_file.hpp"
 #include "io/vtk.hpp"
@@ -46,8 +47,7 @@ BandCheck band_check(pfv::FlowSolver& flow, const Packing& p, double k, double h
       measure::bin_band_comparison(net.pore_center, net.pore_volume, net.pore_pressure,
                                    net.pore_kind, x0, p.period_x, h, scale, band, 32, 12);
   BandCheck out;
-  io::CsvWriter writer(csv, {"x_star", "y_star", "p_pfv_Pa", "p_analytic_Pa", "rel_error",
-                             "away_from_inlet"});
+  io::CsvWriter writer(csv, io::columns::permeability_band().names());
   for (int by = 0; by < bins.nby; ++by) {
     for (int bx = 0; bx < bins.nbx; ++bx) {
       const auto b = bins.index(bx, by);

@@ -32,6 +32,7 @@
 #include "coupling/records.hpp"
 #include "coupling/session.hpp"
 #include "dem/deposit.hpp"
+#include "io/columns.hpp"
 #include "io/packing_file.hpp"
 #include "io/scenario.hpp"
 #include "io/snapshot.hpp"
@@ -200,9 +201,9 @@ py::dict band_thresholds(double aperture, double aspect, const py::object& kappa
   const an::Band b = an::make_band(aperture, aspect, 0.0, "argument");
   const double k0 = kappa0_of(kappa0, porosity);
   const an::BandThresholds t = an::band_thresholds(b.aperture, b.aspect);
-  return py::dict("aperture"_a = b.aperture, "aspect"_a = b.aspect, "kappa0"_a = k0, "cavity_qk"_a = t.cavity_qk,
-                  "chimney_qk"_a = t.chimney_qk, "cavity_y_star"_a = t.cavity_y,
-                  "cavity_qstar"_a = k0 * t.cavity_qk, "chimney_qstar"_a = k0 * t.chimney_qk);
+  return py::dict("aperture"_a = b.aperture, "aspect"_a = b.aspect, "kappa0"_a = k0, "cavity_qk_star"_a = t.cavity_qk,
+                  "chimney_qk_star"_a = t.chimney_qk, "cavity_y_star"_a = t.cavity_y,
+                  "cavity_q_star"_a = k0 * t.cavity_qk, "chimney_q_star"_a = k0 * t.chimney_qk);
 }
 
 py::dict band_field(double aperture, double aspect, const py::object& qk, const py::object& qstar,
@@ -233,10 +234,10 @@ py::dict band_field(double aperture, double aspect, const py::object& qk, const 
     }
   const an::BandThresholds t = an::band_thresholds(b.aperture, b.aspect);
   return py::dict("x_star"_a = copy_doubles(xs), "y_star"_a = copy_doubles(ys), "p_star"_a = P, "sigma_star"_a = S,
-                  "aperture"_a = b.aperture, "aspect"_a = b.aspect, "qk"_a = b.qk, "qstar"_a = b.qk * k0,
+                  "aperture"_a = b.aperture, "aspect"_a = b.aspect, "qk_star"_a = b.qk, "q_star"_a = b.qk * k0,
                   "kappa0"_a = k0, "inlet_p_star"_a = an::band_inlet_pressure(b),
-                  "centre_p_star"_a = an::band_centre_pressure(b), "cavity_height"_a = an::band_cavity_height(b),
-                  "cavity_qk"_a = t.cavity_qk, "chimney_qk"_a = t.chimney_qk);
+                  "centre_p_star"_a = an::band_centre_pressure(b), "cavity_ratio"_a = an::band_cavity_height(b),
+                  "cavity_qk_star"_a = t.cavity_qk, "chimney_qk_star"_a = t.chimney_qk);
 }
 
 py::array_t<double> band_cavity_height(double aperture, double aspect,
@@ -269,9 +270,9 @@ py::dict regime_diagram(int count, double amin, double aspect, const py::object&
   std::vector<double> cqs(cq), hqs(hq);
   for (auto& v : cqs) v *= k0;
   for (auto& v : hqs) v *= k0;
-  return py::dict("a_star"_a = copy_doubles(apertures), "cavity_qk"_a = copy_doubles(cq),
-                  "chimney_qk"_a = copy_doubles(hq), "cavity_qstar"_a = copy_doubles(cqs),
-                  "chimney_qstar"_a = copy_doubles(hqs), "cavity_y_star"_a = copy_doubles(cy), "kappa0"_a = k0,
+  return py::dict("a_star"_a = copy_doubles(apertures), "cavity_qk_star"_a = copy_doubles(cq),
+                  "chimney_qk_star"_a = copy_doubles(hq), "cavity_q_star"_a = copy_doubles(cqs),
+                  "chimney_q_star"_a = copy_doubles(hqs), "cavity_y_star"_a = copy_doubles(cy), "kappa0"_a = k0,
                   "aspect"_a = aspect);
 }
 
@@ -283,19 +284,19 @@ py::dict level_measures_dict(const measure::LevelMeasures& m) {
   for (const auto& f : m.fields) {
     py::array_t<double> a({m.grid.ny, m.grid.nx});
     std::copy(f.values.begin(), f.values.end(), a.mutable_data());
-    fields[py::str(f.name)] = a;
+    fields[py::str(f.name + io::unit_suffix(f.unit))] = a;  // the fields_NNNN.csv column names
   }
   std::vector<double> xc, yc;
   for (int i = 0; i < m.grid.nx; ++i) xc.push_back(m.grid.x_centre(i));
   for (int j = 0; j < m.grid.ny; ++j) yc.push_back(m.grid.y_centre(j));
-  py::dict d("level"_a = m.level, "q_star"_a = m.q_star, "p_star"_a = m.p_star, "height"_a = m.height,
-             "porosity_laguerre"_a = m.porosity_laguerre, "porosity_bulk"_a = m.porosity_bulk,
+  py::dict d("level"_a = m.level, "q_star"_a = m.q_star, "p_star"_a = m.p_star, "height_m"_a = m.height,
+             "porosity_laguerre"_a = m.porosity_laguerre, "porosity_laguerre_bulk"_a = m.porosity_bulk,
              "x_m"_a = copy_doubles(xc), "y_m"_a = copy_doubles(yc), "fields"_a = fields,
              "particle_porosity"_a = copy_doubles(m.particles.porosity),
              "particle_cell_volume"_a = copy_doubles(m.particles.cell_volume));
   if (m.has_reference) {
     d["regime"] = measure::regime_name(m.zone.regime);
-    d["cavity_height"] = m.zone.cavity_ratio;
+    d["cavity_ratio"] = m.zone.cavity_ratio;
     d["cavity_height_m"] = m.zone.cavity_height;
     d["fluidized_fraction"] = m.zone.fluidized_fraction;
   }
@@ -331,11 +332,7 @@ int run_cli(const std::vector<std::string>& args) {
   CLI::App app{"fluidize"};
   app.require_subcommand(1, 1);
   app::Action action;
-  app::register_analytic(app, action);
-  app::register_deposit(app, action);
-  app::register_permeability(app, action);
-  app::register_inject(app, action);
-  app::register_measure(app, action);
+  app::register_verbs(app, action);
   std::vector<std::string> argv(args.rbegin(), args.rend());  // CLI11 takes them reversed
   try {
     app.parse(argv);
@@ -347,6 +344,22 @@ int run_cli(const std::vector<std::string>& args) {
   const int rc = action ? action() : 0;
   std::fflush(stdout);
   return rc;
+}
+
+/// The verbs fluidize.cli() accepts, "bench dem" for a nested one (the CLI's registration).
+std::vector<std::string> cli_verbs() {
+  CLI::App app{"fluidize"};
+  app::Action action;
+  app::register_verbs(app, action);
+  std::vector<std::string> out;
+  const std::function<bool(const CLI::App*)> every = [](const CLI::App*) { return true; };
+  const CLI::App& root = app;
+  for (const CLI::App* sub : root.get_subcommands(every)) {
+    out.push_back(sub->get_name());
+    for (const CLI::App* leaf : sub->get_subcommands(every))
+      out.push_back(sub->get_name() + " " + leaf->get_name());
+  }
+  return out;
 }
 
 struct Injection {
@@ -575,8 +588,22 @@ PYBIND11_MODULE(fluidize, m) {
   // --- the CLI in process, and the measures ---------------------------------------------------
   m.def("cli", &run_cli,
         "args"_a,
-        "Runs a verb of the command line in this process, e.g. cli([\"measure\", run, \"--quiet\"]) (analytic, "
-        "deposit, permeability, inject, measure). Returns the exit status; bad input raises InputError.");
+        "Runs a verb of the command line in this process, e.g. cli([\"measure\", run, \"--quiet\"]): any verb "
+        "of `fluidize` (cli_verbs()). Returns the exit status; bad input raises InputError.");
+  m.def("cli_verbs", &cli_verbs,
+        "The verbs cli() accepts, as `fluidize --help` lists them (nested ones as \"bench dem\").");
+  m.def("columns", [] {
+          py::list out;
+          for (const io::ColumnTable* t : io::columns::all()) {
+            py::list cols;
+            for (const auto& c : t->columns)
+              cols.append(py::dict("name"_a = std::string(c.name), "unit"_a = std::string(c.unit),
+                                   "definition"_a = std::string(c.definition)));
+            out.append(py::dict("file"_a = std::string(t->file), "verb"_a = std::string(t->verb), "columns"_a = cols));
+          }
+          return out;
+        },
+        "The dictionary of output columns (`fluidize columns --json`): a list of {file, verb, columns}.");
   m.def("measure",
         [](const py::object& run, const py::object& out, const py::object& levels, const py::object& q_star,
            bool quiet, bool plots) {
@@ -756,7 +783,7 @@ PYBIND11_MODULE(fluidize, m) {
                              "Remeshes so far (each one invalidates pore_pressures views).")
       .def_property_readonly("scales", [](const Injection& i) {
              const auto& s = i.s->scales();
-             return py::dict("sigma0_pa"_a = s.sigma0, "diameter_m"_a = s.diameter, "viscosity_pa_s"_a = s.viscosity,
+             return py::dict("sigma0_Pa"_a = s.sigma0, "diameter_m"_a = s.diameter, "viscosity_Pa_s"_a = s.viscosity,
                              "depth_m"_a = s.depth, "kc_factor"_a = s.kc_factor);
            }, "sigma'0, D, mu, s and the PFV/Kozeny-Carman factor behind p*, q*, q*_k.")
       .def_property_readonly("schedule_q_star", [](const Injection& i) {

@@ -23,7 +23,7 @@ def test_field_equals_cli(fluidize, tmp_path):
     assert header == ["x_star", "y_star", "p_star", "sigma_star"]
     assert np.array_equal(got, np.array(rows)), "band_field grid == field.csv, bit for bit"
     meta = json.load(open(tmp_path / "field.json"))
-    assert f["inlet_p_star"] == meta["inlet_p_star"] and f["cavity_height"] == meta["cavity_height"]
+    assert f["inlet_p_star"] == meta["inlet_p_star"] and f["cavity_ratio"] == meta["cavity_ratio"]
 
 
 def test_sigma_is_overburden_plus_pressure(fluidize):
@@ -43,7 +43,7 @@ def test_diagram_and_cavity_equal_cli(fluidize, tmp_path):
     header, rows = read_csv(tmp_path / "c" / "cavity.csv")
     rows = np.array(rows)
     h = fluidize.band_cavity_height(0.1, 0.6, rows[:, 0])
-    assert np.array_equal(h, rows[:, 2]), "band_cavity_height == cavity.csv Hc_over_H"
+    assert np.array_equal(h, rows[:, 2]), "band_cavity_height == cavity.csv cavity_ratio"
     assert h[0] == 0.0 and h[-1] == 1.0, "no cavity at q = 0, chimney (Hc/H = 1) at 1.3 x the chimney flux"
 
 
@@ -55,7 +55,7 @@ def test_disc_equals_cli(fluidize, tmp_path):
     assert t["cavity_Q"] == meta["cavity_Q"] and t["chimney_Q"] == meta["chimney_Q"]
     header, rows = read_csv(tmp_path / "cavity.csv")
     rows = np.array(rows)
-    assert np.array_equal(m.cavity_height(rows[:, 0]), rows[:, 2]), "DiscModel.cavity_height == cavity.csv Hc_m"
+    assert np.array_equal(m.cavity_height(rows[:, 0]), rows[:, 2]), "DiscModel.cavity_height == cavity.csv cavity_height_m"
     assert m.setup["sigma0_Pa"] == meta["sigma0_Pa"]
 
 

@@ -29,7 +29,7 @@ def test_flux_changes_pressure(run):
     run.step(1)
     p0 = run.p_star
     run.q_star = 8e-4
-    assert run.flux == pytest.approx(run.scales["diameter_m"] ** 2 * run.scales["sigma0_pa"] / run.scales["viscosity_pa_s"] * 8e-4 * run.scales["depth_m"], rel=1e-12), \
+    assert run.flux == pytest.approx(run.scales["diameter_m"] ** 2 * run.scales["sigma0_Pa"] / run.scales["viscosity_Pa_s"] * 8e-4 * run.scales["depth_m"], rel=1e-12), \
         "Q = q* D^2 sigma'0 / mu * s (q per unit depth)"
     run.step(3)
     assert run.p_star > p0 + 0.1, "a q* = 8e-4 flux raises the inlet p* (about 0.6 on this layer)"

@@ -79,7 +79,7 @@ def test_inject_equals_cli_and_session(fluidize, tmp_path):
     assert len(recs) == len(rows) == 3 and seen == recs, "on_level called once per level with its record"
     for rec, row in zip(recs, rows):
         for i, name in enumerate(header):
-            if name in WALL or name in ("porosity_laguerre", "cavity_height", "regime", "bubbling"):
+            if name in WALL or name in ("porosity_laguerre", "cavity_ratio", "regime", "bubbling"):
                 continue  # wall time; the level-end measures (off in this scenario: -1 in both)
             assert rec[name] == row[i], f"level {rec['level']} {name}: session {rec[name]} vs CLI {row[i]}"
     s = run.series
@@ -102,8 +102,8 @@ def test_measure_run_dir(fluidize, tmp_path):
     snap = tmp_path / "run" / "snapshots"
     one = fluidize.measure_snapshot(snap / "level_0001.snap", reference=snap / "start.snap")
     lev = [x for x in m["levels"] if x["level"] == 1][0]
-    assert one["regime"] == lev["regime"] and one["cavity_height"] == lev["cavity_height"]
+    assert one["regime"] == lev["regime"] and one["cavity_ratio"] == lev["cavity_ratio"]
     assert one["porosity_laguerre"] == lev["porosity_laguerre"], "same measure as the verb, bit for bit"
-    assert 0.2 < one["porosity_bulk"] < 0.6
+    assert 0.2 < one["porosity_laguerre_bulk"] < 0.6
     f = one["fields"]
     assert all(a.shape == (len(one["y_m"]), len(one["x_m"])) for a in f.values())

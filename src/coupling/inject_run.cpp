@@ -319,9 +319,9 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
   j["dt_s"] = res.dt;
   j["sim_time_s"] = sum.sim_time_s;
   j["wall_time_s"] = t.total_s;
-  j["sigma0_pa"] = res.scales.sigma0;
+  j["sigma0_Pa"] = res.scales.sigma0;
   j["diameter_m"] = res.scales.diameter;
-  j["viscosity_pa_s"] = c.flow.viscosity;
+  j["viscosity_Pa_s"] = c.flow.viscosity;
   j["aperture_star"] = res.aperture_star;
   j["aspect"] = res.aspect;
   // the closed form is the band's: a disc run has none
@@ -333,14 +333,14 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
   j["height_equivalent_m"] = perm.height_equivalent;
   j["porosity_pfv"] = perm.porosity;
   j["porosity_note"] = {
-      {"initial_porosity, final_porosity, levels.csv porosity",
+      {"initial_porosity_volume, final_porosity_volume, levels.csv porosity_volume",
        "slab porosity of the band above the inlet (measure.region_width), measure.exclude_bottom D above the bottom "
        "to measure.exclude_top D below the bed height"},
       {"porosity_pfv", "pore model: fluid volume / volume of all pores, bottom to the top plane (the surface region "
                        "included)"},
       {"levels.csv porosity_laguerre", "mean Laguerre-cell porosity of the particles in the same band"}};
-  j["initial_porosity"] = sum.initial_porosity;
-  j["final_porosity"] = sum.final_porosity;
+  j["initial_porosity_volume"] = sum.initial_porosity;
+  j["final_porosity_volume"] = sum.final_porosity;
   j["initial_height_m"] = sum.initial_height;
   j["final_height_m"] = sum.final_height;
   j["peak_p_star"] = peak;

@@ -1,20 +1,16 @@
 #include "coupling/records.hpp"
 
+#include "io/columns.hpp"
+
 namespace fluidize::coupling {
 
 const std::vector<std::string>& level_columns() {
-  static const std::vector<std::string> c = {
-      "q_star", "Q",        "p_star",  "p_star_std", "p_inlet_pa", "qk_star", "height",
-      "porosity", "steady", "sim_time_s", "wall_time_s", "level", "direction", "steps", "qk_pfv_star",
-      "p_star_sem", "oscillation_period_s", "extended",
-      "porosity_laguerre", "cavity_height", "regime", "bubbling", "cavity_height_motion"};
+  static const std::vector<std::string> c = io::columns::levels().names();
   return c;
 }
 
 const std::vector<std::string>& series_columns() {
-  static const std::vector<std::string> c = {"time_s", "level", "Q", "q_star", "p_inlet_pa",
-                                             "p_star", "height", "kinetic_energy_j",
-                                             "column_peak_height", "column_peak_porosity"};
+  static const std::vector<std::string> c = io::columns::series().names();
   return c;
 }
 

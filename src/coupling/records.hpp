@@ -1,24 +1,9 @@
 // Output tables of an injection run.
 //
-// levels.csv — one row per flux level, written (and made visible) as soon as the level ends:
-//   q_star, Q [m³/s], p_star (mean over the level's last window), p_star_std, p_inlet_pa [Pa],
-//   qk_star (q*_k with K from the current mean porosity above the inlet, Kozeny–Carman),
-//   height [m], porosity (mean over the band above the inlet), steady (1 steady, 0 capped),
-//   sim_time_s (simulated time at the end of the level), wall_time_s (since the run started),
-//   then level (index), direction (+1 up, −1 down, 0 flat), steps (DEM steps so far),
-//   qk_pfv_star (q*_k with the PFV permeability of the initial packing, Scales::kc_factor),
-//   p_star_sem (standard error of p*: four batches of the last window, or the whole-period
-//   batches of a level held on for it, coupling/schedule.hpp), oscillation_period_s (period of
-//   the inlet pressure in the level, 0 when none was found), extended (1 when held beyond
-//   schedule.max_duration until p_star_sem <= schedule.sem_bound),
-//   then the level-end measures (measure.fields; -1 when off): porosity_laguerre (Laguerre cell
-//   porosity of the particles in the band above the inlet, beside the slab `porosity`),
-//   cavity_height (H_c / H, the sigma'_yy criterion), regime (0 static/expansion, 1 cavity,
-//   2 chimney), bubbling (0/1), cavity_height_motion (H_c / H by the grain-motion criterion).
-// series.csv — one row every output.series_interval steps:
-//   time_s, level, Q, q_star, p_inlet_pa, p_star, height, kinetic_energy_j, then column_peak_height
-//   [m] and column_peak_porosity: the slab of largest porosity in the band above the inlet (slabs
-//   of one D; -1 when measure.fields is off), whose rise marks bubbles.
+// levels.csv — one row per flux level, written (and made visible) as soon as the level ends;
+// series.csv — one row every output.series_interval steps. Their columns, units and definitions
+// are io::columns::levels() and io::columns::series() (io/columns.hpp, docs/outputs.md); the
+// records below hold the values in that order (level_values, series_values).
 #pragma once
 
 #include <filesystem>

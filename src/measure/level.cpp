@@ -12,6 +12,7 @@
 #include "analytic/regime.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "io/columns.hpp"
 #include "io/csv.hpp"
 #include "measure/bed.hpp"
 #include "pfv/types.hpp"
@@ -220,7 +221,7 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
 
   m.fields = {
       {"solid_fraction", "-", solid},
-      {"porosity", "-", porosity},
+      {"porosity_coarse", "-", porosity},
       {"porosity_laguerre", "-", lag},
       {"sigma_xx", "Pa", slice(dens, 0)},
       {"sigma_yy", "Pa", syy},
@@ -238,7 +239,7 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
   if (disc) {
     m.fields.push_back({"sigma_yy_slab", "Pa", syy_slab});
     m.fields.push_back({"speed_slab", "m/s", speed_slab});
-    m.fields.push_back({"porosity_slab", "-", porosity_slab});
+    m.fields.push_back({"porosity_coarse_slab", "-", porosity_slab});
   }
   m.zone_field = zone_field_name(s.shape);
   m.motion_field = motion_field_name(s.shape);
@@ -354,8 +355,16 @@ Reference reference_of(const LevelMeasures& start) {
 }
 
 void write_fields_csv(const std::filesystem::path& path, const LevelMeasures& m) {
-  std::vector<std::string> head = {"i", "j", "x", "y", "x_star", "y_star"};
-  for (const auto& f : m.fields) head.push_back(f.name);
+  // the grid columns, then each map under its name and unit (io/columns.hpp: measure_fields)
+  const io::ColumnTable& dict = io::columns::measure_fields();
+  std::vector<std::string> head(6);
+  std::transform(dict.columns.begin(), dict.columns.begin() + 6, head.begin(),
+                 [](const io::Column& c) { return std::string(c.name); });
+  for (const auto& f : m.fields) {
+    head.push_back(f.name + io::unit_suffix(f.unit));
+    if (!dict.find(head.back()))
+      throw std::logic_error("write_fields_csv: map " + head.back() + " is not in io::columns::measure_fields()");
+  }
   io::CsvWriter csv(path, head);
   const GridSpec& g = m.grid;
   std::vector<double> row(head.size());
@@ -375,12 +384,7 @@ void write_fields_csv(const std::filesystem::path& path, const LevelMeasures& m)
 }
 
 const std::vector<std::string>& summary_columns() {
-  static const std::vector<std::string> c = {
-      "level", "q_star", "direction", "p_star", "p_star_std", "p_fluctuation", "qk_pfv_star", "height", "porosity",
-      "porosity_laguerre", "porosity_bulk", "cavity_height", "regime", "bubbling", "bubble_rises", "fluidized_fraction",
-      "column_peak_height", "column_peak_porosity", "cavity_analytic", "cavity_analytic_k0",
-      "p_error_inlet_max", "p_error_far_mean", "time_s",
-      "cavity_height_m", "cavity_height_motion", "cavity_height_motion_m", "regime_motion"};
+  static const std::vector<std::string> c = io::columns::measure_summary().names();
   return c;
 }
 

@@ -82,8 +82,8 @@ def report(d, plateau_from):
             ps = [r["p_star"] for r in pdown]
             print(f"   plateau down (q* >= {plateau_from:g}, {len(ps)} levels): mean {st.mean(ps):.3f} "
                   f"min {min(ps):.3f} max {max(ps):.3f}")
-    print(f"   porosity above inlet: start {sm['initial_porosity']:.3f} (first level {up[0]['porosity']:.3f}),"
-          f" end {sm['final_porosity']:.3f} (last level {rows[-1]['porosity']:.3f})")
+    print(f"   porosity above inlet: start {sm['initial_porosity_volume']:.3f} (first level {up[0]['porosity_volume']:.3f}),"
+          f" end {sm['final_porosity_volume']:.3f} (last level {rows[-1]['porosity_volume']:.3f})")
 
 
 def collapse(ref, dirs, plateau_from):
@@ -110,7 +110,7 @@ def collapse(ref, dirs, plateau_from):
                 groups["down below plateau"].append(dev)
             else:
                 groups["up, peak to plateau"].append(dev)
-        print(f"   {d} (mu = {sm['viscosity_pa_s']:g}):")
+        print(f"   {d} (mu = {sm['viscosity_Pa_s']:g}):")
         for g, v in groups.items():
             if v:
                 n10 = sum(1 for x in v if abs(x) <= 0.10)

@@ -73,14 +73,14 @@ def measured(out, manifest):
         if rows:
             first, exp = rows[0], nearest(rows, 0.00095)
             m["porosity_expansion"] = "{:.3f} -> {:.3f} (bulk, q* {:.2e} -> {:.2e}); above the inlet {:.3f} -> {:.3f}".format(
-                float(first["porosity_bulk"]), float(exp["porosity_bulk"]), float(first["q_star"]),
+                float(first["porosity_laguerre_bulk"]), float(exp["porosity_laguerre_bulk"]), float(first["q_star"]),
                 float(exp["q_star"]), float(first["porosity_laguerre"]), float(exp["porosity_laguerre"]))
             last = rows[-1]
             m["porosity_after_cycle"] = "{:.3f} (Laguerre, band above the inlet, q* = {:g})".format(
                 float(last["porosity_laguerre"]), float(last["q_star"]))
             ch = nearest(rows, 0.00145)
             m["bubble_porosity"] = "{:.2f} at y/H = {:.2f} (column peak, q* = {:.2e})".format(
-                float(ch["column_peak_porosity"]), float(ch["column_peak_height"]) / float(ch["height"]),
+                float(ch["column_peak_porosity_volume"]), float(ch["column_peak_height_m"]) / float(ch["height_m"]),
                 float(ch["q_star"]))
         for k, key in (("cavity_onset_q_star", "cavity_q_star_a0.1"), ("chimney_q_star", "chimney_q_star_a0.1")):
             if info.get(k) is not None:
@@ -133,7 +133,7 @@ def measured(out, manifest):
         wide = [r for r in m["aperture_rows"] if float(r["a_star"]) >= 0.8]
         if wide:
             m["wide_plateau_p_star"] = ", ".join(f"a*={float(r['a_star']):.1f}: {num(r['plateau_p_star'])}"
-                                                 f" ± {num(r['plateau_err'], 2)}" for r in wide)
+                                                 f" ± {num(r['plateau_p_star_err'], 2)}" for r in wide)
     if "diagram_rows" in m:
         rows = [r for r in m["diagram_rows"] if r["chimney_q_star"] not in ("", "nan")]
         rows = [r for r in rows if not math.isnan(float(r["chimney_q_star"]))]

@@ -82,7 +82,7 @@ TEST(AnalyticCli, FieldWritesCsvAndJson) {
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_EQ(rows, 66) << "nx * ny rows";
   const auto j = nlohmann::json::parse(std::ifstream(out / "field.json"));
-  EXPECT_NEAR(j.at("qk").get<double>(), 1.0, 1e-15) << "summary echoes q*_k";
+  EXPECT_NEAR(j.at("qk_star").get<double>(), 1.0, 1e-15) << "summary echoes q*_k";
   EXPECT_GT(j.at("inlet_p_star").get<double>(), 0.6) << "inlet p* above the homogeneous value H/l";
 }
 
@@ -90,6 +90,6 @@ TEST(AnalyticCli, ThresholdsJson) {
   const CliRun r = run("analytic thresholds --aperture 1 --aspect 0.5 --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_NEAR(j.at("cavity_qk").get<double>(), 2.0, 1e-9) << "a* = 1: q*_k = l/H";
-  EXPECT_NEAR(j.at("chimney_qk").get<double>(), 2.0, 1e-9) << "a* = 1: q*_k = l/H";
+  EXPECT_NEAR(j.at("cavity_qk_star").get<double>(), 2.0, 1e-9) << "a* = 1: q*_k = l/H";
+  EXPECT_NEAR(j.at("chimney_qk_star").get<double>(), 2.0, 1e-9) << "a* = 1: q*_k = l/H";
 }

@@ -42,3 +42,15 @@ set_tests_properties(cli.interrupt PROPERTIES LABELS "smoke;cli" TIMEOUT 900)
 # Every figure script answers --help (exit 0, its usage).
 add_test(NAME cli.plot_help COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_help.sh /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/plot)
 set_tests_properties(cli.plot_help PROPERTIES LABELS "unit;cli" TIMEOUT 300)
+
+# The column dictionary in docs/outputs.md is the code's (`fluidize columns`), and the committed
+# study tables' headers are documented there.
+add_test(NAME cli.columns_doc
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/columns_doc.py $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.columns_doc PROPERTIES LABELS "unit;cli" TIMEOUT 60)
+
+# tools/rename_columns.py brings the old headers onto exactly the dictionary.
+add_test(NAME cli.rename_columns
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/rename_columns_check.py $<TARGET_FILE:fluidize>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/rename_columns)
+set_tests_properties(cli.rename_columns PROPERTIES LABELS "unit;cli" TIMEOUT 60)

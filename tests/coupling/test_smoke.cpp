@@ -58,7 +58,7 @@ TEST(InjectSmoke, StudySmokeRunWritesCompleteOutputs) {
   std::ifstream in(o.out / "levels.csv");
   std::string header;
   std::getline(in, header);
-  EXPECT_EQ(header.rfind("q_star,Q,p_star,p_star_std,p_inlet_pa,qk_star,height,porosity,steady,sim_time_s,wall_time_s", 0), 0u)
+  EXPECT_EQ(header.rfind("q_star,Q_m3_per_s,p_star,p_star_std,p_inlet_Pa,qk_star,height_m,porosity_volume,steady,sim_time_s,wall_time_s", 0), 0u)
       << "levels.csv column order of the issue";
   for (const auto& r : levels) {
     EXPECT_TRUE(std::isfinite(r.p_star) && std::isfinite(r.qk_star) && std::isfinite(r.porosity)) << "no NaN";

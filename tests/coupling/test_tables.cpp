@@ -149,3 +149,34 @@ TEST(ParamTables, DriftedKeysHaveOneDefaultAndOneRange) {
       << "particles.density has no arbitrary cap (the old inject one was 1e5): (0, inf) as the engine";
   EXPECT_NE(scenario_message("[particles]\ndensity = 0\n").find(spec(d, "particles.density").rule()), std::string::npos);
 }
+
+// One column dictionary (io/columns.hpp): the records and rows the writers produce have one value
+// per dictionary column, in its order.
+#include "coupling/records.hpp"
+#include "io/columns.hpp"
+#include "io/snapshot.hpp"
+
+TEST(OutputColumns, RecordsFillEveryDictionaryColumn) {
+  coupling::LevelRecord lr;
+  lr.p_inlet_pa = 123.0;
+  lr.height = 0.05;
+  EXPECT_EQ(coupling::level_values(lr).size(), io::columns::levels().columns.size());
+  EXPECT_EQ(coupling::level_columns(), io::columns::levels().names());
+  const auto lv = coupling::level_values(lr);
+  const auto& names = coupling::level_columns();
+  auto at = [&](const std::vector<double>& v, const std::vector<std::string>& n, const std::string& name) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      if (n[i] == name) return v[i];
+    return -999.0;
+  };
+  EXPECT_EQ(at(lv, names, "p_inlet_Pa"), 123.0) << "p_inlet_Pa holds the inlet pressure";
+  EXPECT_EQ(at(lv, names, "height_m"), 0.05) << "height_m holds the height";
+  coupling::SeriesRecord sr;
+  sr.kinetic_energy_j = 7.0;
+  EXPECT_EQ(coupling::series_values(sr).size(), io::columns::series().columns.size());
+  EXPECT_EQ(at(coupling::series_values(sr), coupling::series_columns(), "kinetic_energy_J"), 7.0);
+  measure::LevelMeasures m;
+  io::Snapshot s;
+  EXPECT_EQ(measure::summary_row(m, s, 0, 0.0, false).size(), io::columns::measure_summary().columns.size());
+  EXPECT_EQ(measure::summary_columns(), io::columns::measure_summary().names());
+}

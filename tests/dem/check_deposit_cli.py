@@ -45,7 +45,7 @@ check(lines[0].startswith("# fluidize packing v1 period_x="), "packing header li
 check(lines[1] == "x,y,z,radius", "packing column line")
 check(len(lines) == N + 2, "one packing row per sphere")
 series = open(os.path.join(out, "series.csv")).read().splitlines()
-check(series[0].startswith("phase,step,time_s,kinetic_J"), "series header")
+check(series[0].startswith("phase,step,time_s,kinetic_energy_J"), "series header")
 check(len(series) > 3, "series has rows")
 
 pvd = ET.parse(os.path.join(out, "vtk", "deposit.pvd")).getroot()

@@ -1,2 +1,3 @@
 fluidize_add_test(io_tests SOURCES test_scenario.cpp test_packing_file.cpp test_csv_vtk.cpp test_snapshot.cpp
+                          test_columns.cpp
                   LIBS fluidize_io LABELS "unit;io")

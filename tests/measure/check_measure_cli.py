@@ -52,15 +52,15 @@ p = run(["inject", os.path.join(src, "studies/inject/smoke.toml"), "--out", runs
 check(p.returncode == 0, "inject smoke exits 0 (%s)" % p.stderr[-300:])
 levels = table(os.path.join(runs, "levels.csv"))
 check(len(levels) == 6, "six levels in levels.csv")
-for col in ("porosity_laguerre", "cavity_height", "regime", "bubbling", "cavity_height_motion"):
+for col in ("porosity_laguerre", "cavity_ratio", "regime", "bubbling", "cavity_ratio_motion"):
     check(col in levels[0], "levels.csv has column " + col)
 for r in levels:
-    check(abs(float(r["porosity_laguerre"]) - float(r["porosity"])) < 0.01,
+    check(abs(float(r["porosity_laguerre"]) - float(r["porosity_volume"])) < 0.01,
           "level %s: Laguerre porosity %s within 0.01 of the slab porosity %s above the inlet"
-          % (r["level"], r["porosity_laguerre"], r["porosity"]))
+          % (r["level"], r["porosity_laguerre"], r["porosity_volume"]))
     check(r["regime"] in ("0", "1", "2"), "level %s: regime code %s" % (r["level"], r["regime"]))
 series = table(os.path.join(runs, "series.csv"))
-check("column_peak_height" in series[0] and float(series[-1]["column_peak_height"]) > 0,
+check("column_peak_height_m" in series[0] and float(series[-1]["column_peak_height_m"]) > 0,
       "series.csv has the column porosity peak")
 
 out = os.path.join(work, "m")
@@ -82,8 +82,8 @@ for a, b in zip(mine, theirs):
             print("   differ: level %s %s: %s vs %s" % (a["level"], k, a[k], b[k]))
 check(same, "the verb's measures on the saved snapshots equal inject's level-end measures")
 fields = table(os.path.join(out, "fields_0003.csv"))
-for col in ("x_star", "y_star", "porosity", "porosity_laguerre", "sigma_yy", "sigma_yy_mean", "sigma_ratio",
-            "fluidized", "pressure", "p_error", "sigma_star_analytic", "velocity_y"):
+for col in ("x_m", "y_m", "x_star", "y_star", "porosity_coarse", "porosity_laguerre", "sigma_yy_Pa", "sigma_yy_mean_Pa",
+            "sigma_ratio", "fluidized", "pressure_Pa", "p_error", "sigma_star_analytic", "velocity_y_m_per_s"):
     check(col in fields[0], "fields_0003.csv has column " + col)
 try:
     import vtk

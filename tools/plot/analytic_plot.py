@@ -99,10 +99,10 @@ def plot_fields(args):
         ax.set_aspect(aspect)
         ax.set_xlabel("$x^* = x/l$ [-]")
         ax.set_ylabel("$y^* = y/H$ [-]")
-        hc = meta.get("cavity_height", 0.0)
+        hc = meta.get("cavity_ratio", 0.0)
         regime = "static/expansion" if hc <= 0 else ("chimney" if hc >= 1 else f"cavity, $H_c/H$ = {hc:.2f}")
-        ax.set_title(f"({chr(97 + k)}) $a^*$ = {meta['aperture']:g}, $q^*$ = {meta['qstar']:.5f}, "
-                     f"$q^*_k$ = {meta['qk']:.3f}\n{regime}; inlet $p^*$ = {meta['inlet_p_star']:.3f}", fontsize=9)
+        ax.set_title(f"({chr(97 + k)}) $a^*$ = {meta['aperture']:g}, $q^*$ = {meta['q_star']:.5f}, "
+                     f"$q^*_k$ = {meta['qk_star']:.3f}\n{regime}; inlet $p^*$ = {meta['inlet_p_star']:.3f}", fontsize=9)
         ax.axvspan(-meta["aperture"] / 2, meta["aperture"] / 2, ymin=0, ymax=0.025, color="orange")
     if quantity != "p":  # one shared scale: the sign of sigma'* is the point of figure 5
         cb = fig.colorbar(cs, ax=axes.ravel().tolist(), shrink=0.85, format="%.2f", pad=0.02)
@@ -121,8 +121,8 @@ def plot_diagram(args):
     f = read_csv(os.path.join(d, "diagram.csv"))
     meta = read_json(os.path.join(d, "diagram.json"))
     a = f["a_star"]
-    cav = f["cavity_qstar"]
-    chi = f["chimney_qstar"]
+    cav = f["cavity_q_star"]
+    chi = f["chimney_q_star"]
     top = 1.25 * chi.max()
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     ax.fill_between(a, 0, cav, color="#cfe3f3", label="static / expansion")
@@ -152,14 +152,14 @@ def plot_cavity(args):
         meta = read_json(os.path.join(d, "cavity.json"))
         metas.append(meta)
         if meta["geometry"] == "band":
-            ax.plot(f["qstar"], f["Hc_over_H"], "-", lw=1.8, label=f"band, $a^*$ = {meta['aperture']:g}")
+            ax.plot(f["q_star"], f["cavity_ratio"], "-", lw=1.8, label=f"band, $a^*$ = {meta['aperture']:g}")
             ax.set_xlabel("normalised flux $q^* = q\\mu/(D^2\\sigma'_0)$ [-]")
             k0 = meta["kappa0"]
             if len(metas) == 1:
                 top = ax.secondary_xaxis("top", functions=(lambda q, k0=k0: q / k0, lambda qk, k0=k0: qk * k0))
                 top.set_xlabel("$q^*_k = q^*/\\kappa_0$ [-]")
         else:
-            ax.plot(f["Q_m3_per_s"] * 1e6, f["Hc_over_H"], "-", lw=1.8,
+            ax.plot(f["Q_m3_per_s"] * 1e6, f["cavity_ratio"], "-", lw=1.8,
                     label=f"disc d = {meta['d'] * 1e3:g} mm in {meta['L']:g} x {meta['S']:g} x {meta['H']:g} m box")
             ax.axvline(meta["cavity_Q"] * 1e6, color="b", ls=":", lw=1)
             ax.axvline(meta["chimney_Q"] * 1e6, color="r", ls=":", lw=1)

@@ -23,12 +23,12 @@ def main():
     except OSError as e:
         print("deposit_series.py: SERIES = %s: %s" % (a.series, e.strerror), file=sys.stderr)
         sys.exit(2)
-    if not rows or "kinetic_J" not in rows[0]:
+    if not rows or "kinetic_energy_J" not in rows[0]:
         print("deposit_series.py: SERIES = %s: not a fluidize deposit series.csv" % a.series, file=sys.stderr)
         sys.exit(2)
     t = [float(r["time_s"]) for r in rows]
-    ke = [max(float(r["kinetic_J"]), 1e-30) for r in rows]
-    ket = [max(float(r["kinetic_translation_J"]), 1e-30) for r in rows]
+    ke = [max(float(r["kinetic_energy_J"]), 1e-30) for r in rows]
+    ket = [max(float(r["kinetic_energy_translation_J"]), 1e-30) for r in rows]
     unb = [(float(r["unbalanced"]) if float(r["unbalanced"]) > 0 else float("nan")) for r in rows]
     h = [float(r["height_m"]) for r in rows]
     top = [float(r["top_m"]) for r in rows]

@@ -27,7 +27,7 @@ def main(run, analytic, png):
         sm = json.load(f)
     with open(analytic) as f:
         an = json.load(f)
-    q = [float(r["Q"]) for r in rows]
+    q = [float(r["Q_m3_per_s"]) for r in rows]
     p = [float(r["p_star"]) for r in rows]
     top = max(range(len(q)), key=lambda i: q[i]) if q else 0
     fig, ax = plt.subplots(figsize=(6, 4.5))
@@ -35,7 +35,7 @@ def main(run, analytic, png):
     if len(q) > top + 1:
         ax.plot(q[top:], p[top:], "s--", ms=3, label="DEM-PFV, decreasing Q")
     qmax = max(q) if q else 1.0
-    slope = an["inlet_Pa_per_m3s"] / sm["sigma0_pa"]
+    slope = an["inlet_Pa_per_m3s"] / sm["sigma0_Pa"]
     ax.plot([0, qmax], [0, slope * qmax], "r-", lw=1, label="analytic disc model, frozen layer")
     for key, style in (("cavity_Q", ":"), ("chimney_Q", "-.")):
         if an.get(key, 0) and an[key] < 1.5 * qmax:

@@ -56,7 +56,7 @@ def main(png, runs):
             an = json.load(f)
         rows = read_rows(os.path.join(run, "measure", "measure.csv"))
         # Q of every level from levels.csv (measure.csv holds q*)
-        levels = {int(float(r["level"])): float(r["Q"]) for r in read_rows(os.path.join(run, "levels.csv"))}
+        levels = {int(float(r["level"])): float(r["Q_m3_per_s"]) for r in read_rows(os.path.join(run, "levels.csv"))}
         for r in rows:
             r["q"] = levels[int(float(r["level"]))]
         rows = [r for r in rows if r["q"] > 0]
@@ -67,7 +67,7 @@ def main(png, runs):
             for r in read_rows(acsv):
                 if float(r["Q_m3_per_s"]) > 0:
                     aq.append(float(r["Q_m3_per_s"]))
-                    ah.append(float(r["Hc_over_H"]))
+                    ah.append(float(r["cavity_ratio"]))
         name = "{} ({} beads, D = {:.0f} mm, H0 = {:.1f} D)".format(
             os.path.basename(os.path.normpath(run)), sm["particles"], 1e3 * sm["diameter_m"],
             h0 / sm["diameter_m"])

@@ -45,13 +45,13 @@ def main():
         if label is None:
             with open(os.path.join(d, "summary.json")) as f:
                 sm = json.load(f)
-            label = "mu={:g}, D={:.4f} m, a*={:.2f}".format(sm["viscosity_pa_s"], sm["diameter_m"], sm["aperture_star"])
+            label = "mu={:g}, D={:.4f} m, a*={:.2f}".format(sm["viscosity_Pa_s"], sm["diameter_m"], sm["aperture_star"])
         q = [float(r["q_star"]) for r in rows]
         axs[0].plot(q, [float(r["p_star"]) for r in rows], "o-", ms=3, label=label)
         if a.right == "pq":
-            axs[1].plot([float(r["Q"]) for r in rows], [float(r["p_inlet_pa"]) for r in rows], "o-", ms=3, label=label)
+            axs[1].plot([float(r["Q_m3_per_s"]) for r in rows], [float(r["p_inlet_Pa"]) for r in rows], "o-", ms=3, label=label)
         else:
-            axs[1].plot(q, [float(r["porosity"]) for r in rows], "o-", ms=3, label=label)
+            axs[1].plot(q, [float(r["porosity_volume"]) for r in rows], "o-", ms=3, label=label)
     if a.peak_band:
         axs[0].axhspan(1.0, 1.25, color="0.9", zorder=0, label="issue 5 band 1.0-1.25")
         axs[0].axhline(1.10, color="k", ls="--", lw=0.8, label="paper peak 1.10")

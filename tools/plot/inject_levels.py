@@ -43,7 +43,7 @@ def main(out):
     q, p, e = lv["q_star"], lv["p_star"], lv["p_star_std"]
     up, down = branches(q)
     title = "a* = {:.2f}, H/l = {:.2f}, mu = {:g} Pa s, {} spheres".format(
-        sm["aperture_star"], sm["aspect"], sm["viscosity_pa_s"], sm["particles"])
+        sm["aperture_star"], sm["aspect"], sm["viscosity_Pa_s"], sm["particles"])
 
     fig, ax = plt.subplots(figsize=(6, 4.5))
     ax.errorbar([q[i] for i in up], [p[i] for i in up], yerr=[e[i] for i in up], fmt="o-", ms=3,
@@ -87,7 +87,7 @@ def main(out):
             axs[0].set_ylabel("p*")
             axs[1].plot(se["time_s"], se["q_star"], lw=0.8)
             axs[1].set_ylabel("q*")
-            axs[2].plot(se["time_s"], se["height"], lw=0.8)
+            axs[2].plot(se["time_s"], se["height_m"], lw=0.8)
             axs[2].set_ylabel("height [m]")
             axs[2].set_xlabel("simulated time [s]")
             fig.tight_layout()

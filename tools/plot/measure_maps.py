@@ -56,9 +56,9 @@ class Fields:
         xs = t["x_star"][order].reshape(self.ny, self.nx)[0]
         self.roll = -int(np.argmin(xs))
         self.t = {k: np.roll(v[order].reshape(self.ny, self.nx), self.roll, axis=1) for k, v in t.items()}
-        y, ys = self.t["y"][:, 0], self.t["y_star"][:, 0]
+        y, ys = self.t["y_m"][:, 0], self.t["y_star"][:, 0]
         self.height = float(np.median(y[ys > 0] / ys[ys > 0]))
-        self.hx = float(np.diff(np.sort(np.unique(t["x"])))[0]) if self.nx > 1 else 1.0
+        self.hx = float(np.diff(np.sort(np.unique(t["x_m"])))[0]) if self.nx > 1 else 1.0
         self.hy = float(y[1] - y[0]) if self.ny > 1 else 1.0
 
     def __getitem__(self, k):
@@ -72,15 +72,15 @@ class Fields:
         xc = self.t["x_star"][0]
         dx = 1.0 / self.nx
         xe = np.concatenate([xc - 0.5 * dx, [xc[-1] + 0.5 * dx]])
-        yc = self.t["y"][:, 0]
+        yc = self.t["y_m"][:, 0]
         ye = np.concatenate([yc - 0.5 * self.hy, [yc[-1] + 0.5 * self.hy]]) / h0
         return xe, ye
 
     def centres(self, h0):
-        return self.t["x_star"][0], self.t["y"][:, 0] / h0
+        return self.t["x_star"][0], self.t["y_m"][:, 0] / h0
 
     def in_bed(self):
-        return self.t["y"] <= self.height
+        return self.t["y_m"] <= self.height
 
 
 def pick(summary, q, branch_up=True):
@@ -152,16 +152,16 @@ def zone_figure(mdir, start, panels, threshold, name):
 
 
 def cavity_figure(mdir, s, name):
-    q, hc, d = s["q_star"], s["cavity_height"], s["direction"]
+    q, hc, d = s["q_star"], s["cavity_ratio"], s["direction"]
     fig, ax = plt.subplots(figsize=(6, 4.2))
     up = d > 0
     ax.plot(q[up], hc[up], "o-", ms=3, label="DEM-PFV, increasing flux")
     if (~up).any():
         ax.plot(q[~up], hc[~up], "s--", ms=3, label="DEM-PFV, decreasing flux")
-    if "cavity_analytic" in s and s["cavity_analytic"].max() > 0:
-        ax.plot(q[up], s["cavity_analytic"][up], "-", color="tab:red", lw=1,
+    if "cavity_ratio_analytic" in s and s["cavity_ratio_analytic"].max() > 0:
+        ax.plot(q[up], s["cavity_ratio_analytic"][up], "-", color="tab:red", lw=1,
                 label="closed form, K of the current porosity above the inlet")
-        ax.plot(q[up], s["cavity_analytic_k0"][up], ":", color="tab:red", lw=1, label="closed form, K of the initial layer")
+        ax.plot(q[up], s["cavity_ratio_analytic_k0"][up], ":", color="tab:red", lw=1, label="closed form, K of the initial layer")
     ax.set_xlabel("q*")
     ax.set_ylabel("H_c / H")
     ax.set_ylim(-0.03, 1.05)
@@ -283,9 +283,9 @@ def main():
     last = len(s["level"]) - 1
     note = "per-particle porosity 1 - V_sphere / V_Laguerre cell, Gaussian average (w = {}); top fringe: " \
            "surface cells reach the top plane (artifact)".format("{:g} D".format(width) if width else "?")
-    bulk = lambda i: "bulk {:.3f}".format(s["porosity_bulk"][i])  # noqa: E731
+    bulk = lambda i: "bulk {:.3f}".format(s["porosity_laguerre_bulk"][i])  # noqa: E731
     porosity_figure(mdir, start, [(start, "static, q* = 0 (start), " + "bulk {:.3f}".format(
-        float(np.mean(start["porosity_laguerre"][(start["y"] > 0.05 * h0) & (start["y"] < 0.85 * h0)])))),
+        float(np.mean(start["porosity_laguerre"][(start["y_m"] > 0.05 * h0) & (start["y_m"] < 0.85 * h0)])))),
                                   (fields_of(mdir, s, ie), level_title(s, ie) + ", " + bulk(ie))],
                     0.33, 0.40, "porosity_expansion.png", note + "; narrow scale")
     porosity_figure(mdir, start, [(start, "static, q* = 0 (start)"),

@@ -55,9 +55,9 @@ class Run:
             self.summary = json.load(f)
         r = self.rows
         self.q = col(r, "q_star")
-        self.Q = col(r, "Q_m3_s", "Q")
+        self.Q = col(r, "Q_m3_per_s")
         self.p = col(r, "p_star")
-        self.P = col(r, "p_inlet_Pa", "p_inlet_pa")
+        self.P = col(r, "p_inlet_Pa")
         self.err = col(r, "p_star_sem", default=float("nan"))
         if all(math.isnan(e) for e in self.err):
             self.err = col(r, "p_star_std")
@@ -65,7 +65,7 @@ class Run:
         self.qk = col(r, "qk_star")
         self.qk_pfv = col(r, "qk_pfv_star", default=float("nan"))
         self.regime = col(r, "regime", default=-1)
-        self.cavity = col(r, "cavity_height", default=float("nan"))
+        self.cavity = col(r, "cavity_ratio", default=float("nan"))
         self.extended = col(r, "extended", default=0)
         top = max(range(len(self.q)), key=lambda i: self.q[i]) if self.q else -1
         self.up = list(range(top + 1))
@@ -185,7 +185,7 @@ def pressure_comparison(a):
     ax.legend(fontsize=8)
     fig.tight_layout()
     table = [[r.q[i], qk_const[i], r.qk_pfv[i], r.p[i], slope * qk_const[i]] for i in up]
-    save(fig, a.out, table, ["q_star", "qk_constant", "qk_updated", "p_star", "p_star_analytic_constant"])
+    save(fig, a.out, table, ["q_star", "qk_star_constant", "qk_star_updated", "p_star", "p_star_analytic_constant"])
 
 
 def sensitivity_curves(a):
@@ -211,7 +211,7 @@ def sensitivity_curves(a):
         ax.set_title(f"({t})", fontsize=9, loc="left")
     fig.suptitle("sensitivity_curves: a* = 0.1, increasing flux; (a, c) dimensionless, (b, d) physical units")
     fig.tight_layout()
-    save(fig, a.out, table, ["group", "value", "peak_p_star", "peak_q_star", "peak_p_inlet_Pa", "peak_Q_m3_s"])
+    save(fig, a.out, table, ["group", "value", "peak_p_star", "peak_q_star", "peak_p_inlet_Pa", "peak_Q_m3_per_s"])
 
 
 def dimensionless_aperture_curves(a):
@@ -232,15 +232,15 @@ def dimensionless_aperture_curves(a):
     ax.set_title("dimensionless_aperture_curves: increasing flux", fontsize=9)
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
-    save(fig, a.out, table, ["a_star", "peak_p_star", "peak_q_star", "plateau_p_star", "plateau_err", "plateau_levels"])
+    save(fig, a.out, table, ["a_star", "peak_p_star", "peak_q_star", "plateau_p_star", "plateau_p_star_err", "plateau_levels"])
 
 
 def read_diagram(d):
     f = read_csv(os.path.join(d, "diagram.csv"))
     with open(os.path.join(d, "diagram.json")) as fh:
         meta = json.load(fh)
-    return ([float(r["a_star"]) for r in f], [float(r["cavity_qstar"]) for r in f],
-            [float(r["chimney_qstar"]) for r in f], meta)
+    return ([float(r["a_star"]) for r in f], [float(r["cavity_q_star"]) for r in f],
+            [float(r["chimney_q_star"]) for r in f], meta)
 
 
 def DEM_diagram(a):
