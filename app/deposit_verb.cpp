@@ -33,8 +33,8 @@ io::VtkPolyData particles_vtk(const dem::System& sys) {
   io::VtkPolyData d;
   const std::size_t n = sys.size();
   d.points.assign(sys.positions().begin(), sys.positions().end());
-  io::VtkArray id{"id", 1, {}}, rad{"radius", 1, {}}, vel{"velocity", 3, {}}, spin{"spin", 3, {}},
-      frc{"force", 3, {}}, coord{"coordination", 1, {}};
+  io::VtkArray id{"id", 1, {}}, rad{"radius_m", 1, {}}, vel{"velocity_m_per_s", 3, {}}, spin{"spin_rad_per_s", 3, {}},
+      frc{"force_N", 3, {}}, coord{"coordination", 1, {}};
   rad.values.assign(sys.radii().begin(), sys.radii().end());
   vel.values.reserve(3 * n);
   frc.values.reserve(3 * n);
@@ -47,7 +47,7 @@ io::VtkPolyData particles_vtk(const dem::System& sys) {
   }
   for (int c : sys.contact_counts()) coord.values.push_back(c);
   d.point_data = {id, rad, vel, spin, frc, coord};
-  d.field_data = {{"time", sys.time()}};
+  d.field_data = {{"time_s", sys.time()}};
   return d;
 }
 
@@ -66,7 +66,7 @@ nlohmann::json deposit_summary(const dem::DepositParams& p, const dem::DepositRe
   nlohmann::json j;
   j["fluidize_version"] = kVersion;
   j["N"] = pk.size();
-  j["porosity"] = measure::layer_porosity(pk.centers, pk.radii, pk.period_x, pk.period_z);
+  j["porosity_volume"] = measure::layer_porosity(pk.centers, pk.radii, pk.period_x, pk.period_z);
   j["porosity_note"] = "slab from one mean diameter above the bottom to one below H";
   j["H"] = H;
   j["H_over_D"] = H / D;

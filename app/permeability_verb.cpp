@@ -93,7 +93,7 @@ nlohmann::json permeability_json(const Packing& p, const pfv::PermeabilityResult
   j["fluidize_version"] = kVersion;
   j["K"] = r.K;
   j["kappa0"] = r.kappa0;
-  j["porosity"] = r.porosity;
+  j["porosity_pfv"] = r.porosity;
   j["porosity_note"] =
       "pore model: fluid volume / volume of all pores, from the bottom to the top plane (the free surface "
       "region included, hence above the deposit's slab porosity)";

@@ -640,7 +640,7 @@ PYBIND11_MODULE(fluidize, m) {
         "snapshot"_a, "reference"_a = py::none(), "options"_a = py::dict(),
         "The measures of one level-end snapshot (run/snapshots/level_NNNN.snap): Laguerre porosities, the "
         "coarse-grained maps (fields: name -> ny x nx array on x_m, y_m), per-particle porosity; with the run's "
-        "start snapshot as `reference` also the fluidized zone: regime, cavity_height (Hc/H). `options`: keys of "
+        "start snapshot as `reference` also the fluidized zone: regime, cavity_ratio (Hc/H), cavity_height_m. `options`: keys of "
         "the scenario's [measure] table.");
 
   // --- the driveable coupled run --------------------------------------------------------------

@@ -34,6 +34,8 @@ DIAGRAM = {"cavity_qk": "cavity_qk_star", "chimney_qk": "chimney_qk_star", "cavi
            "chimney_qstar": "chimney_q_star"}
 SUMMARY = {"sigma0_pa": "sigma0_Pa", "viscosity_pa_s": "viscosity_Pa_s", "initial_porosity": "initial_porosity_volume",
            "final_porosity": "final_porosity_volume"}
+# deposit's summary.json (told by its porosity_note about the slab): porosity -> porosity_volume
+DEPOSIT_SUMMARY = {"porosity": "porosity_volume"}
 
 
 def table_of(path):
@@ -83,10 +85,13 @@ def rename_csv(path, names, dry):
 def rename_summary(path, dry):
     with open(path) as f:
         j = json.load(f)
-    if not isinstance(j, dict) or not any(k in j for k in SUMMARY):
+    names = dict(SUMMARY)
+    if isinstance(j, dict) and "slab" in str(j.get("porosity_note", "")):
+        names.update(DEPOSIT_SUMMARY)
+    if not isinstance(j, dict) or not any(k in j for k in names):
         return False
-    out = {SUMMARY.get(k, k): v for k, v in j.items()}
-    print(f"{path}: " + ", ".join(f"{k} -> {SUMMARY[k]}" for k in j if k in SUMMARY))
+    out = {names.get(k, k): v for k, v in j.items()}
+    print(f"{path}: " + ", ".join(f"{k} -> {names[k]}" for k in j if k in names))
     write(path, json.dumps(out, indent=2) + "\n", dry)
     return True
 

@@ -46,13 +46,13 @@ def test_deposit_from_dict_equals_file_plus_overrides(fluidize, tmp_path):
     a = fluidize.deposit(d, tmp_path / "dict", quiet=True)
     b = fluidize.deposit(SMOKE_DEPOSIT, tmp_path / "file", set=SMALL_DEPOSIT, quiet=True)
     assert open(tmp_path / "dict" / "packing.csv").read() == open(tmp_path / "file" / "packing.csv").read()
-    assert a["porosity"] == b["porosity"]
+    assert a["porosity_volume"] == b["porosity_volume"]
 
 
 def test_permeability_equals_cli(fluidize):
     ref = json.loads(cli("permeability", SMOKE_PACKING, "--json").stdout)
     j = fluidize.permeability(SMOKE_PACKING)
-    for k in ("K", "kappa0", "porosity", "cells", "throats", "K_bulk", "inlet_pressure_Pa", "mass_balance_residual"):
+    for k in ("K", "kappa0", "porosity_pfv", "cells", "throats", "K_bulk", "inlet_pressure_Pa", "mass_balance_residual"):
         assert j[k] == ref[k], k
     p = fluidize.read_packing(SMOKE_PACKING)
     ref2 = json.loads(cli("permeability", SMOKE_PACKING, "--viscosity", "0.001", "--json").stdout)

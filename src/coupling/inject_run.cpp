@@ -101,8 +101,8 @@ class FileObserver final : public LoopObserver {
     const auto pos = g.positions();
     d.points.assign(pos.begin(), pos.end());
     const auto rad = g.radii();
-    io::VtkArray r{"radius", 1, {rad.begin(), rad.end()}};
-    io::VtkArray v{"velocity", 3, {}}, ff{"fluid_force", 3, {}};
+    io::VtkArray r{"radius_m", 1, {rad.begin(), rad.end()}};
+    io::VtkArray v{"velocity_m_per_s", 3, {}}, ff{"fluid_force_N", 3, {}};
     for (const auto& x : g.velocities()) v.values.insert(v.values.end(), {x.x, x.y, x.z});
     for (std::size_t i = 0; i < pos.size(); ++i) {
       const Vec3 x = i < fluid_force.size() ? fluid_force[i] : Vec3{};
@@ -112,13 +112,13 @@ class FileObserver final : public LoopObserver {
     for (std::size_t i = 0; i < pos.size(); ++i) id.values.push_back(static_cast<double>(i));
     d.point_data = {id, r, v, ff};
     if (const auto w = g.spins(); w.size() == pos.size()) {
-      io::VtkArray spin{"spin", 3, {}};
+      io::VtkArray spin{"spin_rad_per_s", 3, {}};
       for (const auto& x : w) spin.values.insert(spin.values.end(), {x.x, x.y, x.z});
       d.point_data.push_back(std::move(spin));
     }
     if (pf)  // per-particle Laguerre porosity and Love-Weber stress (measure.fields)
       for (auto& a : measure::particle_vtk_arrays(*pf)) d.point_data.push_back(std::move(a));
-    d.field_data.emplace_back("time", time);
+    d.field_data.emplace_back("time_s", time);
     io::write_vtp(file, d, format);
   }
 

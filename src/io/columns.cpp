@@ -232,11 +232,95 @@ const ColumnTable& permeability_band() {
   return t;
 }
 
+// The VTK files: the arrays of one file (point data, "line data" of the throats, "field data").
+namespace {
+constexpr std::string_view kRadius = "sphere radius";
+constexpr std::string_view kId = "index of the sphere in the run (fixed for the run)";
+constexpr std::string_view kVelocity = "sphere velocity (3 components)";
+constexpr std::string_view kSpin = "sphere angular velocity (3 components)";
+constexpr std::string_view kFluidForce = "force of the fluid on the sphere from the last pressure solve (3 components)";
+constexpr std::string_view kPorosityCell = "porosity of the particle's Laguerre cell, 1 - V_sphere / V_cell (measure.fields)";
+constexpr std::string_view kCellVolume = "volume of the particle's Laguerre cell";
+constexpr std::string_view kStress = "Love-Weber stress of the particle over its cell (9 components, row-major)";
+constexpr std::string_view kSigmaYY = "its yy component (compression positive)";
+constexpr std::string_view kTime = "field data: simulated time of the file";
+}  // namespace
+
+const ColumnTable& particles_vtk() {
+  static const ColumnTable t{"OUT/particles_NNNN.vtp", "inject",
+                             {{"id", "-", kId},
+                              {"radius_m", "m", kRadius},
+                              {"velocity_m_per_s", "m/s", kVelocity},
+                              {"fluid_force_N", "N", kFluidForce},
+                              {"spin_rad_per_s", "rad/s", kSpin},
+                              {"porosity_laguerre", "-", kPorosityCell},
+                              {"cell_volume_m3", "m^3", kCellVolume},
+                              {"stress_Pa", "Pa", kStress},
+                              {"sigma_yy_Pa", "Pa", kSigmaYY},
+                              {"time_s", "s", kTime}}};
+  return t;
+}
+
+const ColumnTable& deposit_vtk() {
+  static const ColumnTable t{"OUT/vtk/deposit_NNNNNNNNN.vtp", "deposit",
+                             {{"id", "-", kId},
+                              {"radius_m", "m", kRadius},
+                              {"velocity_m_per_s", "m/s", kVelocity},
+                              {"spin_rad_per_s", "rad/s", kSpin},
+                              {"force_N", "N", "resultant force on the sphere at the last step (3 components)"},
+                              {"coordination", "-", "number of contacts of the sphere"},
+                              {"time_s", "s", kTime}}};
+  return t;
+}
+
+const ColumnTable& measure_particles_vtk() {
+  static const ColumnTable t{
+      "OUT/measure/particles_NNNN.vtp", "measure",
+      {{"radius_m", "m", kRadius},
+       {"velocity_m_per_s", "m/s", kVelocity},
+       {"mean_velocity_m_per_s", "m/s", "sphere velocity averaged over the snapshot's velocity window"},
+       {"mean_speed_m_per_s", "m/s", "sphere speed averaged over that window"},
+       {"fluid_force_N", "N", kFluidForce},
+       {"porosity_laguerre", "-", kPorosityCell},
+       {"cell_volume_m3", "m^3", kCellVolume},
+       {"stress_Pa", "Pa", kStress},
+       {"sigma_yy_Pa", "Pa", kSigmaYY},
+       {"time_s", "s", kTime},
+       {"q_star", "-", "field data: q* of the level"},
+       {"level", "-", "field data: index of the level"}}};
+  return t;
+}
+
+const ColumnTable& network_vtk() {
+  static const ColumnTable t{
+      "OUT/network_NNNN.vtp, permeability --vtk DIR/pore_network.vtp", "inject, permeability",
+      {{"pressure_Pa", "Pa", "excess pressure of the pore (a point at its weighted circumcentre)"},
+       {"volume_m3", "m^3", "volume of the pore (tetrahedron)"},
+       {"fluid_volume_m3", "m^3", "its fluid volume (the tetrahedron minus the sphere sectors)"},
+       {"kind", "-", "0 interior, 1 bottom, 2 top (p = 0)"},
+       {"conductance_m3_per_Pa_s", "m^3/(Pa s)", "line data: hydraulic conductance of the throat"},
+       {"flux_m3_per_s", "m^3/s", "line data: flux through the throat"},
+       {"top_m", "m", "field data: the top plane of the pore network"}}};
+  return t;
+}
+
+const ColumnTable& pores_vtk() {
+  static const ColumnTable t{"OUT/pores_NNNN.vtu, permeability --vtk DIR/pores.vtu", "inject, permeability",
+                             {{"pressure_Pa", "Pa", "cell data: excess pressure of the pore"},
+                              {"volume_m3", "m^3", "cell data: volume of the tetrahedron"},
+                              {"fluid_volume_m3", "m^3", "cell data: its fluid volume"},
+                              {"kind", "-", "cell data: 0 interior, 1 bottom, 2 top (p = 0)"},
+                              {"pore_id", "-", "cell data: index of the pore (the network file's point)"},
+                              {"top_m", "m", "field data: the top plane of the pore network"}}};
+  return t;
+}
+
 const std::vector<const ColumnTable*>& all() {
   static const std::vector<const ColumnTable*> v = {
       &levels(),         &series(),         &measure_summary(),      &measure_fields(),
       &deposit_series(), &analytic_field(), &analytic_diagram(),     &analytic_cavity_band(),
-      &analytic_cavity_disc(), &permeability_band()};
+      &analytic_cavity_disc(), &permeability_band(),
+      &particles_vtk(), &deposit_vtk(), &measure_particles_vtk(), &network_vtk(), &pores_vtk()};
   return v;
 }
 

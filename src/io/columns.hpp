@@ -1,5 +1,6 @@
-// The one dictionary of the columns that fluidize writes in its CSV tables: every writer takes its
-// header from here, docs/outputs.md is this dictionary as printed by `fluidize columns --markdown`
+// The one dictionary of the columns that fluidize writes in its CSV tables, and of the arrays of
+// its VTK files: every CSV writer takes its header from here (the VTK writers name their arrays as
+// listed here; tests/outputs/check_demo_vtk.py compares the files with this list), docs/outputs.md is this dictionary as printed by `fluidize columns --markdown`
 // (the test cli.columns_doc compares them), and `fluidize columns` shows it to a user.
 //
 // Naming convention (checked by check_column_names()):
@@ -46,6 +47,12 @@ const ColumnTable& analytic_diagram();  ///< analytic diagram: diagram.csv
 const ColumnTable& analytic_cavity_band();  ///< analytic cavity --geometry band: cavity.csv
 const ColumnTable& analytic_cavity_disc();  ///< analytic cavity --geometry disc: cavity.csv
 const ColumnTable& permeability_band();     ///< permeability --band-check: the band comparison CSV
+// The arrays of the VTK files (point data unless the definition says line, cell or field data).
+const ColumnTable& particles_vtk();          ///< inject: particles_NNNN.vtp
+const ColumnTable& deposit_vtk();            ///< deposit: vtk/deposit_NNNNNNNNN.vtp
+const ColumnTable& measure_particles_vtk();  ///< measure: particles_NNNN.vtp
+const ColumnTable& network_vtk();            ///< inject network_NNNN.vtp, permeability pore_network.vtp
+const ColumnTable& pores_vtk();              ///< inject pores_NNNN.vtu, permeability pores.vtu
 /// Every table above, in the order of the documentation.
 const std::vector<const ColumnTable*>& all();
 }  // namespace columns

@@ -404,8 +404,8 @@ std::vector<double> summary_row(const LevelMeasures& m, const io::Snapshot& s, i
 namespace fluidize::measure {
 
 std::vector<io::VtkArray> particle_vtk_arrays(const ParticleFields& f) {
-  io::VtkArray por{"porosity", 1, f.porosity}, vol{"cell_volume", 1, f.cell_volume};
-  io::VtkArray st{"stress", 9, {}}, syy{"sigma_yy", 1, {}};
+  io::VtkArray por{"porosity_laguerre", 1, f.porosity}, vol{"cell_volume_m3", 1, f.cell_volume};
+  io::VtkArray st{"stress_Pa", 9, {}}, syy{"sigma_yy_Pa", 1, {}};
   st.values.reserve(9 * f.stress.size());
   for (const Sym3& t : f.stress) {
     st.values.insert(st.values.end(), {t.xx, t.xy, t.xz, t.xy, t.yy, t.yz, t.xz, t.yz, t.zz});
@@ -423,10 +423,11 @@ void write_particles_vtk(const std::filesystem::path& path, const io::Snapshot& 
     for (const auto& x : v) a.values.insert(a.values.end(), {x.x, x.y, x.z});
     return a;
   };
-  d.point_data = {io::VtkArray{"radius", 1, s.radius}, vec("velocity", s.velocity), vec("mean_velocity", s.mean_velocity),
-                  io::VtkArray{"mean_speed", 1, s.mean_speed}, vec("fluid_force", s.fluid_force)};
+  d.point_data = {io::VtkArray{"radius_m", 1, s.radius}, vec("velocity_m_per_s", s.velocity),
+                  vec("mean_velocity_m_per_s", s.mean_velocity), io::VtkArray{"mean_speed_m_per_s", 1, s.mean_speed},
+                  vec("fluid_force_N", s.fluid_force)};
   for (auto& a : particle_vtk_arrays(f)) d.point_data.push_back(std::move(a));
-  d.field_data = {{"time", s.time_s}, {"q_star", s.q_star}, {"level", static_cast<double>(s.level)}};
+  d.field_data = {{"time_s", s.time_s}, {"q_star", s.q_star}, {"level", static_cast<double>(s.level)}};
   io::write_vtp(path, d);
 }
 

@@ -54,6 +54,8 @@ def main():
             f.write(header + "\n" + ",".join("1" for _ in header.split(",")) + "\n")
     with open(os.path.join(work, "summary.json"), "w") as f:
         json.dump({"sigma0_pa": 1.0, "viscosity_pa_s": 2.0, "initial_porosity": 0.4, "peak_p_star": 1.1}, f)
+    with open(os.path.join(work, "deposit", "summary.json"), "w") as f:
+        json.dump({"N": 3, "porosity": 0.37, "porosity_note": "slab from one mean diameter above the bottom"}, f)
     tool = os.path.join(src, "tools", "rename_columns.py")
     subprocess.run([sys.executable, tool, work], check=True, capture_output=True)
     fails = 0
@@ -69,6 +71,10 @@ def main():
     sm = json.load(open(os.path.join(work, "summary.json")))
     if sm != {"sigma0_Pa": 1.0, "viscosity_Pa_s": 2.0, "initial_porosity_volume": 0.4, "peak_p_star": 1.1}:
         print(f"FAIL: summary.json keys {sorted(sm)}")
+        fails += 1
+    dep = json.load(open(os.path.join(work, "deposit", "summary.json")))
+    if "porosity_volume" not in dep or "porosity" in dep:
+        print(f"FAIL: deposit summary.json keys {sorted(dep)}")
         fails += 1
     again = subprocess.run([sys.executable, tool, work], check=True, capture_output=True, text=True).stdout
     if "0 file(s) renamed" not in again:

@@ -43,8 +43,8 @@ d2 = run("deposit", "studies/deposit/smoke.toml", 2, "deposit.vtk_interval=0")
 same_bytes(d1, d2, "packing.csv")
 same_bytes(d1, d2, "series.csv")
 s1, s2 = (json.load(open(os.path.join(d, "summary.json"))) for d in (d1, d2))
-check(s1["steps"] == s2["steps"] and s1["porosity"] == s2["porosity"],
-      "deposit steps %s/%s and porosity %s/%s equal" % (s1["steps"], s2["steps"], s1["porosity"], s2["porosity"]))
+check(s1["steps"] == s2["steps"] and s1["porosity_volume"] == s2["porosity_volume"],
+      "deposit steps %s/%s and porosity %s/%s equal" % (s1["steps"], s2["steps"], s1["porosity_volume"], s2["porosity_volume"]))
 
 i1 = run("inject", "studies/inject/smoke.toml", 1)
 i2 = run("inject", "studies/inject/smoke.toml", 2)

@@ -37,7 +37,7 @@ check(rec.get("values", {}).get("deposit.vtk_interval") == 1000 and rec["values"
       "summary.json records the merged values")
 check(N == 400, "N = particles.count = 400")
 check(summary["converged"], "smoke deposition converged")
-check(0.35 < summary["porosity"] < 0.39, "porosity %.4f in [0.35, 0.39]" % summary["porosity"])
+check(0.35 < summary["porosity_volume"] < 0.39, "porosity_volume %.4f in [0.35, 0.39]" % summary["porosity_volume"])
 for k in ("H", "coordination", "steps", "wall_time_s"):
     check(k in summary, "summary.json has " + k)
 lines = open(os.path.join(out, "packing.csv")).read().splitlines()
@@ -57,14 +57,14 @@ for f in files:
     rd.Update()
     pd = rd.GetOutput()
     check(pd.GetNumberOfPoints() == N, "%s: %d points, expected %d" % (f, pd.GetNumberOfPoints(), N))
-    for name, comps in (("radius", 1), ("velocity", 3), ("force", 3), ("coordination", 1)):
+    for name, comps in (("radius_m", 1), ("velocity_m_per_s", 3), ("force_N", 3), ("coordination", 1)):
         a = pd.GetPointData().GetArray(name)
         check(a is not None and a.GetNumberOfComponents() == comps and a.GetNumberOfTuples() == N,
               "%s: point array %s with %d components" % (f, name, comps))
 last = vtk.vtkXMLPolyDataReader()
 last.SetFileName(os.path.join(out, "vtk", files[-1]))
 last.Update()
-rad = last.GetOutput().GetPointData().GetArray("radius")
+rad = last.GetOutput().GetPointData().GetArray("radius_m")
 check(abs(rad.GetValue(0) - 0.0083) < 0.0083 * 0.03, "radius values read back near D/2")
 
 # Bad input: unknown key, out-of-range value -> exit 2, message names file and key, no output.

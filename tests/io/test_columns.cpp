@@ -21,6 +21,7 @@ TEST(Columns, UnitSuffix) {
   EXPECT_EQ(unit_suffix("m^3/s"), "_m3_per_s");
   EXPECT_EQ(unit_suffix("m/s"), "_m_per_s");
   EXPECT_EQ(unit_suffix("l/h"), "_l_per_h");
+  EXPECT_EQ(unit_suffix("m^3/(Pa s)"), "_m3_per_Pa_s");
 }
 
 TEST(Columns, ConventionCheckCatchesAViolation) {
@@ -37,7 +38,7 @@ TEST(Columns, ConventionCheckCatchesAViolation) {
 }
 
 TEST(Columns, EveryTableHasUniqueNamesAndDefinitions) {
-  ASSERT_EQ(columns::all().size(), 10u) << "ten tables: levels, series, measure, fields, deposit, 4 analytic, permeability";
+  ASSERT_EQ(columns::all().size(), 15u) << "ten CSV tables (levels, series, measure, fields, deposit, 4 analytic, permeability) and five VTK files";
   for (const ColumnTable* t : columns::all()) {
     std::set<std::string> names;
     for (const auto& c : t->columns) {

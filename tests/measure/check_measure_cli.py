@@ -91,11 +91,17 @@ try:
     r.SetFileName(os.path.join(out, "particles_0003.vtp"))
     r.Update()
     pd = r.GetOutput().GetPointData()
-    por = pd.GetArray("porosity")
-    st = pd.GetArray("stress")
+    por = pd.GetArray("porosity_laguerre")
+    st = pd.GetArray("stress_Pa")
     check(r.GetOutput().GetNumberOfPoints() == 576, "particles_0003.vtp: 576 particles")
     check(por is not None and 0 < por.GetRange()[0] and por.GetRange()[1] < 1, "per-particle porosity in (0, 1)")
     check(st is not None and st.GetNumberOfComponents() == 9, "per-particle stress tensor (9 components)")
+    names = set()
+    for part in (pd, r.GetOutput().GetFieldData()):
+        names |= {part.GetArrayName(i) for i in range(part.GetNumberOfArrays())}
+    tables = json.loads(run(["columns", "--json"]).stdout)
+    want = [set(c["name"] for c in t["columns"]) for t in tables if t["file"] == "OUT/measure/particles_NNNN.vtp"]
+    check(want and names == want[0], "particles_0003.vtp arrays %s = the dictionary's" % sorted(names))
 except ImportError:
     print("skip: python3-vtk9 not installed")
 snap = read_snapshot(os.path.join(runs, "snapshots", "level_0002.snap"))

@@ -38,6 +38,25 @@ def read(path):
     return r.GetOutput()
 
 
+# The dictionary of output names (`fluidize columns --json`, io/columns.hpp): each VTK file must
+# hold exactly the arrays its table lists (point, cell, line and field data together).
+TABLES = json.loads(subprocess.run([binary, "columns", "--json"], capture_output=True, text=True, check=True).stdout)
+
+
+def listed(file):
+    hits = [t for t in TABLES if t["file"].startswith(file)]
+    assert len(hits) == 1, f"{file}: {len(hits)} tables in fluidize columns"
+    return {c["name"] for c in hits[0]["columns"]}
+
+
+def all_names(data):
+    """Every array name of a VTK data set: point, cell and field data."""
+    out = set()
+    for part in (data.GetPointData(), data.GetCellData(), data.GetFieldData()):
+        out |= {part.GetArrayName(i) for i in range(part.GetNumberOfArrays())}
+    return out
+
+
 def arrays(data):
     return {data.GetArrayName(i): vtk_to_numpy(data.GetArray(i)) for i in range(data.GetNumberOfArrays())}
 
@@ -62,9 +81,9 @@ for f in files[:1] + files[-1:]:
     d = read(f)
     pd = arrays(d.GetPointData())
     check(d.GetNumberOfPoints() == n_dep, f"{os.path.basename(f)}: {n_dep} particles")
-    check(set(pd) == {"id", "radius", "velocity", "spin", "force", "coordination"}, f"deposit arrays {sorted(pd)}")
+    check(all_names(d) == listed("OUT/vtk/deposit_"), f"deposit arrays {sorted(all_names(d))} = the dictionary's")
     check(list(pd["id"]) == list(range(n_dep)), "ids 0..N-1")
-    check(pd["spin"].shape == (n_dep, 3) and pd["velocity"].shape == (n_dep, 3), "spin and velocity are vectors")
+    check(pd["spin_rad_per_s"].shape == (n_dep, 3) and pd["velocity_m_per_s"].shape == (n_dep, 3), "spin and velocity are vectors")
 
 # --- permeability (smoke packing): pore_network.vtp + pores.vtu ---------------------------------
 perm = run_stage("permeability", {"FLUIDIZE_SMOKE": "1"})
@@ -74,6 +93,8 @@ pores = read(os.path.join(perm, "vtk", "pores.vtu"))
 check(net.GetNumberOfPoints() == pj["cells"] == pores.GetNumberOfCells(),
       f"pores: {pj['cells']} in permeability.json = network points = tetrahedra")
 check(set(arrays(net.GetPointData())) == {"pressure_Pa", "volume_m3", "fluid_volume_m3", "kind"}, "network point arrays")
+check(all_names(net) == listed("OUT/network_"), f"network arrays {sorted(all_names(net))} = the dictionary's")
+check(all_names(pores) == listed("OUT/pores_"), f"pores arrays {sorted(all_names(pores))} = the dictionary's")
 check({"conductance_m3_per_Pa_s", "flux_m3_per_s"} <= set(arrays(net.GetCellData())), "network throat arrays")
 cd = arrays(pores.GetCellData())
 check(set(cd) == {"pressure_Pa", "volume_m3", "fluid_volume_m3", "kind", "pore_id"}, f"pores cell arrays {sorted(cd)}")
@@ -119,8 +140,7 @@ for level in (0, sj["levels"] - 1):
     p = read(os.path.join(inj, f"particles_{level:04}.vtp"))
     pd = arrays(p.GetPointData())
     check(p.GetNumberOfPoints() == n, f"particles_{level:04}.vtp: {n} particles")
-    want = {"id", "radius", "velocity", "spin", "fluid_force", "porosity", "cell_volume", "stress", "sigma_yy"}
-    check(want <= set(pd), f"particle arrays {sorted(pd)}")
+    check(all_names(p) == listed("OUT/particles_"), f"particle arrays {sorted(all_names(p))} = the dictionary's")
     check(list(pd["id"]) == list(range(n)), "ids 0..N-1 in the run's order")
     nv = read(os.path.join(inj, f"network_{level:04}.vtp"))
     pv = read(os.path.join(inj, f"pores_{level:04}.vtu"))

@@ -55,7 +55,7 @@ def main():
     if a.summary:
         s = json.load(open(a.summary))
         title += "\nN = %d, porosity = %.4f, H/D = %.2f, coordination = %.2f" % (
-            s["N"], s["porosity"], s["H_over_D"], s["coordination"])
+            s["N"], s["porosity_volume"], s["H_over_D"], s["coordination"])
     ax[0].set_title(title)
     fig.tight_layout()
     fig.savefig(a.out, dpi=120)
