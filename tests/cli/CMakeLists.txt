@@ -42,3 +42,10 @@ set_tests_properties(cli.interrupt PROPERTIES LABELS "smoke;cli" TIMEOUT 900)
 # Every figure script answers --help (exit 0, its usage).
 add_test(NAME cli.plot_help COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_help.sh /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/plot)
 set_tests_properties(cli.plot_help PROPERTIES LABELS "unit;cli" TIMEOUT 300)
+
+# bench/scale/tile.py (issue 14's 20k-100k layers) is an exact periodic copy: the smoke packing
+# tiled 2 x 2 keeps the porosity, the largest overlap and K (1e-9), with 4 x the pore cells.
+add_test(NAME cli.scale_tile
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scale_tile.py
+                 $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scale_tile)
+set_tests_properties(cli.scale_tile PROPERTIES LABELS "unit;cli" TIMEOUT 300)
