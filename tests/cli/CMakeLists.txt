@@ -54,3 +54,9 @@ add_test(NAME cli.rename_columns
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/rename_columns_check.py $<TARGET_FILE:fluidize>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/rename_columns)
 set_tests_properties(cli.rename_columns PROPERTIES LABELS "unit;cli" TIMEOUT 60)
+# bench/scale/tile.py (issue 14's 20k-100k layers) is an exact periodic copy: the smoke packing
+# tiled 2 x 2 keeps the porosity, the largest overlap and K (1e-9), with 4 x the pore cells.
+add_test(NAME cli.scale_tile
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scale_tile.py
+                 $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scale_tile)
+set_tests_properties(cli.scale_tile PROPERTIES LABELS "unit;cli" TIMEOUT 300)
