@@ -9,6 +9,7 @@
 #include <ctime>
 
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -19,6 +20,8 @@
 #include "core/error.hpp"
 #include "coupling/config.hpp"
 #include "coupling/inject_run.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/scenario.hpp"
 
 namespace fluidize::app {
@@ -37,6 +40,74 @@ nlohmann::json inject_run(const io::Scenario& sc, const std::filesystem::path& o
 }
 
 namespace {
+
+/// What `--resume` does with the folder (docs/running.md, "Checkpoints and --resume").
+enum class ResumeAction { fresh, restart, resume, complete };
+
+/// Keys that may differ between the run and its resumption (they change no result).
+const std::vector<std::string>& resume_ignored_keys() {
+  static const std::vector<std::string> k = {"output.checkpoint_interval"};
+  return k;
+}
+
+void refuse_other_scenario(const io::Scenario& sc, const nlohmann::json& recorded, const std::string& where) {
+  if (const auto d = io::first_difference(recorded, sc.record(), resume_ignored_keys()))
+    throw bad_input(sc.origin(d->key), d->key, d->given,
+                    fmt::format("differs from the run in {} ({} = {} there): --resume continues that run with its "
+                                "own scenario; give it, or start over with --force",
+                                where, d->key, d->recorded));
+}
+
+/// Decides what `--resume` does with `dir`; for a resume, fills `state` from its checkpoint
+/// (read and verified: checksum, versions, the same scenario). Refusals are InputErrors (exit 2).
+ResumeAction plan_resume(const std::filesystem::path& dir, const io::Scenario& sc, std::string& state, bool quiet) {
+  std::error_code ec;
+  if (!std::filesystem::exists(dir, ec) || (std::filesystem::is_directory(dir, ec) && std::filesystem::is_empty(dir, ec)))
+    return ResumeAction::fresh;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw bad_input("option", "--out", dir.string(), "must be a folder (it names a file)");
+  const auto ck = dir / io::kCheckpointName;
+  if (std::filesystem::exists(ck, ec)) {
+    io::Checkpoint c = io::read_checkpoint(ck);
+    refuse_other_scenario(sc, c.scenario, ck.string());
+    state = std::move(c.state);
+    return ResumeAction::resume;
+  }
+  const auto summary = dir / "summary.json";
+  if (std::filesystem::exists(summary, ec)) {
+    nlohmann::json j;
+    try {
+      std::ifstream in(summary);
+      j = nlohmann::json::parse(in);
+    } catch (const std::exception&) {
+      j = nullptr;
+    }
+    if (j.is_object() && j.value("complete", false)) {
+      if (j.contains("scenario")) refuse_other_scenario(sc, j["scenario"], summary.string());
+      return ResumeAction::complete;
+    }
+  }
+  // no checkpoint: the run stopped before its first level ended (one is written at every level
+  // end). Its files are then worth nothing and it starts over; a folder with other files is
+  // not a run's and is left alone.
+  std::vector<std::string> foreign;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (!io::is_run_output(e.path().filename().string())) foreign.push_back(e.path().filename().string());
+  if (!foreign.empty()) {
+    std::sort(foreign.begin(), foreign.end());
+    std::string held;
+    for (std::size_t k = 0; k < foreign.size() && k < 4; ++k) held += (k ? ", " : "") + foreign[k];
+    throw bad_input("option", "--out", dir.string(),
+                    fmt::format("holds no {} to resume from, and files no run writes ({}): give the folder of an "
+                                "interrupted run, a new folder, or --force",
+                                io::kCheckpointName, held));
+  }
+  if (!quiet)
+    fmt::print(stderr, "inject: {} holds no {} (the run stopped before its first level ended): starting over\n",
+               dir.string(), io::kCheckpointName);
+  return ResumeAction::restart;
+}
+
 /// The signal a thread outside the blocked mask received (the one global of the program: a signal
 /// handler can only reach static storage).
 volatile std::sig_atomic_t g_signal = 0;
@@ -50,10 +121,17 @@ void register_inject(CLI::App& parent, Action& action) {
       "fluxes; writes levels.csv (p*, q*, q*_k per level), series.csv, VTK series and figures");
   add_scenario_options(cmd, *o);
   auto force = std::make_shared<bool>(false);
+  auto resume = std::make_shared<bool>(false);
   cmd->add_flag("--force", *force, "replace the run in a non-empty --out folder (its run files are removed first)");
-  cmd->callback([o, force, &action] {
-    action = [o, force] {
+  cmd->add_flag("--resume", *resume,
+                "continue the run in --out from its checkpoint.bin (same scenario, refused otherwise); an empty or "
+                "absent folder starts a new run, a complete one is left as it is");
+  cmd->callback([o, force, resume, &action] {
+    action = [o, force, resume] {
       if (print_help_or_check(*o, coupling::inject_schema())) return 0;
+      if (*force && *resume)
+        throw bad_input("option", "--resume", "with --force",
+                        "give one: --resume continues the run in --out, --force replaces it");
       const io::Scenario sc(o->file, coupling::inject_schema(), o->overrides());
       const auto config = coupling::read_inject_config(sc);
       coupling::InjectOptions opt;
@@ -62,6 +140,18 @@ void register_inject(CLI::App& parent, Action& action) {
       opt.scenario = sc.record();
       opt.source = &sc;
       opt.force = *force;
+      if (*resume) {
+        switch (plan_resume(opt.out, sc, opt.resume_state, o->quiet)) {
+          case ResumeAction::fresh: break;
+          case ResumeAction::restart: opt.force = true; break;
+          case ResumeAction::resume: break;
+          case ResumeAction::complete:
+            if (!o->quiet)
+              fmt::print(stderr, "inject: {} holds a complete run of this scenario (summary.json complete = true): "
+                                 "nothing to resume\n", opt.out.string());
+            return 0;
+        }
+      }
       // SIGINT and SIGTERM are blocked in every thread (the OpenMP threads, created later,
       // inherit the mask) and polled between steps: the run ends after its current step with its
       // files and summary.json ("complete": false), and no handler can run inside a library call
@@ -87,8 +177,10 @@ void register_inject(CLI::App& parent, Action& action) {
       try {
         res = coupling::run_inject(config, opt);
       } catch (const coupling::InjectInterrupted& e) {
-        fmt::print(stderr, "fluidize inject: interrupted by signal {} ({}): the levels done so far are in {}, "
-                           "summary.json has complete = false\n", e.signal, strsignal(e.signal), opt.out.string());
+        fmt::print(stderr, "fluidize inject: interrupted by signal {} ({}) after {} levels: the levels done so far are "
+                           "in {}, summary.json has complete = false; continue with: fluidize inject {} --out {} "
+                           "--resume\n", e.signal, strsignal(e.signal), e.levels_done, opt.out.string(), o->file,
+                   opt.out.string());
         return 128 + e.signal;
       }
       if (config.output.plots) (void)run_plot("inject_levels.py", {opt.out.string()}, o->quiet);

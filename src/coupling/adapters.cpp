@@ -1,5 +1,9 @@
 #include "coupling/adapters.hpp"
 
+#include <stdexcept>
+
+#include "core/binary.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -61,6 +65,38 @@ void PfvFlow::write_network_vtk(const std::filesystem::path& network_vtp, const 
   const auto format = ascii ? io::VtkFormat::ascii : io::VtkFormat::binary;
   io::write_network_vtp(network_vtp, net, {}, format);
   io::write_pores_vtu(pores_vtu, net, {}, format);
+}
+
+void PfvFlow::save_state(ByteWriter& w) const {
+  w.put(flow_.ghost_band());
+  w.put<std::int32_t>(flow_.ghost_widenings());
+  const auto sol = flow_.solution();
+  w.put_vector(sol.rate);
+  w.put_vector(sol.pressure);
+  w.put_vector(sol.force);
+  w.put_vector(sol.torque);
+}
+
+void PfvFlow::load_state(ByteReader& r, std::span<const Vec3> positions_at_remesh, std::span<const double> radii) {
+  const double band = r.get<double>();
+  const int widenings = r.get<std::int32_t>();
+  flow_.restore_ghost_band(band, widenings);
+  flow_.remesh(positions_at_remesh, radii, box_);
+  if (flow_.ghost_widenings() != widenings)
+    throw std::runtime_error("checkpoint: the pore mesh rebuilt from the checkpoint needed another ghost band");
+  pfv::FlowSolver::Solution sol;
+  r.get_vector(sol.rate);
+  r.get_vector(sol.pressure);
+  r.get_vector(sol.force);
+  r.get_vector(sol.torque);
+  flow_.restore_solution(std::move(sol));
+}
+
+void GranularModel::save_state(ByteWriter&) const { throw std::logic_error("this particle model has no checkpoints"); }
+void GranularModel::load_state(ByteReader&) { throw std::logic_error("this particle model has no checkpoints"); }
+void FlowModel::save_state(ByteWriter&) const { throw std::logic_error("this flow model has no checkpoints"); }
+void FlowModel::load_state(ByteReader&, std::span<const Vec3>, std::span<const double>) {
+  throw std::logic_error("this flow model has no checkpoints");
 }
 
 }  // namespace fluidize::coupling

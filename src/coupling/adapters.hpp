@@ -27,6 +27,8 @@ class DemGranular final : public GranularModel {
   void set_external(std::span<const Vec3> force, std::span<const Vec3> torque) override;
   void step() override { sys_.step(); }
   [[nodiscard]] double kinetic_energy() const override { return sys_.kinetic_energy(); }
+  void save_state(ByteWriter& w) const override { sys_.save_state(w); }
+  void load_state(ByteReader& r) override { sys_.load_state(r); }
   [[nodiscard]] dem::System& system() { return sys_; }
   [[nodiscard]] const dem::System& system() const { return sys_; }
 
@@ -49,6 +51,8 @@ class PfvFlow final : public FlowModel {
   [[nodiscard]] std::size_t cells() const override { return flow_.pores(); }
   void write_network_vtk(const std::filesystem::path& network_vtp, const std::filesystem::path& pores_vtu,
                          bool ascii) const override;
+  void save_state(ByteWriter& w) const override;
+  void load_state(ByteReader& r, std::span<const Vec3> positions_at_remesh, std::span<const double> radii) override;
   [[nodiscard]] pfv::FlowSolver& solver() { return flow_; }
   [[nodiscard]] const pfv::FlowSolver& solver() const { return flow_; }
   /// Times the ghost band had to be widened at a remesh, and the band now used (pfv's policy).

@@ -119,7 +119,10 @@ const ParamTable<OutputParams>& output_table() {
           .choice("vtk_format", &OutputParams::vtk_ascii, {{"binary", false}, {"ascii", true}},
                   "encoding of the VTK arrays: binary (raw appended, exact, smaller) or ascii (text, 9 digits)")
           .flag("plots", &OutputParams::plots,
-                "PNG figures at the end (tools/plot/inject_levels.py; a failure is reported, the run's files stay)");
+                "PNG figures at the end (tools/plot/inject_levels.py; a failure is reported, the run's files stay)")
+          .real("checkpoint_interval", &OutputParams::checkpoint_interval, "s", closed(0, 1e7),
+                "wall time between the checkpoints written inside a level (checkpoint.bin, for `inject --resume`; "
+                "one is written at every level end anyway); 0 = level ends only");
   return t;
 }
 

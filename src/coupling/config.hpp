@@ -79,6 +79,7 @@ struct OutputParams {
   bool vtk_network = true;    ///< also the pore network
   bool vtk_ascii = false;     ///< output.vtk_format = "ascii" (default "binary")
   bool plots = true;          ///< PNG figures at the end (tools/plot)
+  double checkpoint_interval = 300.0;  ///< wall seconds between checkpoints inside a level (0: level ends only)
 };
 
 struct InjectConfig {

@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <optional>
 
 #include "analytic/band.hpp"
+#include "core/binary.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "core/version.hpp"
@@ -16,6 +18,7 @@
 #include "dem/deposit.hpp"
 #include "dem/params.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/scenario.hpp"
 #include "io/packing_file.hpp"
 #include "io/vtk.hpp"
@@ -86,6 +89,116 @@ class FileObserver final : public LoopObserver {
   [[nodiscard]] int levels_done() const { return levels_done_; }
   std::function<int()> poll_signal;  ///< InjectOptions::poll_signal (the CLI's SIGINT/SIGTERM)
 
+  // --- checkpoints (io/checkpoint.hpp) ---------------------------------------------------------
+  double checkpoint_interval = 0.0;    ///< wall seconds between checkpoints inside a level (0: none)
+  bool checkpoints = false;            ///< write them at all (a run with an output folder)
+  nlohmann::json scenario;             ///< recorded in the checkpoint
+  std::uint64_t packing_hash = 0;      ///< of the initial layer, checked on resume
+  long checkpoints_written = 0;
+  double checkpoint_seconds = 0.0, checkpoint_bytes = 0.0;  ///< time and size of the last one
+
+  bool checkpoint_due() override {
+    if (pending_signal_) return true;
+    if (!(checkpoint_interval > 0.0)) return false;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count() >=
+           checkpoint_interval;
+  }
+
+  void on_checkpoint(const InjectionLoop& loop, bool /*level_end*/) override {
+    if (checkpoints) {
+      const auto t0 = std::chrono::steady_clock::now();
+      series_.checkpoint();  // the series rows so far are on disk with the checkpoint
+      io::Checkpoint c;
+      c.version = kVersion;
+      c.scenario = scenario;
+      c.scenario_hash = io::scenario_hash(scenario);
+      c.state = save_state(loop);
+      checkpoint_bytes = static_cast<double>(io::write_checkpoint(out_ / io::kCheckpointName, c));
+      last_checkpoint_ = std::chrono::steady_clock::now();
+      checkpoint_seconds = std::chrono::duration<double>(last_checkpoint_ - t0).count();
+      ++checkpoints_written;
+    }
+    if (pending_signal_) throw InjectInterrupted{pending_signal_, levels_done_};
+  }
+
+  /// The run state: the loop and the models, the measures, the tables and collections so far.
+  std::string save_state(const InjectionLoop& loop) const {
+    ByteWriter w;
+    w.put(kRunStateTag);
+    w.put(packing_hash);
+    w.put<std::int32_t>(levels_done_);
+    loop.save(w);
+    measures_.save(w);
+    for (const io::CsvWriter* t : {&levels_.csv(), &series_.csv()}) {
+      w.put_string(t->text());
+      w.put<std::uint64_t>(t->rows());
+    }
+    for (const io::PvdWriter* p : {&particles_pvd_, &network_pvd_, &pores_pvd_}) {
+      w.put<std::uint64_t>(p->entries().size());
+      for (const auto& [t, f] : p->entries()) {
+        w.put(t);
+        w.put_string(f);
+      }
+    }
+    return w.take();
+  }
+
+  /// Puts back a state of save_state (before the loop's begin), rewrites the tables as they were
+  /// then and removes the per-level files of the levels after it. Throws std::runtime_error when
+  /// the state is not one of this run.
+  void restore_state(std::string_view state, InjectionLoop& loop) {
+    ByteReader r(state);
+    if (r.get<std::uint32_t>() != kRunStateTag) throw std::runtime_error("checkpoint: no run state");
+    if (r.get<std::uint64_t>() != packing_hash)
+      throw std::runtime_error("checkpoint: the initial layer (packing) is not the one the run started from");
+    levels_done_ = r.get<std::int32_t>();
+    loop.load(r);
+    if (loop.levels_done() != levels_done_) throw std::runtime_error("checkpoint: level counts disagree");
+    measures_.load(r);
+    for (io::CsvWriter* t : {&levels_.csv(), &series_.csv()}) {
+      std::string text = r.get_string();
+      const auto rows = r.get<std::uint64_t>();
+      t->restore(std::move(text), static_cast<std::size_t>(rows));
+      t->checkpoint();
+    }
+    for (io::PvdWriter* p : {&particles_pvd_, &network_pvd_, &pores_pvd_}) {
+      const auto n = r.get<std::uint64_t>();
+      if (n > r.left()) throw std::runtime_error("checkpoint: collection longer than the data left");
+      std::vector<std::pair<double, std::string>> e;
+      for (std::uint64_t k = 0; k < n; ++k) {
+        const double t = r.get<double>();
+        e.emplace_back(t, r.get_string());
+      }
+      p->restore(std::move(e));
+    }
+    r.expect_end();
+    remove_level_files_from(levels_done_);
+  }
+
+  /// Removes what the levels from `first` on wrote (a killed run may have written a level's files
+  /// after its last checkpoint); they are written again when those levels end.
+  void remove_level_files_from(int first) const {
+    auto level_of = [](const std::string& name, const std::string& prefix, const std::string& suffix) -> int {
+      if (name.size() != prefix.size() + 4 + suffix.size() || name.rfind(prefix, 0) != 0 ||
+          name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+        return -1;
+      const std::string digits = name.substr(prefix.size(), 4);
+      if (digits.find_first_not_of("0123456789") != std::string::npos) return -1;
+      return std::stoi(digits);
+    };
+    const std::pair<const char*, const char*> kinds[] = {
+        {"particles_", ".vtp"}, {"network_", ".vtp"}, {"pores_", ".vtu"}, {"level_", ".snap"}, {"fields_", ".csv"}};
+    std::error_code ec;
+    for (const auto& dir : {out_, out_ / "snapshots", out_ / "measure"}) {
+      if (!std::filesystem::is_directory(dir, ec)) continue;
+      for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+        const std::string name = e.path().filename().string();
+        for (const auto& [prefix, suffix] : kinds)
+          if (const int lev = level_of(name, prefix, suffix); lev >= first) std::filesystem::remove(e.path(), ec);
+      }
+    }
+  }
+
   void finish(const std::string& text) {
     measures_.close();
     levels_.close();
@@ -132,12 +245,16 @@ class FileObserver final : public LoopObserver {
   int nlevels_;
   RunMeasures& measures_;
   int levels_done_ = 0;
+  static constexpr std::uint32_t kRunStateTag = 0x52554e31;  // "RUN1"
 
   void poll() {
     if (poll_user) poll_user();
-    if (!poll_signal) return;
-    if (const int sig = poll_signal()) throw InjectInterrupted{sig};
+    if (!poll_signal || pending_signal_) return;
+    // a signal ends the run at the next whole step, after a checkpoint (on_checkpoint)
+    pending_signal_ = poll_signal();
   }
+  int pending_signal_ = 0;
+  std::chrono::steady_clock::time_point last_checkpoint_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace
@@ -190,6 +307,11 @@ Layer load_layer(const InjectConfig& c, const InjectOptions& opt) {
     const dem::DepositParams dep = dem::deposit_params(sc);
     check_same_box(c, src.deposit.string(), dep.system.boundaries.periodic_x, dep.system.boundaries.periodic_z);
     layer.deposit = sc.record();
+    if (!opt.resume_state.empty()) {  // resumed: the layer deposited when the run started
+      layer.source = (opt.out / "packing.csv").string();
+      layer.packing = io::read_packing(layer.source);
+      return layer;
+    }
     io::prepare_run_dir(opt.out, opt.force);
     if (!opt.quiet) fmt::print(stderr, "inject: depositing {} spheres ({})\n", dep.count, src.deposit.string());
     layer.packing = dem::deposit(dep).packing;
@@ -364,7 +486,10 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
 InjectSetup prepare_inject(const InjectConfig& c, const InjectOptions& opt) {
   InjectSetup st;
   // --- inputs, checked before any output ------------------------------------------------------
-  if (!opt.out.empty()) io::check_run_dir(opt.out, opt.force);  // empty: a driven run writing nothing
+  const bool resuming = !opt.resume_state.empty();
+  if (resuming && opt.out.empty()) throw std::logic_error("prepare_inject: resuming needs the output folder");
+  // empty: a driven run writing nothing; resumed: the folder of the run
+  if (!opt.out.empty() && !resuming) io::check_run_dir(opt.out, opt.force);
   Layer layer = load_layer(c, opt);
   st.packing_source = layer.source;
   st.deposit_record = layer.deposit;
@@ -411,7 +536,7 @@ InjectSetup prepare_inject(const InjectConfig& c, const InjectOptions& opt) {
                       format_number(c.flow.permeability_factor), format_number(kMaxQkStar)));
   }
   if (!opt.out.empty()) {
-    if (c.packing.deposit.empty()) io::prepare_run_dir(opt.out, opt.force);
+    if (c.packing.deposit.empty() && !resuming) io::prepare_run_dir(opt.out, opt.force);
     else io::ensure_output_dir(opt.out);  // made, and emptied of an old run, by the deposit
     io::remove_stale_temporaries(opt.out);
   }
@@ -452,8 +577,28 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   FileObserver obs(opt.out, c.output.vtk_levels, c.output.vtk_network, c.output.vtk_ascii, opt.quiet,
                    static_cast<int>(ls.levels_Q.size()), measures);
   obs.poll_signal = opt.poll_signal;
+  obs.checkpoints = !opt.out.empty();
+  obs.checkpoint_interval = c.output.checkpoint_interval;
+  obs.scenario = opt.scenario;
+  {
+    const auto pos = granular.positions();
+    const auto rad = granular.radii();
+    obs.packing_hash = io::fnv1a64({reinterpret_cast<const char*>(pos.data()), pos.size_bytes()}) ^
+                       (io::fnv1a64({reinterpret_cast<const char*>(rad.data()), rad.size_bytes()}) * 31u);
+  }
   InjectionLoop loop(ls, granular, flow);
   if (opt.poll) obs.poll_user = opt.poll;
+  if (!opt.resume_state.empty()) {
+    try {
+      obs.restore_state(opt.resume_state, loop);
+    } catch (const std::runtime_error& e) {
+      throw bad_input((opt.out / io::kCheckpointName).string(), "checkpoint", "refused",
+                      fmt::format("does not fit this run: {}; start over with --force", e.what()));
+    }
+    if (!opt.quiet)
+      fmt::print(stderr, "inject: resumed from {} after {} of {} levels ({} steps)\n",
+                 (opt.out / io::kCheckpointName).string(), loop.levels_done(), ls.levels_Q.size(), loop.timings().steps);
+  }
   try {
     res.summary = loop.run(obs);
   } catch (const InjectInterrupted& e) {
@@ -462,6 +607,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
     j["complete"] = false;
     j["interrupted_by_signal"] = e.signal;
     j["levels_done"] = obs.levels_done();
+    j["checkpoint"] = io::kCheckpointName;  // `fluidize inject SCENARIO --out DIR --resume` goes on from it
     j["levels"] = ls.levels_Q.size();
     j["packing"] = layer.source;
     j["particles"] = res.particles;
@@ -481,7 +627,16 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   }
   res.json["measure_s"] = measures.measure_seconds();
   res.json["complete"] = true;  // the folder holds a whole run (an interrupted one says false)
+  res.json["checkpoints"] = {{"written", obs.checkpoints_written},
+                             {"last_bytes", obs.checkpoint_bytes},
+                             {"last_write_s", obs.checkpoint_seconds},
+                             {"resumed", !opt.resume_state.empty()}};
   io::write_json_atomic(opt.out / "summary.json", res.json);
+  {
+    // a complete run needs no checkpoint (--resume on it reports the run complete)
+    std::error_code ec;
+    std::filesystem::remove(opt.out / io::kCheckpointName, ec);
+  }
   obs.finish(fmt::format("{} levels, {} steps, peak p* = {:.3f} at q* = {:.3e}", res.summary.levels.size(),
                          res.summary.timings.steps, res.json["peak_p_star"].get<double>(),
                          res.json["peak_q_star"].get<double>()));

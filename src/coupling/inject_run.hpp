@@ -39,11 +39,17 @@ struct InjectOptions {
   /// Polled every few steps: a signal number (SIGINT, SIGTERM) ends the run after the current
   /// step with the files and summary.json so far ("complete": false), then InjectInterrupted.
   std::function<int()> poll_signal;
+  /// Resume: the run state of a checkpoint (io::Checkpoint::state, read and checked by the
+  /// caller against this scenario). The folder is then kept as it is (no --force, no refusal);
+  /// the run continues from that state, rewriting the tables as they were at the checkpoint and
+  /// removing the per-level files written after it. Empty: a new run.
+  std::string resume_state;
 };
 
-/// Thrown by run_inject after an interrupted run has written its files.
+/// Thrown by run_inject after an interrupted run has written its files and its checkpoint.
 struct InjectInterrupted {
   int signal = 0;
+  int levels_done = 0;  ///< levels finished (in levels.csv)
 };
 
 struct InjectResult {

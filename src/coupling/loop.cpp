@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/binary.hpp"
 #include "core/error.hpp"
 #include "measure/bed.hpp"
 
@@ -168,22 +169,31 @@ void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_in
 void InjectionLoop::begin(LoopObserver& obs) {
   if (begun_) throw std::logic_error("InjectionLoop::begin: called twice");
   begun_ = true;
-  start_ = Clock::now();
-  remesh();
-  since_solve_ = 0;
-  p_inlet_ = 0.0;
-  const double dt = g_.time_step();
+  if (!restored_) {
+    start_ = Clock::now();
+    remesh();
+    since_solve_ = 0;
+    p_inlet_ = 0.0;
+    // Zero-flux settling before the first level (series level = -1).
+    f_.set_injection(0.0);
+    current_Q_ = 0.0;
+  }
+  if (!started_) settle(obs);
+}
 
-  // Zero-flux settling before the first level (series level = -1).
-  f_.set_injection(0.0);
-  current_Q_ = 0.0;
+void InjectionLoop::settle(LoopObserver& obs) {
+  const double dt = g_.time_step();
   const double settle_n = std::floor(s_.settle / dt + 0.5);
   if (!(settle_n < 1e15))  // the inject verb refuses this before the run (check_run_size)
     throw std::invalid_argument("InjectionLoop: settle time / dt is not a step count");
   const auto settle_steps = static_cast<long>(settle_n);
-  for (long k = 0; k < settle_steps; ++k) do_step(0.0, -1, obs, p_inlet_);
-
+  while (settle_done_ < settle_steps) {
+    do_step(0.0, -1, obs, p_inlet_);
+    ++settle_done_;
+    if (obs.checkpoint_due()) obs.on_checkpoint(*this, false);
+  }
   const BedState initial = measure_bed(s_, g_);
+  started_ = true;
   obs.on_start(g_, f_);
   sum_.initial_porosity = initial.porosity;
   sum_.initial_height = initial.height;
@@ -208,13 +218,21 @@ LevelRecord InjectionLoop::hold_level(double Q, LoopObserver& obs) {
   // remaining levels are expected to last the mean share of the cap the finished ones used (the
   // full cap before any has finished).
   const double cap = s_.hold.mode == HoldSpec::Mode::Duration ? s_.hold.duration : s_.hold.max_duration;
-  f_.set_injection(Q);
-  current_Q_ = Q;
-  since_solve_ = 0;  // the new flux takes effect at once
-  LevelClock clock(s_.hold, s_.scales.sigma0);
+  if (in_level_) {  // resumed inside this level (load): its clock and step count are back
+    if (Q != level_Q_) throw std::logic_error("InjectionLoop::hold_level: the resumed level has another flux");
+  } else {
+    f_.set_injection(Q);
+    current_Q_ = Q;
+    since_solve_ = 0;  // the new flux takes effect at once
+    clock_.emplace(s_.hold, s_.scales.sigma0);
+    level_k_ = 0;
+    level_Q_ = Q;
+    in_level_ = true;
+  }
+  LevelClock& clock = *clock_;
   const long steps0 = t_.steps;
   const auto wall0 = Clock::now();
-  long k = 0;  // steps in this level; time = k dt without accumulated round-off
+  long& k = level_k_;  // steps in this level; time = k dt without accumulated round-off
   while (!clock.done()) {
     const bool solving = since_solve_ == 0 || since_solve_ >= s_.fluid_interval;
     do_step(Q, lev, obs, p_inlet_);
@@ -236,6 +254,7 @@ LevelRecord InjectionLoop::hold_level(double Q, LoopObserver& obs) {
       pi.sim_time_s = sim_time_;
       obs.on_progress(pi);
     }
+    if (!clock.done() && obs.checkpoint_due()) obs.on_checkpoint(*this, false);
   }
   if (since_solve_ == 0) {
     // A remesh at the level's last step leaves the new mesh without pressures: solve it now so
@@ -276,8 +295,11 @@ LevelRecord InjectionLoop::hold_level(double Q, LoopObserver& obs) {
   r.steps = t_.steps;
   previous_Q_ = Q;
   ++level_;
+  in_level_ = false;
+  clock_.reset();
   sum_.levels.push_back(r);
   obs.on_level(r, g_, f_, force_);
+  obs.on_checkpoint(*this, true);
   return r;
 }
 
@@ -294,8 +316,86 @@ RunSummary InjectionLoop::summary() {
 
 RunSummary InjectionLoop::run(LoopObserver& obs) {
   begin(obs);
-  for (double Q : s_.levels_Q) hold_level(Q, obs);
+  while (static_cast<std::size_t>(level_) < s_.levels_Q.size()) hold_level(s_.levels_Q[static_cast<std::size_t>(level_)], obs);
   return summary();
+}
+
+namespace {
+constexpr std::uint32_t kLoopStateTag = 0x4c4f4f50;  // "LOOP"
+}
+
+void InjectionLoop::save(ByteWriter& w) const {
+  w.put(kLoopStateTag);
+  w.put<std::uint64_t>(s_.levels_Q.size());
+  w.put<std::uint8_t>(started_ ? 1 : 0);
+  w.put<std::int64_t>(settle_done_);
+  w.put(p_inlet_);
+  w.put(current_Q_);
+  w.put(previous_Q_);
+  w.put<std::int32_t>(level_);
+  w.put(sim_done_);
+  w.put(share_used_);
+  w.put(seconds_since(start_));  // wall time so far (the resumed run's wall clock goes on from it)
+  w.put_vector(sum_.levels);
+  w.put(sum_.initial_porosity);
+  w.put(sum_.initial_height);
+  for (const auto* a : {&force_, &torque_, &at_remesh_, &at_solve_, &mean_vel_}) w.put_vector(*a);
+  w.put<std::int64_t>(since_remesh_);
+  w.put<std::int64_t>(since_solve_);
+  w.put(sim_time_);
+  w.put(t_);
+  w.put(max_residual_);
+  w.put<std::uint8_t>(in_level_ ? 1 : 0);
+  if (in_level_) {
+    w.put<std::int64_t>(level_k_);
+    w.put(level_Q_);
+    clock_->save(w);
+  }
+  g_.save_state(w);
+  f_.save_state(w);
+}
+
+void InjectionLoop::load(ByteReader& r) {
+  if (begun_) throw std::logic_error("InjectionLoop::load: after begin()");
+  if (r.get<std::uint32_t>() != kLoopStateTag) throw std::runtime_error("checkpoint: no loop state");
+  if (r.get<std::uint64_t>() != s_.levels_Q.size()) throw std::runtime_error("checkpoint: the schedule has another level count");
+  started_ = r.get<std::uint8_t>() != 0;
+  settle_done_ = static_cast<long>(r.get<std::int64_t>());
+  r.get(p_inlet_);
+  r.get(current_Q_);
+  r.get(previous_Q_);
+  level_ = r.get<std::int32_t>();
+  r.get(sim_done_);
+  r.get(share_used_);
+  const double elapsed = r.get<double>();
+  r.get_vector(sum_.levels);
+  r.get(sum_.initial_porosity);
+  r.get(sum_.initial_height);
+  const std::size_t n = g_.size();
+  for (auto* a : {&force_, &torque_, &at_remesh_, &at_solve_, &mean_vel_}) r.get_vector(*a);
+  if (force_.size() != n || torque_.size() != n || at_remesh_.size() != n || mean_vel_.size() != n ||
+      (!at_solve_.empty() && at_solve_.size() != n))
+    throw std::runtime_error("checkpoint: the loop's arrays do not fit the particle count");
+  if (level_ < 0 || static_cast<std::size_t>(level_) > s_.levels_Q.size() || sum_.levels.size() != static_cast<std::size_t>(level_))
+    throw std::runtime_error("checkpoint: the level count is out of range");
+  since_remesh_ = static_cast<long>(r.get<std::int64_t>());
+  since_solve_ = static_cast<long>(r.get<std::int64_t>());
+  r.get(sim_time_);
+  r.get(t_);
+  r.get(max_residual_);
+  in_level_ = r.get<std::uint8_t>() != 0;
+  if (in_level_) {
+    level_k_ = static_cast<long>(r.get<std::int64_t>());
+    r.get(level_Q_);
+    clock_.emplace(s_.hold, s_.scales.sigma0);
+    clock_->load(r);
+  }
+  g_.load_state(r);
+  // the pore model: its mesh again on the positions of the last remesh, at the current flux
+  f_.set_injection(current_Q_);
+  f_.load_state(r, at_remesh_, g_.radii());
+  start_ = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(elapsed));
+  restored_ = true;
 }
 
 }  // namespace fluidize::coupling

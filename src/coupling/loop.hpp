@@ -15,6 +15,7 @@
 #pragma once
 
 #include <chrono>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -69,6 +70,12 @@ class LoopObserver {
   virtual void on_level(const LevelRecord& /*r*/, const GranularModel& /*g*/, const FlowModel& /*f*/,
                         std::span<const Vec3> /*fluid_force*/) {}
   virtual void on_progress(const ProgressInfo& /*p*/) {}
+  /// Asked after every step, at a point where the loop's state is whole (the step and its
+  /// level bookkeeping done): true to have on_checkpoint called now.
+  virtual bool checkpoint_due() { return false; }
+  /// At such a point when checkpoint_due() said so, and after every level end (after on_level):
+  /// `loop.save()` then gives the whole state. May throw to stop the run (after a signal).
+  virtual void on_checkpoint(const class InjectionLoop& /*loop*/, bool /*level_end*/) {}
 };
 
 struct RunSummary {
@@ -119,11 +126,33 @@ class InjectionLoop {
   [[nodiscard]] double time() const { return sim_time_; }           ///< simulated [s]
   [[nodiscard]] const Timings& timings() const { return t_; }
   [[nodiscard]] const LoopSettings& settings() const { return s_; }
+  /// Levels held so far (the next level's index).
+  [[nodiscard]] int levels_done() const { return level_; }
+
+  // --- Checkpoints ------------------------------------------------------------------------------
+  /// The loop's whole state at a step boundary (counters, held forces, the level in progress
+  /// with its clock, the records so far) followed by the models' (save_state). Only valid where
+  /// the loop calls LoopObserver::on_checkpoint.
+  void save(ByteWriter& w) const;
+  /// Before begin(): puts back a state written by save() of a loop with the same settings and
+  /// models built the same way (the pore mesh is rebuilt on the positions of the last remesh).
+  /// run() then continues where the saved run was: the rest of the settle or of the level in
+  /// progress, then the next levels. Throws std::runtime_error when the state does not fit.
+  void load(ByteReader& r);
 
  private:
   void do_step(double Q, int level, LoopObserver& obs, double& p_inlet);
   void remesh();
+  void settle(LoopObserver& obs);
   bool begun_ = false;
+  bool restored_ = false;      // load() was called: begin() does not remesh again
+  bool started_ = false;       // the settle is over (on_start called)
+  long settle_done_ = 0;       // settle steps done
+  // the level in progress (hold_level), kept here so a checkpoint can hold it
+  bool in_level_ = false;
+  std::optional<LevelClock> clock_;
+  long level_k_ = 0;           // steps done in it
+  double level_Q_ = 0.0;
   double p_inlet_ = 0.0, current_Q_ = 0.0, previous_Q_ = 0.0;
   int level_ = 0;  // levels held so far
   double sim_done_ = 0.0, share_used_ = 0.0;  // for the progress estimate

@@ -12,6 +12,11 @@
 
 #include "core/vec3.hpp"
 
+namespace fluidize {
+class ByteWriter;
+class ByteReader;
+}  // namespace fluidize
+
 namespace fluidize::coupling {
 
 /// The particle side: spheres in the box periodic in x and z (or walled on either axis), bottom at
@@ -37,6 +42,10 @@ class GranularModel {
   virtual void step() = 0;
   /// Translational + rotational kinetic energy [J].
   [[nodiscard]] virtual double kinetic_energy() const = 0;
+  /// Checkpoints: the whole dynamic state, so that a model built the same way that loads it
+  /// steps on bit for bit. Default: std::logic_error (a model without checkpoints).
+  virtual void save_state(ByteWriter& w) const;
+  virtual void load_state(ByteReader& r);
 };
 
 /// The fluid side: the pore network of the current positions, an imposed total flux through the
@@ -62,6 +71,11 @@ class FlowModel {
   /// as tetrahedra as a .vtu file (io::write_network_vtp, io::write_pores_vtu; may do nothing).
   virtual void write_network_vtk(const std::filesystem::path& network_vtp, const std::filesystem::path& pores_vtu,
                                  bool ascii) const = 0;
+  /// Checkpoints: what the mesh of `remesh` does not rebuild (the solution of the last solve, the
+  /// model's own policy state). load_state remeshes on the positions of the last remesh, with the
+  /// injection already set, then puts the solution back. Default: std::logic_error.
+  virtual void save_state(ByteWriter& w) const;
+  virtual void load_state(ByteReader& r, std::span<const Vec3> positions_at_remesh, std::span<const double> radii);
 };
 
 }  // namespace fluidize::coupling

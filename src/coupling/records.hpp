@@ -65,6 +65,8 @@ class LevelsWriter {
   explicit LevelsWriter(const std::filesystem::path& path);
   void add(const LevelRecord& r);
   void close() { csv_.close(); }
+  [[nodiscard]] io::CsvWriter& csv() { return csv_; }  ///< for checkpoints
+  [[nodiscard]] const io::CsvWriter& csv() const { return csv_; }
 
  private:
   io::CsvWriter csv_;
@@ -77,6 +79,8 @@ class SeriesWriter {
   void add(const SeriesRecord& r);
   void checkpoint() { csv_.checkpoint(); }
   void close() { csv_.close(); }
+  [[nodiscard]] io::CsvWriter& csv() { return csv_; }  ///< for checkpoints
+  [[nodiscard]] const io::CsvWriter& csv() const { return csv_; }
 
  private:
   io::CsvWriter csv_;

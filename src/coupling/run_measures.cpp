@@ -7,6 +7,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/binary.hpp"
 #include "core/constants.hpp"
 #include "dem/system.hpp"
 #include "io/atomic_file.hpp"
@@ -249,6 +250,66 @@ void RunMeasures::close() {
   j["motion_field"] = last_.motion_field;
   j["measure_s"] = seconds_;
   io::write_json_atomic(out_ / "measure" / "measure.json", j);
+}
+
+void RunMeasures::save(ByteWriter& w) const {
+  w.put_vector(mean_v_);
+  w.put_vector(mean_md_);
+  w.put_vector(mean_mo_);
+  w.put_vector(mean_s_);
+  w.put(last_sample_);
+  w.put_vector(level_heights_);
+  w.put_vector(level_p_);
+  w.put<std::int32_t>(level_of_heights_);
+  w.put<std::uint8_t>(reference_ ? 1 : 0);
+  if (reference_) {
+    w.put(reference_->grid);
+    w.put_vector(reference_->sigma_yy);
+    w.put_string(reference_->field);
+  }
+  w.put<std::uint8_t>(summary_ ? 1 : 0);
+  if (summary_) {
+    w.put_string(summary_->csv().text());
+    w.put<std::uint64_t>(summary_->csv().rows());
+  }
+  w.put_string(last_.zone_field);
+  w.put_string(last_.motion_field);
+  w.put(cavity_q_);
+  w.put(chimney_q_);
+  w.put(seconds_);
+}
+
+void RunMeasures::load(ByteReader& r) {
+  r.get_vector(mean_v_);
+  r.get_vector(mean_md_);
+  r.get_vector(mean_mo_);
+  r.get_vector(mean_s_);
+  r.get(last_sample_);
+  r.get_vector(level_heights_);
+  r.get_vector(level_p_);
+  level_of_heights_ = r.get<std::int32_t>();
+  if (r.get<std::uint8_t>() != 0) {
+    measure::Reference ref;
+    r.get(ref.grid);
+    r.get_vector(ref.sigma_yy);
+    ref.field = r.get_string();
+    reference_ = std::move(ref);
+  } else {
+    reference_.reset();
+  }
+  const bool summary = r.get<std::uint8_t>() != 0;
+  if (summary != static_cast<bool>(summary_)) throw std::runtime_error("checkpoint: measure.fields differs");
+  if (summary_) {
+    std::string text = r.get_string();
+    const auto rows = r.get<std::uint64_t>();
+    summary_->csv().restore(std::move(text), static_cast<std::size_t>(rows));
+    summary_->csv().checkpoint();
+  }
+  last_.zone_field = r.get_string();
+  last_.motion_field = r.get_string();
+  r.get(cavity_q_);
+  r.get(chimney_q_);
+  r.get(seconds_);
 }
 
 }  // namespace fluidize::coupling

@@ -56,6 +56,10 @@ class RunMeasures {
   [[nodiscard]] double cavity_onset_q() const { return cavity_q_; }
   [[nodiscard]] double chimney_q() const { return chimney_q_; }
   [[nodiscard]] double measure_seconds() const { return seconds_; }
+  /// The moving averages, the level's column heights, the reference of the fluidized zone and
+  /// measure.csv so far (checkpoints); load() continues a run where save() was called.
+  void save(ByteWriter& w) const;
+  void load(ByteReader& r);
 
  private:
   io::Snapshot snapshot(int level, std::span<const Vec3> fluid_force) const;

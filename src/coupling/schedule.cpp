@@ -1,5 +1,7 @@
 #include "coupling/schedule.hpp"
 
+#include "core/binary.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -251,6 +253,42 @@ double LevelClock::remaining_max() const {
                          ? spec_.duration
                          : (spec_.sem_bound > 0.0 ? spec_.sem_max_duration : spec_.max_duration);
   return done_ ? 0.0 : std::max(0.0, end - t_last_);
+}
+
+void LevelClock::save(ByteWriter& w) const {
+  w.put_pairs(samples_);
+  w.put<std::uint64_t>(history_.size());
+  for (const auto& [t, p] : history_) {
+    w.put(t);
+    w.put(p);
+  }
+  w.put(next_check_);
+  w.put(extended_);
+  w.put<std::uint8_t>(extending_ ? 1 : 0);
+  w.put(t_last_);
+  w.put(ok_since_);
+  w.put<std::uint8_t>(done_ ? 1 : 0);
+  w.put<std::uint8_t>(steady_ ? 1 : 0);
+}
+
+void LevelClock::load(ByteReader& r) {
+  r.get_pairs(samples_);
+  const auto n = r.get<std::uint64_t>();
+  if (n > r.left() / (2 * sizeof(double))) throw std::runtime_error("checkpoint: level history longer than the data left");
+  history_.clear();
+  history_.reserve(static_cast<std::size_t>(n));
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const double t = r.get<double>();
+    const double p = r.get<double>();
+    history_.emplace_back(t, p);
+  }
+  r.get(next_check_);
+  r.get(extended_);
+  extending_ = r.get<std::uint8_t>() != 0;
+  r.get(t_last_);
+  r.get(ok_since_);
+  done_ = r.get<std::uint8_t>() != 0;
+  steady_ = r.get<std::uint8_t>() != 0;
 }
 
 }  // namespace fluidize::coupling

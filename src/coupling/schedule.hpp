@@ -31,6 +31,11 @@
 #include <utility>
 #include <vector>
 
+namespace fluidize {
+class ByteWriter;
+class ByteReader;
+}  // namespace fluidize
+
 namespace fluidize::coupling {
 
 /// Upper bound on the number of levels of a schedule (a ramp max / step, or a list).
@@ -105,6 +110,10 @@ class LevelClock {
   [[nodiscard]] double time() const { return t_last_; }
   /// Time still to go at most (for the ETA): cap or duration minus the time so far.
   [[nodiscard]] double remaining_max() const;
+  /// The clock's state (samples, history, flags) for a checkpoint; load() on a clock built with
+  /// the same spec and scale continues exactly where save() was called.
+  void save(ByteWriter& w) const;
+  void load(ByteReader& r);
 
  private:
   [[nodiscard]] bool criterion() const;

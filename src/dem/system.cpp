@@ -20,6 +20,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/binary.hpp"
 #include "core/constants.hpp"
 #include "dem/contact.hpp"
 #include "dem/params.hpp"
@@ -658,6 +659,73 @@ void System::set_gravity(double g) {
   }
 }
 const SystemConfig& System::config() const { return impl_->cfg; }
+// The whole dynamic state, so that a System built from the same packing and configuration and
+// given it steps on bit for bit as the one that saved it (coupling checkpoints): the Verlet list
+// and its contact histories (tangential springs), the wall histories, the last step's contact
+// forces, the displacement reference of the list and the counters. Scratch of a rebuild (cells)
+// is not state.
+void System::save_state(ByteWriter& w) const {
+  const Impl& s = *impl_;
+  w.put<std::uint64_t>(s.n);
+  w.put<std::int32_t>(s.T);
+  w.put<std::uint64_t>(s.walls.size());
+  for (const auto* a : {&s.x, &s.v, &s.w, &s.ext_f, &s.ext_t, &s.f_out, &s.t_out, &s.x_build, &s.cf, &s.cti, &s.ctj})
+    w.put_vector(*a);
+  w.put_vector(s.xr);
+  w.put_vector(s.weight);
+  w.put_vector(s.fixed);
+  for (const auto* a : {&s.nstart, &s.nj, &s.owner_split, &s.rev_start, &s.rev_k}) w.put_vector(*a);
+  w.put_vector(s.hist);
+  for (const Wall& wl : s.walls) {
+    w.put_vector(wl.candidates);
+    w.put_vector(wl.hist);
+  }
+  w.put<std::uint8_t>(s.dirty ? 1 : 0);
+  w.put(s.dt);
+  w.put(s.time);
+  w.put<std::int64_t>(s.nsteps);
+  w.put(s.cfg.contact.friction_deg);
+  w.put(s.cfg.local_damping);
+  w.put(s.cfg.gravity);
+  w.put<std::int64_t>(s.tim.rebuilds);
+}
+
+void System::load_state(ByteReader& rd) {
+  Impl& s = *impl_;
+  if (rd.get<std::uint64_t>() != s.n) throw std::runtime_error("checkpoint: particle count differs from the packing");
+  if (rd.get<std::int32_t>() != s.T) throw std::runtime_error("checkpoint: DEM thread count differs");
+  if (rd.get<std::uint64_t>() != s.walls.size()) throw std::runtime_error("checkpoint: DEM walls differ");
+  auto sized = [&](auto& a, std::size_t n, const char* what) {
+    rd.get_vector(a);
+    if (a.size() != n) throw std::runtime_error(std::string("checkpoint: DEM array ") + what + " has the wrong size");
+  };
+  for (auto* a : {&s.x, &s.v, &s.w, &s.ext_f, &s.ext_t, &s.f_out, &s.t_out, &s.x_build}) sized(*a, s.n, "of particles");
+  for (auto* a : {&s.cf, &s.cti, &s.ctj}) rd.get_vector(*a);
+  sized(s.xr, s.n, "xr");
+  sized(s.weight, s.n, "weight");
+  sized(s.fixed, s.n, "fixed");
+  sized(s.nstart, s.n + 1, "nstart");
+  rd.get_vector(s.nj);
+  sized(s.owner_split, static_cast<std::size_t>(s.T) + 1, "owner_split");
+  rd.get_vector(s.rev_start);
+  rd.get_vector(s.rev_k);
+  rd.get_vector(s.hist);
+  if (s.hist.size() != s.nj.size() || s.nstart.back() != s.nj.size())
+    throw std::runtime_error("checkpoint: DEM neighbour list and contact histories disagree");
+  for (Wall& wl : s.walls) {
+    rd.get_vector(wl.candidates);
+    sized(wl.hist, s.n, "wall history");
+  }
+  s.dirty = rd.get<std::uint8_t>() != 0;
+  rd.get(s.dt);
+  rd.get(s.time);
+  s.nsteps = static_cast<long>(rd.get<std::int64_t>());
+  s.set_friction(rd.get<double>());
+  s.set_damping(rd.get<double>());
+  s.cfg.gravity = rd.get<double>();
+  s.tim.rebuilds = static_cast<long>(rd.get<std::int64_t>());
+}
+
 
 double System::kinetic_energy() const {
   const Impl& s = *impl_;

@@ -42,6 +42,11 @@
 #include "core/packing.hpp"
 #include "core/vec3.hpp"
 
+namespace fluidize {
+class ByteWriter;
+class ByteReader;
+}  // namespace fluidize
+
 namespace fluidize::dem {
 
 /// Material and contact law (paper / YADE FrictMat + Cundall-Strack).
@@ -152,6 +157,15 @@ class System {
   void set_local_damping(double d);
   void set_gravity(double g);
   [[nodiscard]] const SystemConfig& config() const;
+
+  // --- checkpoints ----------------------------------------------------------------------------
+  /// Writes the dynamic state (positions, velocities, spins, external forces, the neighbour list
+  /// with its contact histories, the wall histories, time, steps). A System built from the same
+  /// packing and configuration that loads it steps on bit for bit as this one.
+  void save_state(ByteWriter& w) const;
+  /// Throws std::runtime_error when the state is not one of a System like this one (particle
+  /// count, threads, walls, array sizes).
+  void load_state(ByteReader& r);
 
   // --- measurements ---------------------------------------------------------------------------
   /// sum 1/2 m v^2 + 1/2 I w^2 [J] (mid-step velocities).

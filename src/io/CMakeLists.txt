@@ -1,5 +1,6 @@
 add_library(fluidize_io
   atomic_file.cpp
+  checkpoint.cpp
   csv.cpp
   packing_file.cpp
   scenario.cpp

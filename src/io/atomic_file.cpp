@@ -93,21 +93,24 @@ std::size_t remove_stale_temporaries(const std::filesystem::path& dir) {
   return n;
 }
 
-namespace {
 /// What a run of fluidize writes in its folder (inject and deposit), by name or prefix.
 bool is_run_output(const std::string& name) {
   static const char* exact[] = {"levels.csv", "series.csv", "summary.json", "packing.csv", "particles.pvd",
-                                "network.pvd", "measure", "snapshots", "vtk", "inject_pq.png", "inject_pqk.png",
-                                "inject_series.png"};
+                                "network.pvd", "pores.pvd", "measure", "snapshots", "vtk", "inject_pq.png",
+                                "inject_pqk.png", "inject_series.png", "checkpoint.bin"};
   for (const char* e : exact)
     if (name == e) return true;
+  auto ends = [&](const char* suffix) {
+    const std::size_t n = std::strlen(suffix);
+    return name.size() > n && name.compare(name.size() - n, n, suffix) == 0;
+  };
   for (const char* prefix : {"particles_", "network_"})
-    if (name.rfind(prefix, 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".vtp") return true;
+    if (name.rfind(prefix, 0) == 0 && ends(".vtp")) return true;
+  if (name.rfind("pores_", 0) == 0 && ends(".vtu")) return true;
   const auto pos = name.rfind(".tmp");
   return pos != std::string::npos && pos + 4 < name.size() &&
          name.find_first_not_of("0123456789", pos + 4) == std::string::npos;
 }
-}  // namespace
 
 void check_run_dir(const std::filesystem::path& dir, bool force, const std::string& option) {
   std::error_code ec;
@@ -120,9 +123,11 @@ void check_run_dir(const std::filesystem::path& dir, bool force, const std::stri
   std::string held;
   for (std::size_t k = 0; k < names.size() && k < 4; ++k) held += (k ? ", " : "") + names[k];
   if (names.size() > 4) held += fmt::format(", ... ({} entries)", names.size());
+  const bool resumable = std::find(names.begin(), names.end(), "checkpoint.bin") != names.end();
   throw bad_input("option", option, dir.string(),
                   fmt::format("is not empty (it holds {}): a new run would mix its files with the old "
-                              "ones; give a new folder, or --force to replace the run in it", held));
+                              "ones; give a new folder, {}or --force to replace the run in it", held,
+                              resumable ? "--resume to continue the interrupted run in it (it holds its checkpoint.bin), " : ""));
 }
 
 void prepare_run_dir(const std::filesystem::path& dir, bool force, const std::string& option) {

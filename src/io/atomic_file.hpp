@@ -41,6 +41,10 @@ void ensure_output_dir(const std::filesystem::path& dir, const std::string& opti
 /// (`NAME.tmp<pid>`) in `dir` and its subfolders; returns how many.
 std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
 
+/// True for a name a run writes in its folder (levels.csv, particles_NNNN.vtp, checkpoint.bin, a
+/// NAME.tmp<pid> temporary, ...): what --force removes and nothing else.
+bool is_run_output(const std::string& name);
+
 /// The output folder of a run: created when missing; an existing non-empty folder is refused
 /// (InputError naming `option`, what it holds, and --force) unless `force`, which removes the
 /// files a run writes (the patterns `run_outputs` lists, their temporaries) and nothing else.

@@ -35,6 +35,16 @@ void CsvWriter::row(const std::vector<double>& values) {
 
 void CsvWriter::checkpoint() { write_text_atomic(path_, buffer_); }
 
+void CsvWriter::restore(std::string text, std::size_t rows) {
+  std::string header;
+  for (std::size_t i = 0; i < header_.size(); ++i) header += (i ? "," : "") + header_[i];
+  header += '\n';
+  if (text.compare(0, header.size(), header) != 0)
+    throw std::runtime_error(fmt::format("{}: the checkpoint's table has other columns than this build writes", path_.string()));
+  buffer_ = std::move(text);
+  rows_ = rows;
+}
+
 void CsvWriter::close() { write_text_atomic(path_, buffer_); }
 
 const std::vector<double>* CsvTable::column(const std::string& name) const {

@@ -22,6 +22,12 @@ class CsvWriter {
   /// Rows written so far become visible now, and writing goes on (for long runs: a consistent
   /// file exists after each level).
   void checkpoint();
+  /// The file's text so far (header and rows) and its row count, and putting them back (a run
+  /// resumed from a checkpoint goes on with the rows it had then; the next checkpoint() rewrites
+  /// the file, dropping rows written after it).
+  [[nodiscard]] const std::string& text() const { return buffer_; }
+  [[nodiscard]] std::size_t rows() const { return rows_; }
+  void restore(std::string text, std::size_t rows);
 
  private:
   std::filesystem::path path_;

@@ -232,6 +232,15 @@ void write_pores_vtu(const std::filesystem::path& path, const PoreNetwork& net,
 
 void PvdWriter::add(double time, const std::string& relative_file) {
   entries_.emplace_back(time, relative_file);
+  write();
+}
+
+void PvdWriter::restore(std::vector<std::pair<double, std::string>> entries) {
+  entries_ = std::move(entries);
+  if (!entries_.empty()) write();
+}
+
+void PvdWriter::write() const {
   std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
   for (const auto& [t, f] : entries_)
     out += fmt::format("<DataSet timestep=\"{:.9g}\" part=\"0\" file=\"{}\"/>\n", t, f);

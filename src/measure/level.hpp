@@ -116,6 +116,7 @@ class SummaryWriter {
     csv_.checkpoint();
   }
   void close() { csv_.close(); }
+  [[nodiscard]] io::CsvWriter& csv() { return csv_; }  ///< for checkpoints (text, restore)
 
  private:
   io::CsvWriter csv_;

@@ -332,6 +332,28 @@ const std::vector<double>& FlowSolver::solve() {
 
 const std::vector<double>& FlowSolver::pressures() const { return impl_->pressure; }
 
+FlowSolver::Solution FlowSolver::solution() const {
+  return {impl_->rate, impl_->pressure, impl_->force, impl_->torque};
+}
+
+void FlowSolver::restore_solution(Solution s) {
+  Impl& m = *impl_;
+  if (s.rate.size() != m.rate.size() || s.pressure.size() != m.pressure.size() || s.force.size() != m.force.size() ||
+      s.torque.size() != m.torque.size())
+    throw std::runtime_error("checkpoint: the pore model's solution does not fit the rebuilt mesh");
+  m.rate = std::move(s.rate);
+  m.pressure = std::move(s.pressure);
+  m.force = std::move(s.force);
+  m.torque = std::move(s.torque);
+}
+
+void FlowSolver::restore_ghost_band(double band, int widenings) {
+  if (!(band > 0.0) || !std::isfinite(band) || widenings < 0)
+    throw std::runtime_error("checkpoint: ghost band out of range");
+  impl_->params.ghost_band = band;
+  impl_->ghost_widenings = widenings;
+}
+
 double FlowSolver::inlet_pressure() const {
   const Impl& m = *impl_;
   double qp = 0.0, q = 0.0;

@@ -102,6 +102,18 @@ class FlowSolver {
   /// Times remesh() had to widen the ghost band so far.
   [[nodiscard]] int ghost_widenings() const;
 
+  /// The last solve's state, for checkpoints: pore volume rates and pressures (per pore), fluid
+  /// force and torque per sphere. restore_solution() puts them back on the same mesh (the one the
+  /// same remesh() rebuilt); std::runtime_error when the sizes are not those of this mesh.
+  struct Solution {
+    std::vector<double> rate, pressure;
+    std::vector<Vec3> force, torque;
+  };
+  [[nodiscard]] Solution solution() const;
+  void restore_solution(Solution s);
+  /// Puts back the ghost band and widening count of a checkpoint, before its remesh().
+  void restore_ghost_band(double band, int widenings);
+
   /// Sets the injection (may be called before or after remesh; redistributes Q over pores).
   void set_injection(const Injection& injection);
 
