@@ -39,6 +39,13 @@ add_test(NAME cli.interrupt
                  $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/interrupt)
 set_tests_properties(cli.interrupt PROPERTIES LABELS "smoke;cli" TIMEOUT 900)
 
+# Checkpoints and --resume of inject: kill -9 at random moments and SIGTERM then resume, compared
+# bit for bit with an uninterrupted run; corrupt checkpoints and another scenario refused (issue 16).
+add_test(NAME cli.resume
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/resume.py
+                 $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/resume)
+set_tests_properties(cli.resume PROPERTIES LABELS "smoke;cli" TIMEOUT 900)
+
 # Every figure script answers --help (exit 0, its usage).
 add_test(NAME cli.plot_help COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_help.sh /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/plot)
 set_tests_properties(cli.plot_help PROPERTIES LABELS "unit;cli" TIMEOUT 300)

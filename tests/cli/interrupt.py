@@ -103,9 +103,13 @@ for seed, sig in tries:
 o = os.path.join(work, "kill9")
 p = subprocess.Popen([fb, "inject", smoke, "--out", o, "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 time.sleep(0.5 * full_s)
+finished = p.poll() is not None  # the machine may have sped up since the timed run
 p.kill()
 p.wait()
-check(not os.path.exists(os.path.join(o, "summary.json")), "after kill -9 there is no summary.json")
+if finished:
+    print("note: the run finished before kill -9", file=sys.stderr)
+else:
+    check(not os.path.exists(os.path.join(o, "summary.json")), "after kill -9 there is no summary.json")
 r = inject(o, "--force")
 check(r.returncode == 0 and json.load(open(os.path.join(o, "summary.json"))).get("complete") is True,
       "a killed run's folder is rerun with --force to a complete run")

@@ -138,6 +138,8 @@ TEST(InjectConfig, StudyScenariosMergeToTheirFormerValues) {
       {"neighbour.skin", 0.1}, {"box.periodic_x", true}, {"box.periodic_z", true},
       {"schedule.sem_bound", 0.0}, {"schedule.sem_max_duration", 3.0}, {"schedule.sem_min_batches", 4},
       {"schedule.oscillation_std", 0.02}, {"schedule.sem_batch", 0.0},
+      // checkpoints came later (issue 16); they change no result
+      {"output.checkpoint_interval", 300.0},
       // an output encoding only (the former runs wrote ASCII VTK; the physics does not see it)
       {"output.vtk_format", "binary"}};
   int files = 0, composed = 0;
