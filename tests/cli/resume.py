@@ -100,7 +100,13 @@ for seed, kills in [(1, 1), (2, 1), (3, 2)]:
 o = os.path.join(work, "term")
 p = subprocess.Popen([fb, "inject", smoke, "--out", o, "--quiet"] + interval, stdout=subprocess.DEVNULL,
                      stderr=subprocess.PIPE, text=True)
-time.sleep(0.5 * full_s)
+# the signal goes once the first level is in levels.csv (a fixed sleep raced the run's end when the
+# machine's load changed between the reference run and this one)
+levels = os.path.join(o, "levels.csv")
+while p.poll() is None:
+    if os.path.isfile(levels) and sum(1 for _ in open(levels)) >= 2:
+        break
+    time.sleep(0.01)
 p.send_signal(signal.SIGTERM)
 _, err = p.communicate(timeout=60)
 check(p.returncode == 128 + signal.SIGTERM and os.path.isfile(os.path.join(o, "checkpoint.bin")) and "--resume" in err,
