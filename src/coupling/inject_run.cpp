@@ -96,6 +96,7 @@ class FileObserver final : public LoopObserver {
   std::uint64_t packing_hash = 0;      ///< of the initial layer, checked on resume
   long checkpoints_written = 0;
   double checkpoint_seconds = 0.0, checkpoint_bytes = 0.0;  ///< time and size of the last one
+  double checkpoint_total_s = 0.0;                          ///< time of all of them
 
   bool checkpoint_due() override {
     if (pending_signal_) return true;
@@ -116,6 +117,7 @@ class FileObserver final : public LoopObserver {
       checkpoint_bytes = static_cast<double>(io::write_checkpoint(out_ / io::kCheckpointName, c));
       last_checkpoint_ = std::chrono::steady_clock::now();
       checkpoint_seconds = std::chrono::duration<double>(last_checkpoint_ - t0).count();
+      checkpoint_total_s += checkpoint_seconds;
       ++checkpoints_written;
     }
     if (pending_signal_) throw InjectInterrupted{pending_signal_, levels_done_};
@@ -630,6 +632,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   res.json["checkpoints"] = {{"written", obs.checkpoints_written},
                              {"last_bytes", obs.checkpoint_bytes},
                              {"last_write_s", obs.checkpoint_seconds},
+                             {"total_write_s", obs.checkpoint_total_s},
                              {"resumed", !opt.resume_state.empty()}};
   io::write_json_atomic(opt.out / "summary.json", res.json);
   {

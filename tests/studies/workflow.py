@@ -9,13 +9,16 @@
 reference table studies/reference/<figure>.csv (the full study's numbers). `resume` runs the
 points one at a time, kills snakemake (SIGTERM to its process group) once the first point's
 summary.json exists, reruns with --rerun-incomplete and checks that the finished point was not
-run again (same summary.json, one log line per point) and that the others were. `slurm` generates
+run again (same summary.json, one log line per point) and that the others were; the rerun passes
+`--config RESUME=1`, so a point the kill left with a checkpoint goes on from it (its summary.json
+says so). `slurm` generates
 a munge key and a minimal slurm.conf in OUTDIR, starts munged, slurmctld and slurmd, runs the same
 sweep with `snakemake --slurm` and checks that the points ran as Slurm jobs; it exits 77 (skipped)
 with the reason when Slurm cannot be started on this machine (no root, no munge).
 """
 import csv
 import glob
+import json
 import os
 import shutil
 import signal
@@ -36,9 +39,9 @@ def fail(msg):
     sys.exit(1)
 
 
-def snakemake(binary, out, *extra, env=None, **kw):
+def snakemake(binary, out, *extra, env=None, config=(), **kw):
     cmd = ["snakemake", "-s", SNAKEFILE, "--configfile", SMOKE, "--config", f"out={out}", f"fluidize={binary}",
-           "--directory", out, *extra]
+           *config, "--directory", out, *extra]
     return subprocess.run(cmd, env=env, capture_output=True, text=True, **kw)
 
 
@@ -120,9 +123,16 @@ def resume(binary, out):
     done = summaries(out)
     if len(done) == 3:
         fail("every point finished before the kill: nothing to resume (the test did not test)")
-    r = snakemake(binary, out, "-c", "2", "--rerun-incomplete", "runs")
+    # the killed point (SIGTERM: it wrote a checkpoint, unless the signal came before its loop
+    # began) goes on from its checkpoint with RESUME=1
+    checkpointed = sorted(os.path.dirname(c) for c in glob.glob(os.path.join(out, "runs", "*", "checkpoint.bin")))
+    r = snakemake(binary, out, "-c", "2", "--rerun-incomplete", "runs", config=["RESUME=1"])
     if r.returncode != 0:
         fail("the resumed snakemake failed:\n" + r.stderr[-3000:])
+    for d in checkpointed:
+        s = json.load(open(os.path.join(d, "summary.json")))
+        if not (s.get("complete") is True and s.get("checkpoints", {}).get("resumed") is True):
+            fail(f"{d} had a checkpoint but was not resumed from it with RESUME=1 ({s.get('checkpoints')})")
     if (os.path.getmtime(first), open(first).read()) != stamp:
         fail(f"the finished point {first} was run again")
     ran = r.stdout + r.stderr
@@ -131,7 +141,8 @@ def resume(binary, out):
         fail(f"the resume ran {jobs} inject jobs, expected {3 - len(done)} (the points missing after the kill)")
     if len(summaries(out)) != 3:
         fail("not every point finished after the resume")
-    print(f"workflow test: resume: killed with {len(done)} of 3 points done; the resume ran the {jobs} missing ones")
+    print(f"workflow test: resume: killed with {len(done)} of 3 points done; the resume ran the {jobs} missing ones, "
+          f"{len(checkpointed)} from its checkpoint (RESUME=1)")
 
 
 # --- a single-node Slurm ---------------------------------------------------------------------------
