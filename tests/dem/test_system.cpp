@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/binary.hpp"
 #include "core/constants.hpp"
 #include "core/rng.hpp"
 #include "dem/deposit.hpp"
@@ -142,6 +143,55 @@ TEST(DemInvariants, ParallelStepMatchesSerial) {
       EXPECT_EQ(differ, 0u) << threads << " threads give the serial trajectory bit for bit (walls: " << walled << ")";
       EXPECT_EQ(a.timings().rebuilds, b.timings().rebuilds) << "same Verlet rebuilds";
     }
+  }
+}
+
+TEST(DemCheckpoint, LoadedStateStepsOnBitForBit) {
+  // A System saved mid-fall (contacts sliding, a Verlet list with history, walls) and loaded into
+  // a System built from the same packing and configuration must follow the original's trajectory
+  // exactly through more contacts and rebuilds: the saved state is the whole dynamic state.
+  for (const bool walled : {false, true}) {
+    DepositParams dp;
+    dp.count = 300;
+    dp.diameter = 0.01;
+    dp.period_x = 0.08;
+    dp.period_z = 0.08;
+    dp.cloud_fraction = 0.25;
+    dp.system.boundaries.periodic_x = !walled;
+    const Packing p = random_cloud(dp);
+    SystemConfig c;
+    c.local_damping = 0.2;
+    c.boundaries.periodic_x = !walled;
+    System a(p, c);
+    a.run(2500);
+    ASSERT_GT(a.pair_contact_count(), 0u) << "the test needs contact histories";
+    for (std::size_t i = 0; i < a.size(); i += 7) a.external_forces()[i] = {1e-4, 2e-4, -1e-4};
+    ByteWriter w;
+    a.save_state(w);
+    System b(p, c);
+    ByteReader r(w.bytes());
+    b.load_state(r);
+    r.expect_end();
+    const long rebuilds0 = a.timings().rebuilds;
+    a.run(1500);
+    b.run(1500);
+    EXPECT_GT(a.timings().rebuilds, rebuilds0) << "the continuation must rebuild the Verlet list";
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      differ += a.positions()[i].x != b.positions()[i].x || a.positions()[i].y != b.positions()[i].y ||
+                a.positions()[i].z != b.positions()[i].z || a.velocities()[i].y != b.velocities()[i].y ||
+                a.angular_velocities()[i].x != b.angular_velocities()[i].x;
+    EXPECT_EQ(differ, 0u) << "the loaded System steps on bit for bit (walls: " << walled << ")";
+    EXPECT_EQ(a.steps(), b.steps()) << "step counter restored";
+    EXPECT_EQ(a.time(), b.time()) << "time restored";
+
+    // a state of another System is refused, not half loaded
+    Packing q = p;
+    q.centers.pop_back();
+    q.radii.pop_back();
+    System other(q, c);
+    ByteReader r2(w.bytes());
+    EXPECT_THROW(other.load_state(r2), std::runtime_error) << "a state of 300 particles into 299";
   }
 }
 
