@@ -237,7 +237,12 @@ void PvdWriter::add(double time, const std::string& relative_file) {
 
 void PvdWriter::restore(std::vector<std::pair<double, std::string>> entries) {
   entries_ = std::move(entries);
-  if (!entries_.empty()) write();
+  if (!entries_.empty()) {
+    write();
+  } else {  // a collection a killed run started after the checkpoint lists files that are gone
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+  }
 }
 
 void PvdWriter::write() const {

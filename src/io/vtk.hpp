@@ -63,8 +63,8 @@ class PvdWriter {
  public:
   explicit PvdWriter(std::filesystem::path path) : path_(std::move(path)) {}
   void add(double time, const std::string& relative_file);  ///< rewrites the .pvd atomically
-  /// The entries so far, and putting them back (a resumed run); restore() rewrites the file
-  /// when it has entries.
+  /// The entries so far, and putting them back (a resumed run); restore() rewrites the file,
+  /// or removes it when there is no entry.
   [[nodiscard]] const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
   void restore(std::vector<std::pair<double, std::string>> entries);
 
