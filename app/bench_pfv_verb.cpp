@@ -27,6 +27,8 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
     std::string solver, ordering;
     bool json = false;
     double cold_mb = 0.0;
+    double jitter = 0.0;
+    double reuse = -1.0;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = bench.add_subcommand(
@@ -43,6 +45,15 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
                   "MB of other data read after every step, as the DEM and the forces do between two "
                   "solves of a coupled run (0: the factor stays warm in the caches)")
       ->check(CLI::Range(0.0, 4096.0))->capture_default_str();
+  cmd->add_option("--jitter", o->jitter,
+                  "before each remesh after the first, move every sphere by a uniform random vector of "
+                  "up to this many mean diameters per axis (the pore graph then changes between remeshes, "
+                  "as in a run; 0: the same packing every time)")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  cmd->add_option("--ordering-reuse", o->reuse,
+                  "pfv.ordering_reuse: fill growth allowed before a fresh ordering (0: order afresh every "
+                  "remesh; default: the model's)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--json", o->json, "print a JSON summary on stdout");
   cmd->callback([o, &action] {
     action = [o] {
@@ -50,6 +61,7 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
       pfv::FlowParams params;
       OptionValues names;  // the names parsed into the enums by the tables
       names.v = {{"fluid.solver", o->solver}, {"pfv.ordering", o->ordering}};
+      if (o->reuse >= 0.0) names.v["pfv.ordering_reuse"] = o->reuse;
       pfv::fluid_table().read(names, params);
       pfv::model_table().read(names, params);
       pfv::FlowSolver flow(params);
@@ -62,9 +74,31 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
       // --cold: a buffer read (and touched, so the reads are not optimized away) between steps
       std::vector<double> other(static_cast<std::size_t>(o->cold_mb * 131072.0), 0.0);
       double sink = 0.0;
+      std::vector<Vec3> centers(p.centers.begin(), p.centers.end());
+      double mean_d = 0.0;
+      for (double r : p.radii) mean_d += 2.0 * r / static_cast<double>(p.radii.size());
+      Rng jrng(7);
+      // sums over the remeshes after the first (those that can keep the ordering)
+      double later_cpu = 0.0, later_fac_cpu = 0.0, later_analyse = 0.0, later_fill = 0.0, kept = 0.0;
+      long reused = 0;
       for (int r = 0; r < o->repeat; ++r) {
-        flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0});
+        if (r > 0 && o->jitter > 0.0) {
+          const double a = o->jitter * mean_d;
+          for (std::size_t i = 0; i < centers.size(); ++i) {
+            centers[i] += Vec3{jrng.uniform(-a, a), jrng.uniform(-a, a), jrng.uniform(-a, a)};
+            centers[i].y = std::max(centers[i].y, 0.5 * p.radii[i]);  // above the bottom
+          }
+        }
+        flow.remesh(centers, p.radii, {p.period_x, p.period_z, 0.0});
         const auto& t = flow.timings();
+        if (r > 0) {
+          later_cpu += t.triangulate_cpu_s + t.geometry_cpu_s + t.factorize_cpu_s;
+          later_fac_cpu += t.factorize_cpu_s;
+          later_analyse += t.analyse_cpu_s;
+          later_fill += t.factor_nnz;
+          kept += t.pores_kept;
+          reused += t.ordering_reused ? 1 : 0;
+        }
         tri = std::min(tri, t.triangulate_s);
         geo = std::min(geo, t.geometry_s);
         fac = std::min(fac, t.factorize_s);
@@ -114,6 +148,14 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
         j["analyse_cpu_s"] = flow.timings().analyse_cpu_s;
         j["factor_nnz"] = flow.timings().factor_nnz;
         j["factor_flops"] = flow.timings().factor_flops;
+        j["jitter_d"] = o->jitter;
+        if (o->repeat > 1) {
+          const double n = o->repeat - 1;
+          j["later_remeshes"] = {{"count", o->repeat - 1}, {"mean_cpu_s", later_cpu / n},
+                                 {"mean_factorize_cpu_s", later_fac_cpu / n},
+                                 {"mean_analyse_cpu_s", later_analyse / n}, {"mean_factor_nnz", later_fill / n},
+                                 {"mean_pores_kept", kept / n}, {"orderings_reused", reused}};
+        }
         fmt::print("{}\n", j.dump(2));
       } else {
         fmt::print("spheres {}  pores {}  throats {}  solver {}  (min of {} remeshes x {} steps)\n",
@@ -124,6 +166,13 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
                    1e3 * rates, 1e3 * solve, 1e3 * forces);
         fmt::print("process CPU: remesh {:.4f} s (triangulate {:.4f}, geometry {:.4f}, factorize "
                    "{:.4f}), step {:.3f} ms\n", remesh_c, tri_c, geo_c, fac_c, 1e3 * step_c);
+        if (o->repeat > 1) {
+          const double n = o->repeat - 1;
+          fmt::print("remeshes 2..{} (jitter {} D): mean CPU {:.4f} s, factorize {:.4f} (ordering + analysis "
+                     "{:.4f}), factor entries {:.3g}, pores kept {:.3f}, orderings reused {}\n",
+                     o->repeat, o->jitter, later_cpu / n, later_fac_cpu / n, later_analyse / n, later_fill / n,
+                     kept / n, reused);
+        }
       }
       return 0;
     };

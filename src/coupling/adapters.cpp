@@ -27,6 +27,13 @@ PfvFlow::PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, con
 
 void PfvFlow::remesh(std::span<const Vec3> positions, std::span<const double> radii) {
   flow_.remesh(positions, radii, box_);  // widens the ghost band itself when needed
+  const auto& t = flow_.timings();
+  split_.triangulate_cpu_s += t.triangulate_cpu_s;
+  split_.geometry_cpu_s += t.geometry_cpu_s;
+  split_.factorize_cpu_s += t.factorize_cpu_s;
+  split_.analyse_cpu_s += t.analyse_cpu_s;
+  ++split_.remeshes;
+  if (t.ordering_reused) ++split_.orderings_reused;
 }
 
 void PfvFlow::set_injection(double Q) {

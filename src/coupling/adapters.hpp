@@ -54,9 +54,16 @@ class PfvFlow final : public FlowModel {
   /// Times the ghost band had to be widened at a remesh, and the band now used (pfv's policy).
   [[nodiscard]] int ghost_widenings() const { return flow_.ghost_widenings(); }
   [[nodiscard]] double ghost_band() const { return flow_.ghost_band(); }
+  /// CPU seconds of the remeshes so far by phase, and how many kept the last ordering.
+  struct RemeshSplit {
+    double triangulate_cpu_s = 0.0, geometry_cpu_s = 0.0, factorize_cpu_s = 0.0, analyse_cpu_s = 0.0;
+    long remeshes = 0, orderings_reused = 0;
+  };
+  [[nodiscard]] const RemeshSplit& remesh_split() const { return split_; }
 
  private:
   pfv::FlowSolver flow_;
+  RemeshSplit split_;
   pfv::Injection inlet_;
   pfv::FlowBox box_;
 };

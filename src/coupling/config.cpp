@@ -84,6 +84,9 @@ const ParamTable<RemeshParams>& remesh_table() {
                    "DEM steps between remeshes (0 = only the displacement trigger)")
           .real("max_displacement", &RemeshParams::max_displacement, "D", closed(0, 100),
                 "remesh when a grain moved more than this since the last remesh (0 = off)")
+          .real("min_displacement", &RemeshParams::min_displacement, "D", closed(0, 100),
+                "the interval trigger waits until some grain moved more than this since the last remesh "
+                "(0 = off: remesh every interval steps even in a bed at rest)")
           .integer("fluid_interval", &RemeshParams::fluid_interval, closed(1, 1000),
                    "DEM steps per pressure solve (1 = every step; forces held in between)");
   return t;

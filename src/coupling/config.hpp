@@ -58,6 +58,7 @@ struct ScheduleParams {
 struct RemeshParams {
   long interval = 1000;           ///< DEM steps between remeshes (0 = no count trigger)
   double max_displacement = 0.5;  ///< in D since the last remesh (0 = off)
+  double min_displacement = 0.0;  ///< in D: the interval trigger waits for this displacement (0 = off)
   long fluid_interval = 1;        ///< DEM steps per pressure solve
 };
 

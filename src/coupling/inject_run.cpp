@@ -274,6 +274,7 @@ LoopSettings loop_settings(const InjectConfig& c, const Scales& scales, double D
   ls.scales = scales;
   ls.remesh_interval = c.remesh.interval;
   ls.remesh_displacement = c.remesh.max_displacement * D;
+  ls.remesh_min_displacement = c.remesh.min_displacement * D;
   ls.fluid_interval = c.remesh.fluid_interval;
   ls.inlet_x0 = inlet.x0;
   ls.region_width = c.measure.region_width > 0.0 ? std::min(c.measure.region_width, period_x) : inlet.width;
@@ -350,9 +351,16 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
   j["ghost_band"] = flow.ghost_band();
   j["ghost_widenings"] = flow.ghost_widenings();
   j["remeshes"] = t.remeshes;
+  j["remeshes_deferred"] = t.remeshes_deferred;
   j["solves"] = t.solves;
   j["time_split_s"] = {{"dem", t.dem_s}, {"remesh", t.remesh_s}, {"solve", t.solve_s},
                        {"forces", t.forces_s}, {"other", t.other_s}};
+  {
+    const auto& r = flow.remesh_split();
+    j["remesh_cpu_split_s"] = {{"triangulate", r.triangulate_cpu_s}, {"geometry", r.geometry_cpu_s},
+                               {"factorize", r.factorize_cpu_s}, {"of_which_ordering_analyse", r.analyse_cpu_s}};
+    j["remesh_orderings_reused"] = r.orderings_reused;
+  }
   j["step_ms"] = t.steps ? 1e3 * t.total_s / static_cast<double>(t.steps) : 0.0;
   if (!opt.scenario.is_null()) j["scenario"] = opt.scenario;
   if (!layer.deposit.is_null()) j["deposit_scenario"] = layer.deposit;

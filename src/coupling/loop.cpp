@@ -33,7 +33,8 @@ void LoopSettings::check() const {
   if (levels_Q.empty()) throw std::invalid_argument("LoopSettings: no levels");
   for (double q : levels_Q)
     if (!(std::isfinite(q) && q >= 0.0)) throw std::invalid_argument("LoopSettings: level flux must be >= 0");
-  if (remesh_interval < 0 || remesh_displacement < 0.0 || (remesh_interval == 0 && remesh_displacement == 0.0))
+  if (remesh_interval < 0 || remesh_displacement < 0.0 || remesh_min_displacement < 0.0 ||
+      (remesh_interval == 0 && remesh_displacement == 0.0))
     throw std::invalid_argument("LoopSettings: need a remesh trigger");
   if (fluid_interval < 1 || series_interval < 1) throw std::invalid_argument("LoopSettings: intervals must be >= 1");
   if (!(region_width > 0.0) || !(height_column > 0.0))
@@ -134,8 +135,16 @@ void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_in
   // Remesh policy: count or displacement, whichever first.
   t0 = Clock::now();
   bool due = s_.remesh_interval > 0 && since_remesh_ >= s_.remesh_interval;
-  if (!due && s_.remesh_displacement > 0.0)
-    due = max_displacement(g_.positions(), at_remesh_, image_x_, image_z_) > s_.remesh_displacement;
+  const bool floor = due && s_.remesh_min_displacement > 0.0;
+  if (floor || (!due && s_.remesh_displacement > 0.0)) {
+    const double moved = max_displacement(g_.positions(), at_remesh_, image_x_, image_z_);
+    // the count trigger only once some grain has moved past the floor (checked again each step)
+    if (floor) {
+      due = moved > s_.remesh_min_displacement;
+      if (!due && since_remesh_ == s_.remesh_interval) ++t_.remeshes_deferred;
+    }
+    if (!due && s_.remesh_displacement > 0.0) due = moved > s_.remesh_displacement;
+  }
   t_.other_s += seconds_since(t0);
   if (due) {
     remesh();

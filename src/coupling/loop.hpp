@@ -7,8 +7,9 @@
 //   2. fluid forces and torques into the DEM external-force arrays (held until the next solve);
 //   3. one DEM step (gravity on the buoyant weight, so the pressure is the excess pressure).
 // Remesh when `remesh_interval` steps have passed or when some grain moved more than
-// `remesh_displacement` since the last remesh, whichever comes first; the flow model finds its
-// inlet cells again at each remesh.
+// `remesh_displacement` since the last remesh, whichever comes first; with
+// `remesh_min_displacement` > 0 the count trigger waits until some grain has moved more than that
+// (a bed at rest keeps its mesh). The flow model finds its inlet cells again at each remesh.
 // Levels: the injected flux is set to each value of `levels_Q` in turn; a LevelClock on the inlet
 // pressure ends the level; then the porosity above the inlet and the bed height are measured and a
 // LevelRecord is produced.
@@ -33,6 +34,7 @@ struct LoopSettings {
   Scales scales;                   ///< σ'0, D, μ, s for p*, q*, q*_k
   long remesh_interval = 500;      ///< steps; 0 = no count trigger
   double remesh_displacement = 0;  ///< [m]; 0 = no displacement trigger
+  double remesh_min_displacement = 0;  ///< [m]; count trigger only past this displacement (0 = always)
   long fluid_interval = 1;         ///< DEM steps per pressure solve
   double inlet_x0 = 0.0;           ///< centre of the porosity band [m]
   double region_width = 0.0;       ///< width of the porosity band above the inlet [m]
@@ -49,6 +51,7 @@ struct LoopSettings {
 struct Timings {
   double dem_s = 0.0, remesh_s = 0.0, solve_s = 0.0, forces_s = 0.0, other_s = 0.0, total_s = 0.0;
   long steps = 0, solves = 0, remeshes = 0;
+  long remeshes_deferred = 0;  ///< count triggers that waited for remesh_min_displacement
 };
 
 struct ProgressInfo {

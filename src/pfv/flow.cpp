@@ -252,6 +252,11 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   m.timings.factorize_cpu_s = cpu_now() - c2;
   m.timings.analyse_cpu_s = m.solver.analyse_cpu_s();
   m.timings.factor_nnz = m.solver.factor_nnz();
+  {
+    const auto& os = m.solver.ordering_stats();
+    m.timings.ordering_reused = os.reused;
+    m.timings.pores_kept = os.unknowns ? static_cast<double>(os.kept) / static_cast<double>(os.unknowns) : 0.0;
+  }
   m.timings.factor_flops = m.solver.factor_flops();
 
   m.wall_throats.clear();

@@ -65,6 +65,8 @@ struct FlowTimings {
   double rates_cpu_s = 0.0, solve_cpu_s = 0.0, forces_cpu_s = 0.0;
   double analyse_cpu_s = 0.0;  ///< part of factorize_cpu_s spent in the symbolic analysis
   double factor_nnz = 0.0;     ///< nonzeros of the Cholesky factor
+  bool ordering_reused = false;  ///< the last remesh kept the previous mesh's ordering
+  double pores_kept = 0.0;     ///< fraction of the free pores found in the previous mesh
   double factor_flops = 0.0;   ///< flops of the numeric factorization
 };
 

@@ -27,8 +27,11 @@ const ParamTable<FlowParams>& model_table() {
           .real("g_max_ratio", &FlowParams::g_max_ratio, "-", closed_open(1, std::numeric_limits<double>::infinity()),
                 "upper conductance clamp, times the mean conductance")
           .choice("ordering", &FlowParams::ordering,
-                  {{"metis", FillOrdering::metis}, {"geometric", FillOrdering::geometric}},
+                  {{"metis", FillOrdering::metis}, {"geometric", FillOrdering::geometric}, {"amd", FillOrdering::amd}},
                   "fill-reducing ordering of the Cholesky factor")
+          .real("ordering_reuse", &FlowParams::ordering_reuse, "-", closed(0, 1),
+                "keep the last mesh's ordering for the pores that persist unless the fill grows by more "
+                "than this fraction over the last fresh ordering (0: order afresh at every remesh)")
           .integer("pcg_max_iterations", &FlowParams::pcg_max_iterations, closed(1, 1e9),
                    "iteration cap of the PCG option")
           .integer("threads", &FlowParams::threads, closed(0, 256), "OpenMP threads (0: OMP_NUM_THREADS)");

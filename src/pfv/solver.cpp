@@ -18,6 +18,7 @@
 #include <ctime>
 #include <utility>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "pfv/two_way.hpp"
 
@@ -145,6 +146,20 @@ struct PressureSolver::Impl {
   void schedule();
   void back_substitute(double* p);  // y := A^-1 y in the factor's order, and p[pore] from it
   double analyse_cpu_s = 0, flops = 0;
+  // Ordering kept across remeshes (FlowParams::ordering_reuse): each pore of the last factor,
+  // named by its sorted vertices, with its place in that factor's order; the fill per unknown
+  // of the last fresh ordering; what the last setup did.
+  struct KeyHash {
+    std::size_t operator()(const std::array<int, 4>& k) const noexcept {
+      std::size_t h = 1469598103934665603ULL;
+      for (int v : k) h = (h ^ static_cast<std::size_t>(static_cast<unsigned>(v))) * 1099511628211ULL;
+      return h;
+    }
+  };
+  std::unordered_map<std::array<int, 4>, int, KeyHash> last_rank;
+  std::vector<int> last_parent;  // elimination-tree parent of each column of the last factor (-1: root)
+  double fresh_fill = 0.0;  // L entries per unknown of the last fresh ordering
+  OrderingStats stats;
 
   Impl() {
     single_threaded_blas();
@@ -175,6 +190,7 @@ std::size_t PressureSolver::unknowns() const { return impl_->pore_of.size(); }
 int PressureSolver::last_iterations() const { return impl_->iterations; }
 double PressureSolver::analyse_cpu_s() const { return impl_->analyse_cpu_s; }
 double PressureSolver::factor_flops() const { return impl_->flops; }
+const OrderingStats& PressureSolver::ordering_stats() const { return impl_->stats; }
 double PressureSolver::factor_nnz() const {
   if (!impl_->L) return 0.0;
   // supernodal: xsize is the number of entries stored
@@ -271,7 +287,76 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
   }
   Ap[nu] = static_cast<int>(pos);
   const double c0 = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-  if (params.ordering == FillOrdering::geometric) {
+  auto key_of = [&](std::size_t u) {
+    std::array<int, 4> k = geo.vertex[static_cast<std::size_t>(m.pore_of[u])];
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  m.stats = OrderingStats{};
+  m.stats.unknowns = nu;
+  if (params.ordering_reuse > 0.0 && !m.last_rank.empty() && m.fresh_fill > 0.0) {
+    // The last factor's order for the pores that persist. A new pore goes just before the
+    // lowest common ancestor, in the last elimination tree, of its persisting neighbours: it
+    // then joins the separator that splits them, as nested dissection would have placed it, and
+    // links no two subtrees early. In a postordered tree the subtree of v is the range
+    // [first(v), v], so the common ancestor of ranks lo < hi is the first ancestor of lo that is
+    // >= hi. A new pore with no persisting neighbour goes last.
+    constexpr double kUnplaced = -1.0;
+    std::vector<double> rank(nu, kUnplaced);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < nu; ++i) {
+      const auto it = m.last_rank.find(key_of(i));
+      if (it != m.last_rank.end()) {
+        rank[i] = it->second;
+        ++kept;
+      }
+    }
+    m.stats.kept = kept;
+    std::vector<double> placed(rank);
+    for (std::size_t i = 0; i < nu; ++i) {
+      if (rank[i] != kUnplaced) continue;
+      int lo = -1, hi = -1;
+      for (int q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q) {
+        const double rj = rank[static_cast<std::size_t>(m.col[static_cast<std::size_t>(q)])];
+        if (rj == kUnplaced) continue;
+        const int r = static_cast<int>(rj);
+        lo = lo < 0 ? r : std::min(lo, r);
+        hi = std::max(hi, r);
+      }
+      if (lo < 0) {
+        placed[i] = 1e18;
+        continue;
+      }
+      int v = lo;
+      while (v >= 0 && v < hi) v = m.last_parent[static_cast<std::size_t>(v)];
+      placed[i] = v < 0 ? 1e18 : v - 0.5;  // a forest: no common ancestor, last
+    }
+    rank.swap(placed);
+    std::vector<int> order(nu);
+    for (std::size_t i = 0; i < nu; ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      const double ra = rank[static_cast<std::size_t>(a)], rb = rank[static_cast<std::size_t>(b)];
+      return ra < rb || (ra == rb && a < b);
+    });
+    m.cc.nmethods = 1;
+    m.cc.method[0].ordering = CHOLMOD_GIVEN;
+    m.L = cholmod_analyze_p(A, order.data(), nullptr, 0, &m.cc);
+    if (m.L && m.cc.lnz <= (1.0 + params.ordering_reuse) * m.fresh_fill * static_cast<double>(nu)) {
+      m.stats.reused = true;
+    } else if (m.L) {
+      cholmod_free_factor(&m.L, &m.cc);
+    }
+    m.stats.mapped_fill = m.cc.lnz;
+  }
+  const double c_order = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+  if (m.stats.reused) {
+    // nothing more to order
+  } else if (params.ordering == FillOrdering::amd) {
+    m.cc.nmethods = 1;
+    m.cc.method[0].ordering = CHOLMOD_AMD;
+    m.L = cholmod_analyze(A, &m.cc);
+    m.cc.method[0].ordering = CHOLMOD_GIVEN;
+  } else if (params.ordering == FillOrdering::geometric) {
     // adjacency without the diagonal, pore centres of the unknowns
     std::vector<int> ptr(nu + 1, 0), adj;
     adj.reserve(m.col.size());
@@ -324,8 +409,11 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
     m.L = cholmod_analyze_p(A, perm.data(), nullptr, 0, &m.cc);
   }
   m.analyse_cpu_s = static_cast<double>(std::clock()) / CLOCKS_PER_SEC - c0;
+  m.stats.fresh_cpu_s = static_cast<double>(std::clock()) / CLOCKS_PER_SEC - c_order;
   m.flops = m.cc.fl;
   if (!m.L) { cholmod_free_sparse(&A, &m.cc); throw std::runtime_error("pfv: CHOLMOD analyse failed"); }
+  m.stats.fill = m.cc.lnz;
+  if (!m.stats.reused) m.fresh_fill = m.cc.lnz / static_cast<double>(nu);
   cholmod_factorize(A, m.L, &m.cc);
   cholmod_free_sparse(&A, &m.cc);
   if (m.cc.status != CHOLMOD_OK)
@@ -334,6 +422,23 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
     const auto* perm = static_cast<const int*>(m.L->Perm);
     m.pore_perm.resize(nu);
     for (std::size_t k = 0; k < nu; ++k) m.pore_perm[k] = m.pore_of[static_cast<std::size_t>(perm[k])];
+    m.last_rank.clear();
+    m.last_parent.clear();
+    if (params.ordering_reuse > 0.0 && m.L->is_super) {
+      m.last_rank.reserve(nu);
+      for (std::size_t k = 0; k < nu; ++k) m.last_rank.emplace(key_of(static_cast<std::size_t>(perm[k])), static_cast<int>(k));
+      // column parents: the next column inside a supernode; after its last column, the first
+      // row below the supernode's diagonal block
+      const auto* su = static_cast<const int*>(m.L->super);
+      const auto* lpi = static_cast<const int*>(m.L->pi);
+      const auto* ls = static_cast<const int*>(m.L->s);
+      m.last_parent.assign(nu, -1);
+      for (std::size_t sn = 0; sn < m.L->nsuper; ++sn) {
+        const int f = su[sn], l = su[sn + 1], ncol = l - f;
+        for (int c = f; c + 1 < l; ++c) m.last_parent[static_cast<std::size_t>(c)] = c + 1;
+        if (lpi[sn] + ncol < lpi[sn + 1]) m.last_parent[static_cast<std::size_t>(l - 1)] = ls[lpi[sn] + ncol];
+      }
+    }
   }
   if (!m.L->is_super)
     throw std::runtime_error("pfv: CHOLMOD returned a simplicial factor (supernodal expected)");

@@ -11,6 +11,16 @@
 
 namespace fluidize::pfv::detail {
 
+/// What the last setup did about the fill-reducing ordering (FlowParams::ordering_reuse).
+struct OrderingStats {
+  std::size_t unknowns = 0;
+  std::size_t kept = 0;       ///< unknowns found in the last mesh (same four vertices)
+  bool reused = false;        ///< the last mesh's ordering, mapped, was kept
+  double mapped_fill = 0.0;   ///< entries of L with the mapped ordering (0: not tried)
+  double fill = 0.0;          ///< entries of L of the factor in use
+  double fresh_cpu_s = 0.0;   ///< CPU time of the fresh ordering + analysis (0 when reused)
+};
+
 class PressureSolver {
  public:
   PressureSolver();
@@ -28,6 +38,7 @@ class PressureSolver {
   [[nodiscard]] double factor_nnz() const;    ///< nonzeros of the Cholesky factor
   [[nodiscard]] double analyse_cpu_s() const;  ///< CPU time of the last symbolic analysis
   [[nodiscard]] double factor_flops() const;   ///< flop count of the factorization
+  [[nodiscard]] const OrderingStats& ordering_stats() const;
 
  private:
   struct Impl;

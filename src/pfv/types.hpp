@@ -18,6 +18,7 @@ enum class LinearSolver {
 enum class FillOrdering {
   metis,      ///< METIS nested dissection on the graph (best fill, slower analysis)
   geometric,  ///< nested dissection by coordinate bisection of the pore centres (fast analysis)
+  amd,        ///< CHOLMOD's approximate minimum degree (measured against METIS in docs/pfv.md)
 };
 
 /// Widest periodic ghost band [max sphere diameters]: the top of FlowParams::ghost_band's range and
@@ -66,6 +67,13 @@ struct FlowParams {
   double g_max_ratio = 100.0;
   LinearSolver solver = LinearSolver::cholmod;
   FillOrdering ordering = FillOrdering::metis;
+  /// Ordering kept across remeshes: the pores of the new mesh that existed in the last one
+  /// (same four vertices) keep their place in the last factor's order, each new pore goes just
+  /// after its latest-placed neighbour, and the ordering above runs again only when that
+  /// factor's fill exceeds the last fresh ordering's fill per unknown by more than this
+  /// fraction [-]; 0 orders afresh at every remesh. Any ordering gives the same solution up to
+  /// round-off; it changes only the fill and the time. Default 0.05: see docs/pfv.md.
+  double ordering_reuse = 0.05;
   double pcg_tolerance = 1e-10;  ///< relative residual of the PCG option
   int pcg_max_iterations = 20000;
   /// OpenMP threads of the geometry loops and of the back-substitution (which uses at most 2:

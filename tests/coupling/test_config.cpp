@@ -139,7 +139,9 @@ TEST(InjectConfig, StudyScenariosMergeToTheirFormerValues) {
       {"schedule.sem_bound", 0.0}, {"schedule.sem_max_duration", 3.0}, {"schedule.sem_min_batches", 4},
       {"schedule.oscillation_std", 0.02}, {"schedule.sem_batch", 0.0},
       // an output encoding only (the former runs wrote ASCII VTK; the physics does not see it)
-      {"output.vtk_format", "binary"}};
+      {"output.vtk_format", "binary"},
+      // issue 14's remesh floor came after the table; off in every former run
+      {"remesh.min_displacement", 0.0}};
   int files = 0, composed = 0;
   for (const auto& [name, diff] : ref["scenarios"].items()) {
     const io::Scenario sc(dir / name, inject_schema());

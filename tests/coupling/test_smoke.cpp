@@ -189,3 +189,29 @@ TEST(InjectSmoke, DemAndPoreWallsHoldTheLayerAndFeelTheFlow) {
   EXPECT_GT(s.wall_force(pfv::Wall::z1).z, 0.0) << "pressure pushes the wall z = S outwards";
   EXPECT_LT(f.mass_residual(), 1e-9) << "mass balance of the last solve";
 }
+
+// remesh.min_displacement: the count trigger waits until some grain has moved that far. On levels
+// where the bed is at rest (low flux) the mesh is then kept; where it expands (q* = 1.4e-3 on
+// this layer) it is still rebuilt. Level p* within 0.5 % of remeshing at every interval (the
+// tolerance the paper scenarios rely on: studies/inject/paper.toml sets 0.02 D).
+TEST(InjectSmoke, RemeshFloorKeepsLevelPressures) {
+  auto every = low_flux_config(4), floor = low_flux_config(4);
+  every.schedule.levels = floor.schedule.levels = {1e-4, 2e-4, 1.4e-3};
+  every.remesh.interval = floor.remesh.interval = 100;
+  every.remesh.max_displacement = floor.remesh.max_displacement = 1.0;
+  every.remesh.min_displacement = 0.0;
+  floor.remesh.min_displacement = 0.02;
+  InjectOptions oe, of;
+  oe.out = out_dir("remesh_every");
+  of.out = out_dir("remesh_floor");
+  oe.quiet = of.quiet = true;
+  const auto a = run_inject(every, oe);
+  const auto b = run_inject(floor, of);
+  ASSERT_EQ(a.summary.levels.size(), b.summary.levels.size());
+  for (std::size_t i = 0; i < a.summary.levels.size(); ++i)
+    EXPECT_NEAR(b.summary.levels[i].p_star, a.summary.levels[i].p_star, 0.005 * a.summary.levels[i].p_star)
+        << "interval remesh only past 0.02 D: level p* within 0.5 % of remeshing every 100 steps (level " << i << ")";
+  EXPECT_EQ(a.summary.timings.remeshes_deferred, 0) << "no floor, no deferred remesh";
+  EXPECT_GT(b.summary.timings.remeshes_deferred, 0) << "a bed at rest keeps its mesh";
+  EXPECT_LT(b.summary.timings.remeshes, a.summary.timings.remeshes) << "fewer remeshes with the floor";
+}

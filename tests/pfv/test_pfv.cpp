@@ -408,3 +408,58 @@ TEST(PfvSolve, DiscInjectionMassBalanceAndInletPressure) {
 
 }  // namespace
 }  // namespace fluidize::pfv
+
+namespace fluidize::pfv {
+namespace {
+
+// FlowParams::ordering_reuse: at a remesh after a small move the pores that persist keep the last
+// factor's order. Any symmetric permutation factors the same matrix, so the pressures must agree
+// with a fresh METIS ordering to round-off (relative 1e-9 of the largest pressure: the factor's
+// round-off, ~1e-16 times its condition growth), the mapped order must be taken when the graph
+// barely changed, and its fill stays within the allowed growth over the fresh fill per unknown.
+// (factor_nnz counts the supernodal storage, the check inside the solver the true entries.)
+TEST(PfvSolve, OrderingKeptAcrossRemeshesGivesTheSamePressures) {
+  const Packing p = testing::fcc_packing(6, 5, 3, kD, 1.06, 0.01, 11);
+  FlowParams fresh, kept;
+  fresh.ordering_reuse = 0.0;
+  kept.ordering_reuse = 0.10;  // this small near-FCC graph: ~2 % new pores per move, fill +4-7 %
+  FlowSolver a(fresh), b(kept);
+  Rng rng(12);
+  std::vector<Vec3> c(p.centers.begin(), p.centers.end()), v(p.size());
+  for (auto& x : v) x = Vec3{rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)};
+  int reused = 0;
+  for (int r = 0; r < 4; ++r) {
+    if (r > 0)
+      for (auto& x : c) x += Vec3{rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)} * kD;
+    for (FlowSolver* f : {&a, &b}) {
+      f->remesh(c, p.radii, {p.period_x, p.period_z, 0.0});
+      f->set_injection({Aperture::band, 0.5 * p.period_x, 0.0, 0.2 * p.period_x, 1e-5});
+      f->set_velocities(v);
+      f->solve();
+    }
+    EXPECT_FALSE(a.timings().ordering_reused) << "ordering_reuse = 0 orders afresh";
+    if (r == 0) {
+      EXPECT_FALSE(b.timings().ordering_reused) << "nothing to keep at the first remesh";
+    }
+    if (r > 0) {
+      EXPECT_GT(b.timings().pores_kept, 0.9) << "a 1e-3 D move keeps most pores (remesh " << r << ")";
+      reused += b.timings().ordering_reused ? 1 : 0;
+      // 1.10: the allowed growth; 1.03: METIS's own fill varies by that between nearby meshes
+      EXPECT_LE(b.timings().factor_nnz, 1.10 * 1.03 * a.timings().factor_nnz)
+          << "kept ordering: fill within the allowed 10 % over a fresh ordering's (remesh " << r << ")";
+    }
+    const auto& pa = a.network().pore_pressure;
+    const auto& pb = b.network().pore_pressure;
+    ASSERT_EQ(pa.size(), pb.size()) << "the same mesh";
+    double pmax = 0.0, dmax = 0.0;
+    for (std::size_t i = 0; i < pa.size(); ++i) {
+      pmax = std::max(pmax, std::abs(pa[i]));
+      dmax = std::max(dmax, std::abs(pa[i] - pb[i]));
+    }
+    EXPECT_LE(dmax, 1e-9 * pmax) << "kept and fresh ordering: same pressures to round-off (remesh " << r << ")";
+  }
+  EXPECT_GE(reused, 2) << "the mapped ordering is taken at most remeshes after a 1e-3 D move";
+}
+
+}  // namespace
+}  // namespace fluidize::pfv
