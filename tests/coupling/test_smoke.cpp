@@ -215,3 +215,29 @@ TEST(InjectSmoke, RemeshFloorKeepsLevelPressures) {
   EXPECT_GT(b.summary.timings.remeshes_deferred, 0) << "a bed at rest keeps its mesh";
   EXPECT_LT(b.summary.timings.remeshes, a.summary.timings.remeshes) << "fewer remeshes with the floor";
 }
+
+// Solving the fluid every 8 DEM steps (issue 14: half the solves of the paper scenarios' 4): on a
+// static and an expanding level (as in the test above) the level p* stays within 2 % of solving
+// every step, the tolerance the 4-step setting has, and within 0.5 % of the 4-step setting (on the
+// paper layer's increasing branch to q* = 7.98e-4 the two differ by at most 0.08 %,
+// docs/benchmarks.md).
+TEST(InjectSmoke, SolvingEveryEighthStepKeepsLevelPressures) {
+  auto c1 = low_flux_config(1), c4 = low_flux_config(4), c8 = low_flux_config(8);
+  c1.schedule.levels = c4.schedule.levels = c8.schedule.levels = {1e-4, 1.4e-3};
+  InjectOptions o1, o4, o8;
+  o1.out = out_dir("fi1_8");
+  o4.out = out_dir("fi4_8");
+  o8.out = out_dir("fi8");
+  o1.quiet = o4.quiet = o8.quiet = true;
+  const auto a = run_inject(c1, o1);
+  const auto b = run_inject(c4, o4);
+  const auto e = run_inject(c8, o8);
+  ASSERT_EQ(a.summary.levels.size(), e.summary.levels.size());
+  ASSERT_EQ(b.summary.levels.size(), e.summary.levels.size());
+  for (std::size_t i = 0; i < e.summary.levels.size(); ++i) {
+    const double p1 = a.summary.levels[i].p_star, p4 = b.summary.levels[i].p_star, p8 = e.summary.levels[i].p_star;
+    EXPECT_NEAR(p8, p1, 0.02 * p1) << "fluid solved every 8 steps: level p* within 2 % of every-step solving (level " << i << ")";
+    EXPECT_NEAR(p8, p4, 0.005 * p4) << "fluid solved every 8 steps: level p* within 0.5 % of every 4 steps (level " << i << ")";
+  }
+  EXPECT_LT(e.summary.timings.solves, b.summary.timings.solves * 6 / 10) << "about half the solves of every 4 steps";
+}
