@@ -82,20 +82,29 @@ void PfvFlow::save_state(ByteWriter& w) const {
   w.put_vector(sol.pressure);
   w.put_vector(sol.force);
   w.put_vector(sol.torque);
+  const auto ord = flow_.ordering_state();
+  w.put_vector(ord.permutation);
+  w.put(ord.fresh_fill);
 }
 
 void PfvFlow::load_state(ByteReader& r, std::span<const Vec3> positions_at_remesh, std::span<const double> radii) {
   const double band = r.get<double>();
   const int widenings = r.get<std::int32_t>();
   flow_.restore_ghost_band(band, widenings);
-  flow_.remesh(positions_at_remesh, radii, box_);
-  if (flow_.ghost_widenings() != widenings)
-    throw std::runtime_error("checkpoint: the pore mesh rebuilt from the checkpoint needed another ghost band");
   pfv::FlowSolver::Solution sol;
   r.get_vector(sol.rate);
   r.get_vector(sol.pressure);
   r.get_vector(sol.force);
   r.get_vector(sol.torque);
+  // the factor's ordering (pfv's ordering_reuse makes it depend on the mesh history): the rebuilt
+  // mesh factors as the saved run's did, and the next remesh keeps it as that run would have
+  pfv::FlowSolver::OrderingState ord;
+  r.get_vector(ord.permutation);
+  ord.fresh_fill = r.get<double>();
+  flow_.restore_ordering(std::move(ord));
+  flow_.remesh(positions_at_remesh, radii, box_);
+  if (flow_.ghost_widenings() != widenings)
+    throw std::runtime_error("checkpoint: the pore mesh rebuilt from the checkpoint needed another ghost band");
   flow_.restore_solution(std::move(sol));
 }
 

@@ -352,6 +352,15 @@ void FlowSolver::restore_solution(Solution s) {
   m.torque = std::move(s.torque);
 }
 
+FlowSolver::OrderingState FlowSolver::ordering_state() const {
+  auto [perm, fill] = impl_->solver.ordering_memory();
+  return {std::move(perm), fill};
+}
+
+void FlowSolver::restore_ordering(OrderingState s) {
+  impl_->solver.restore_ordering(std::move(s.permutation), s.fresh_fill);
+}
+
 void FlowSolver::restore_ghost_band(double band, int widenings) {
   if (!(band > 0.0) || !std::isfinite(band) || widenings < 0)
     throw std::runtime_error("checkpoint: ghost band out of range");

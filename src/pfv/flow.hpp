@@ -115,6 +115,15 @@ class FlowSolver {
   void restore_solution(Solution s);
   /// Puts back the ghost band and widening count of a checkpoint, before its remesh().
   void restore_ghost_band(double band, int widenings);
+  /// The factor's permutation and the last fresh ordering's fill per unknown
+  /// (FlowParams::ordering_reuse), for checkpoints; restore_ordering() before the checkpoint's
+  /// remesh() makes that remesh factor with that permutation, as the saved run did.
+  struct OrderingState {
+    std::vector<int> permutation;
+    double fresh_fill = 0.0;
+  };
+  [[nodiscard]] OrderingState ordering_state() const;
+  void restore_ordering(OrderingState s);
 
   /// Sets the injection (may be called before or after remesh; redistributes Q over pores).
   void set_injection(const Injection& injection);

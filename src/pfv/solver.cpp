@@ -159,6 +159,7 @@ struct PressureSolver::Impl {
   std::unordered_map<std::array<int, 4>, int, KeyHash> last_rank;
   std::vector<int> last_parent;  // elimination-tree parent of each column of the last factor (-1: root)
   double fresh_fill = 0.0;  // L entries per unknown of the last fresh ordering
+  std::vector<int> restored_perm;  // restore_ordering(): the permutation the next setup takes
   OrderingStats stats;
 
   Impl() {
@@ -191,6 +192,19 @@ int PressureSolver::last_iterations() const { return impl_->iterations; }
 double PressureSolver::analyse_cpu_s() const { return impl_->analyse_cpu_s; }
 double PressureSolver::factor_flops() const { return impl_->flops; }
 const OrderingStats& PressureSolver::ordering_stats() const { return impl_->stats; }
+std::pair<std::vector<int>, double> PressureSolver::ordering_memory() const {
+  const Impl& m = *impl_;
+  std::vector<int> perm;
+  if (m.L) {
+    const auto* p = static_cast<const int*>(m.L->Perm);
+    perm.assign(p, p + m.L->n);
+  }
+  return {perm, m.fresh_fill};
+}
+void PressureSolver::restore_ordering(std::vector<int> perm, double fresh_fill) {
+  impl_->restored_perm = std::move(perm);
+  impl_->fresh_fill = fresh_fill;
+}
 double PressureSolver::factor_nnz() const {
   if (!impl_->L) return 0.0;
   // supernodal: xsize is the number of entries stored
@@ -294,7 +308,23 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
   };
   m.stats = OrderingStats{};
   m.stats.unknowns = nu;
-  if (params.ordering_reuse > 0.0 && !m.last_rank.empty() && m.fresh_fill > 0.0) {
+  std::vector<int> restored;
+  restored.swap(m.restored_perm);
+  if (!restored.empty()) {
+    // a checkpoint's factor: its final permutation as it was (already postordered, so CHOLMOD
+    // must not postorder it again), and no fresh ordering
+    if (restored.size() != nu) {
+      cholmod_free_sparse(&A, &m.cc);
+      throw std::runtime_error("checkpoint: the kept ordering does not fit the rebuilt mesh");
+    }
+    const int postorder = m.cc.postorder;
+    m.cc.postorder = 0;
+    m.cc.nmethods = 1;
+    m.cc.method[0].ordering = CHOLMOD_GIVEN;
+    m.L = cholmod_analyze_p(A, restored.data(), nullptr, 0, &m.cc);
+    m.cc.postorder = postorder;
+    m.stats.reused = m.L != nullptr;
+  } else if (params.ordering_reuse > 0.0 && !m.last_rank.empty() && m.fresh_fill > 0.0) {
     // The last factor's order for the pores that persist. A new pore goes just before the
     // lowest common ancestor, in the last elimination tree, of its persisting neighbours: it
     // then joins the separator that splits them, as nested dissection would have placed it, and
@@ -414,6 +444,13 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
   if (!m.L) { cholmod_free_sparse(&A, &m.cc); throw std::runtime_error("pfv: CHOLMOD analyse failed"); }
   m.stats.fill = m.cc.lnz;
   if (!m.stats.reused) m.fresh_fill = m.cc.lnz / static_cast<double>(nu);
+  if (!restored.empty()) {
+    const auto* perm = static_cast<const int*>(m.L->Perm);
+    if (!std::equal(restored.begin(), restored.end(), perm)) {
+      cholmod_free_sparse(&A, &m.cc);
+      throw std::runtime_error("checkpoint: CHOLMOD changed the kept ordering");
+    }
+  }
   cholmod_factorize(A, m.L, &m.cc);
   cholmod_free_sparse(&A, &m.cc);
   if (m.cc.status != CHOLMOD_OK)

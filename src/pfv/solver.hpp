@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "pfv/types.hpp"
@@ -39,6 +40,12 @@ class PressureSolver {
   [[nodiscard]] double analyse_cpu_s() const;  ///< CPU time of the last symbolic analysis
   [[nodiscard]] double factor_flops() const;   ///< flop count of the factorization
   [[nodiscard]] const OrderingStats& ordering_stats() const;
+  /// The current factor's permutation (unknown indices in elimination order) and the fill per
+  /// unknown of the last fresh ordering: what the next remesh's kept ordering derives from.
+  /// restore_ordering() makes the next setup() use exactly that permutation (a checkpoint's
+  /// mesh rebuilt on the same positions then gets the same factor, bit for bit).
+  [[nodiscard]] std::pair<std::vector<int>, double> ordering_memory() const;
+  void restore_ordering(std::vector<int> perm, double fresh_fill);
 
  private:
   struct Impl;
