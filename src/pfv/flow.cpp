@@ -252,6 +252,11 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   m.timings.factorize_cpu_s = cpu_now() - c2;
   m.timings.analyse_cpu_s = m.solver.analyse_cpu_s();
   m.timings.factor_nnz = m.solver.factor_nnz();
+  {
+    const auto& os = m.solver.ordering_stats();
+    m.timings.ordering_reused = os.reused;
+    m.timings.pores_kept = os.unknowns ? static_cast<double>(os.kept) / static_cast<double>(os.unknowns) : 0.0;
+  }
   m.timings.factor_flops = m.solver.factor_flops();
 
   m.wall_throats.clear();
@@ -345,6 +350,15 @@ void FlowSolver::restore_solution(Solution s) {
   m.pressure = std::move(s.pressure);
   m.force = std::move(s.force);
   m.torque = std::move(s.torque);
+}
+
+FlowSolver::OrderingState FlowSolver::ordering_state() const {
+  auto [perm, fill] = impl_->solver.ordering_memory();
+  return {std::move(perm), fill};
+}
+
+void FlowSolver::restore_ordering(OrderingState s) {
+  impl_->solver.restore_ordering(std::move(s.permutation), s.fresh_fill);
 }
 
 void FlowSolver::restore_ghost_band(double band, int widenings) {

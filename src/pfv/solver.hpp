@@ -4,12 +4,23 @@
 #pragma once
 
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "pfv/types.hpp"
 #include "pfv/geometry.hpp"
 
 namespace fluidize::pfv::detail {
+
+/// What the last setup did about the fill-reducing ordering (FlowParams::ordering_reuse).
+struct OrderingStats {
+  std::size_t unknowns = 0;
+  std::size_t kept = 0;       ///< unknowns found in the last mesh (same four vertices)
+  bool reused = false;        ///< the last mesh's ordering, mapped, was kept
+  double mapped_fill = 0.0;   ///< entries of L with the mapped ordering (0: not tried)
+  double fill = 0.0;          ///< entries of L of the factor in use
+  double fresh_cpu_s = 0.0;   ///< CPU time of the fresh ordering + analysis (0 when reused)
+};
 
 class PressureSolver {
  public:
@@ -28,6 +39,13 @@ class PressureSolver {
   [[nodiscard]] double factor_nnz() const;    ///< nonzeros of the Cholesky factor
   [[nodiscard]] double analyse_cpu_s() const;  ///< CPU time of the last symbolic analysis
   [[nodiscard]] double factor_flops() const;   ///< flop count of the factorization
+  [[nodiscard]] const OrderingStats& ordering_stats() const;
+  /// The current factor's permutation (unknown indices in elimination order) and the fill per
+  /// unknown of the last fresh ordering: what the next remesh's kept ordering derives from.
+  /// restore_ordering() makes the next setup() use exactly that permutation (a checkpoint's
+  /// mesh rebuilt on the same positions then gets the same factor, bit for bit).
+  [[nodiscard]] std::pair<std::vector<int>, double> ordering_memory() const;
+  void restore_ordering(std::vector<int> perm, double fresh_fill);
 
  private:
   struct Impl;

@@ -141,7 +141,9 @@ TEST(InjectConfig, StudyScenariosMergeToTheirFormerValues) {
       // checkpoints came later (issue 16); they change no result
       {"output.checkpoint_interval", 300.0},
       // an output encoding only (the former runs wrote ASCII VTK; the physics does not see it)
-      {"output.vtk_format", "binary"}};
+      {"output.vtk_format", "binary"},
+      // issue 14's remesh floor came after the table; off in every former run
+      {"remesh.min_displacement", 0.0}};
   int files = 0, composed = 0;
   for (const auto& [name, diff] : ref["scenarios"].items()) {
     const io::Scenario sc(dir / name, inject_schema());
