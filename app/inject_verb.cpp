@@ -87,8 +87,13 @@ void register_inject(CLI::App& parent, Action& action) {
       try {
         res = coupling::run_inject(config, opt);
       } catch (const coupling::InjectInterrupted& e) {
-        fmt::print(stderr, "fluidize inject: interrupted by signal {} ({}): the levels done so far are in {}, "
-                           "summary.json has complete = false\n", e.signal, strsignal(e.signal), opt.out.string());
+        if (e.startup)
+          fmt::print(stderr, "fluidize inject: interrupted by signal {} ({}) during the start-up, before the first "
+                             "step: nothing was run, no run file written in {}\n", e.signal, strsignal(e.signal),
+                     opt.out.string());
+        else
+          fmt::print(stderr, "fluidize inject: interrupted by signal {} ({}): the levels done so far are in {}, "
+                             "summary.json has complete = false\n", e.signal, strsignal(e.signal), opt.out.string());
         return 128 + e.signal;
       }
       if (config.output.plots) (void)run_plot("inject_levels.py", {opt.out.string()}, o->quiet);

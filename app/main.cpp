@@ -2,7 +2,10 @@
 // *_verb(s).cpp files beside this one). Exit status: 0 success, 2 bad input (before any work),
 // 1 failure during the run.
 #include <fmt/format.h>
+#include <pthread.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <CLI/CLI.hpp>
 #include <cstdlib>
@@ -32,10 +35,24 @@ void ensure_wait_policy(char** argv) {
   if (again) execv("/proc/self/exe", argv);  // returns only on failure: then run on as started
 }
 
+/// SIGINT and SIGTERM during the start-up: blocked from the first line of main, across the re-exec
+/// above (a signal mask survives execv) and the parsing, so that a signal there is not lost and
+/// kills nothing half-done. inject keeps them blocked and polls them (a signal before its first
+/// step ends it with status 128 + signal and no run file); the other verbs take them back now, so
+/// a pending one ends them at once, as before.
+void set_startup_signals(int how) {
+  sigset_t both;
+  sigemptyset(&both);
+  sigaddset(&both, SIGINT);
+  sigaddset(&both, SIGTERM);
+  pthread_sigmask(how, &both, nullptr);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace fluidize;
+  set_startup_signals(SIG_BLOCK);
   ensure_wait_policy(argv);
   CLI::App app{
       "fluidize: localized fluidization of granular layers (closed-form Darcy model, coupled "
@@ -71,6 +88,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "fluidize: {}\n", e.what());
     return kExitBadInput;
   }
+  if (!app.got_subcommand("inject")) set_startup_signals(SIG_UNBLOCK);
   if (!action) {
     fmt::print(stderr, "fluidize: a verb is required\n{}", app.help());
     return kExitBadInput;

@@ -75,12 +75,21 @@ std::string walls_of(const Packing& p) {
   return std::string(p.periodic_x ? "" : "x") + (p.periodic_z ? "" : "z");
 }
 
+/// Why K_bulk is missing (PermeabilityResult::bulk_fit false).
+constexpr const char* kNoBulkFit =
+    "no bulk fit: the pores between 0.2 H and 0.7 H lie at one height (a layer one sphere thick, e.g. "
+    "coplanar spheres) or their pressure does not fall upwards; K = q H / dp is still the layer's";
+
 void print_text(const Packing& p, const pfv::PermeabilityResult& r) {
   const std::string walls = walls_of(p);
   fmt::print("spheres {}  pores {}  throats {}  porosity {:.4f}  H {:.4g} m  D {:.4g} m  {}\n", p.size(), r.cells,
              r.throats, r.porosity, r.height, r.diameter, walls.empty() ? "periodic box" : "walls in " + walls);
   fmt::print("K = {:.5g} m^2/(Pa s)  kappa0 = K mu/D^2 = {:.5g}  (Kozeny-Carman K = {:.5g})\n", r.K, r.kappa0,
              r.K_kozeny_carman);
+  if (r.bulk_fit)
+    fmt::print("K_bulk = {:.5g} m^2/(Pa s)  equivalent height {:.4g} m\n", r.K_bulk, r.height_equivalent);
+  else
+    fmt::print("K_bulk: none ({})\n", kNoBulkFit);
   const auto& t = r.timings;
   fmt::print("timings: triangulate {:.4f} s  geometry {:.4f} s  factorize {:.4f} s  solve {:.3f} ms\n",
              t.triangulate_s, t.geometry_s, t.factorize_s, 1e3 * t.solve_s);
@@ -107,8 +116,10 @@ nlohmann::json permeability_json(const Packing& p, const pfv::PermeabilityResult
   j["viscosity_Pa_s"] = viscosity;
   j["inlet_pressure_Pa"] = r.inlet_pressure;
   j["K_kozeny_carman"] = r.K_kozeny_carman;
-  j["K_bulk"] = r.K_bulk;
-  j["height_equivalent_m"] = r.height_equivalent;
+  // a layer without a bulk (one sphere thick) has no bulk fit: null, and why
+  j["K_bulk"] = r.bulk_fit ? nlohmann::json(r.K_bulk) : nlohmann::json(nullptr);
+  j["height_equivalent_m"] = r.bulk_fit ? nlohmann::json(r.height_equivalent) : nlohmann::json(nullptr);
+  if (!r.bulk_fit) j["K_bulk_note"] = kNoBulkFit;
   j["mass_balance_residual"] = r.mass_residual;
   j["triangulate_s"] = r.timings.triangulate_s;
   j["geometry_s"] = r.timings.geometry_s;
@@ -193,6 +204,12 @@ void register_permeability(CLI::App& parent, Action& action) {
       // names (walls=); a centred band sees the same problem in both by symmetry
       flow.remesh(p.centers, p.radii, {p.period_x, p.period_z, 0.0, p.periodic_x, p.periodic_z});
       const pfv::PermeabilityResult r = pfv::measure_permeability(flow, p.radii, p.period_x, p.period_z);
+      // the band check compares with the analytic field of the layer's bulk K: nothing is
+      // written when there is none
+      if (!o->band_csv.empty() && !r.bulk_fit)
+        throw bad_input(o->packing, "K_bulk", "none",
+                        std::string("--band-check compares with the layer's bulk K, and there is none (") +
+                            kNoBulkFit + ")");
       if (!o->vtk.empty()) {
         const PoreNetwork net = flow.network();
         const auto format = o->vtk_ascii ? io::VtkFormat::ascii : io::VtkFormat::binary;

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace fluidize {
@@ -16,6 +18,20 @@ std::string format_duration(double s) {
   return fmt::format("{}h{:02}m", total / 3600, (total % 3600) / 60);
 }
 }  // namespace
+
+std::string progress_text(const std::string& label, const std::string& unit, double done, double total,
+                          double elapsed_s) {
+  const double rate = elapsed_s > 0 ? done / elapsed_s : 0.0;
+  std::string eta = "?";
+  if (total > 0 && rate > 0) eta = format_duration((total - done) / rate);
+  // whole units finished only: 2.6 levels done is "2/24 levels" while the third runs
+  const double whole = std::floor(std::max(0.0, done));
+  std::string line = total > 0 ? fmt::format("{}: {:.0f}/{:.0f} {} ({:.1f}%)", label, whole, total, unit,
+                                             100.0 * done / total)
+                               : fmt::format("{}: {:.0f} {}", label, whole, unit);
+  line += fmt::format("  {:.3g} {}/s  ETA {}", rate, unit, eta);
+  return line;
+}
 
 Progress::Progress(std::string label, std::string unit, bool quiet, double interval_s)
     : label_(std::move(label)),
@@ -38,13 +54,7 @@ void Progress::update(double done, double total, const std::string& text) {
   if (printed_ && since_last < min_gap) return;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double rate = elapsed > 0 ? done / elapsed : 0.0;
-  std::string eta = "?";
-  if (total > 0 && rate > 0) eta = format_duration((total - done) / rate);
-  std::string line = total > 0 ? fmt::format("{}: {:.0f}/{:.0f} {} ({:.1f}%)", label_, done, total,
-                                             unit_, 100.0 * done / total)
-                               : fmt::format("{}: {:.0f} {}", label_, done, unit_);
-  line += fmt::format("  {:.3g} {}/s  ETA {}", rate, unit_, eta);
+  std::string line = progress_text(label_, unit_, done, total, elapsed);
   if (!text.empty()) line += "  " + text;
   if (tty_) {
     fmt::print(stderr, "\r\033[K{}", line);

@@ -11,6 +11,13 @@
 
 namespace fluidize {
 
+/// The counted part of a progress line: "LABEL: N/TOTAL UNIT (P%)  RATE UNIT/s  ETA T". `done`
+/// may be fractional (a level under way); the count shows only the whole units finished (floor),
+/// so the unit under way is not counted as done, while the percentage, rate and ETA use the
+/// fraction. total <= 0: unknown (no total, no ETA). `elapsed_s`: since the start.
+[[nodiscard]] std::string progress_text(const std::string& label, const std::string& unit, double done,
+                                        double total, double elapsed_s);
+
 class Progress {
  public:
   /// `label` starts every line; `unit` names what `done` counts ("steps", "levels").

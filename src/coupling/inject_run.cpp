@@ -171,6 +171,12 @@ void check_same_box(const InjectConfig& c, const std::string& layer, bool made_x
   same(c.box_origin_z, "box.periodic_z", c.granular.boundaries.periodic_z, made_z, 'z');
 }
 
+/// A signal during the start-up (InjectOptions::poll_signal) stops it here, before any run file.
+void stop_if_signalled(const InjectOptions& opt) {
+  if (!opt.poll_signal) return;
+  if (const int sig = opt.poll_signal()) throw InjectInterrupted{sig, true};
+}
+
 Layer load_layer(const InjectConfig& c, const InjectOptions& opt) {
   const PackingSource& src = c.packing;
   Layer layer;
@@ -192,7 +198,10 @@ Layer load_layer(const InjectConfig& c, const InjectOptions& opt) {
     layer.deposit = sc.record();
     io::prepare_run_dir(opt.out, opt.force);
     if (!opt.quiet) fmt::print(stderr, "inject: depositing {} spheres ({})\n", dep.count, src.deposit.string());
-    layer.packing = dem::deposit(dep).packing;
+    dem::DepositObserver watch;  // a signal ends the deposit at its next sample
+    watch.sample = [&opt](const dem::System&, const dem::DepositSample&) { stop_if_signalled(opt); };
+    layer.packing = dem::deposit(dep, watch).packing;
+    stop_if_signalled(opt);
     layer.source = (opt.out / "packing.csv").string();
     io::write_packing(layer.source, layer.packing);
   }
@@ -329,8 +338,9 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
   j["kappa0_pfv"] = res.kappa0_pfv;
   j["kappa0_kc"] = res.kappa0_kc;
   const double D = res.scales.diameter;
-  j["kappa0_pfv_bulk"] = perm.K_bulk * c.flow.viscosity / (D * D);
-  j["height_equivalent_m"] = perm.height_equivalent;
+  // null for a layer one sphere thick (no bulk fit, pfv::PermeabilityResult::bulk_fit)
+  j["kappa0_pfv_bulk"] = perm.bulk_fit ? nlohmann::json(perm.K_bulk * c.flow.viscosity / (D * D)) : nlohmann::json(nullptr);
+  j["height_equivalent_m"] = perm.bulk_fit ? nlohmann::json(perm.height_equivalent) : nlohmann::json(nullptr);
   j["porosity_pfv"] = perm.porosity;
   j["porosity_note"] = {
       {"initial_porosity, final_porosity, levels.csv porosity",
@@ -365,7 +375,9 @@ InjectSetup prepare_inject(const InjectConfig& c, const InjectOptions& opt) {
   InjectSetup st;
   // --- inputs, checked before any output ------------------------------------------------------
   if (!opt.out.empty()) io::check_run_dir(opt.out, opt.force);  // empty: a driven run writing nothing
+  stop_if_signalled(opt);
   Layer layer = load_layer(c, opt);
+  stop_if_signalled(opt);
   st.packing_source = layer.source;
   st.deposit_record = layer.deposit;
   const Packing& packing = layer.packing;
@@ -389,7 +401,9 @@ InjectSetup prepare_inject(const InjectConfig& c, const InjectOptions& opt) {
   res.aspect = bed0.height / l;
   // the pore model's box: the periods, or walls on the axes the layer was made walled on
   const pfv::FlowBox flow_box{l, s, 0.0, c.granular.boundaries.periodic_x, c.granular.boundaries.periodic_z};
+  stop_if_signalled(opt);
   const Calibration cal = calibrate(c.flow, flow_box, *st.granular, bed0.porosity);
+  stop_if_signalled(opt);  // the triangulation and its solve done, no output yet
   st.permeability = cal.perm;
   res.kappa0_pfv = cal.perm.K * c.flow.viscosity / (D * D);  // D of the packing as read
   res.kappa0_kc = cal.kappa0_kc;

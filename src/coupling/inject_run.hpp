@@ -38,12 +38,17 @@ struct InjectOptions {
   bool force = false;
   /// Polled every few steps: a signal number (SIGINT, SIGTERM) ends the run after the current
   /// step with the files and summary.json so far ("complete": false), then InjectInterrupted.
+  /// Polled also between the phases of the start-up (InjectInterrupted::startup).
   std::function<int()> poll_signal;
 };
 
 /// Thrown by run_inject after an interrupted run has written its files.
+/// Thrown too when the signal comes during the start-up (reading, deposit, triangulation, the
+/// permeability calibration), at the next phase boundary or deposit sample: then `startup` is set,
+/// nothing was run and no run file (levels.csv, summary.json) was written.
 struct InjectInterrupted {
   int signal = 0;
+  bool startup = false;
 };
 
 struct InjectResult {

@@ -228,7 +228,9 @@ LevelRecord InjectionLoop::hold_level(double Q, LoopObserver& obs) {
       const double expect = lev > 0 ? cap * share_used_ / lev : cap;
       const double left = std::max(0.0, std::min(rem, expect - tl)) + (nlev - lev - 1) * expect;
       const double done = sim_done_ + tl;
-      pi.fraction = done + left > 0 ? nlev * done / (done + left) : lev;
+      // the estimate, kept within the running level: `lev` levels are done, not lev + 1
+      const double est = done + left > 0 ? nlev * done / (done + left) : lev;
+      pi.fraction = std::clamp(est, static_cast<double>(lev), std::nextafter(lev + 1.0, 0.0));
       pi.q_star = s_.scales.q_star(Q);
       pi.p_star = s_.scales.p_star(p_inlet_);
       const double w = seconds_since(wall0);

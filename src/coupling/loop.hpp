@@ -53,7 +53,7 @@ struct Timings {
 
 struct ProgressInfo {
   int level = 0, levels = 0;  ///< current level (0-based) and count
-  double fraction = 0.0;      ///< levels done, fractional
+  double fraction = 0.0;      ///< levels done, fractional: in [level, level + 1) (the running one not done)
   double q_star = 0.0, p_star = 0.0, steps_per_s = 0.0;
   double sim_time_s = 0.0;
 };

@@ -523,11 +523,14 @@ PermeabilityResult measure_permeability(FlowSolver& flow, std::span<const double
       const double w = net.pore_volume[c], pc = net.pore_pressure[c];
       sw += w; sy += w * y; sp += w * pc; syy += w * y * y; syp += w * y * pc;
     }
+    // the pore heights must spread (relative variance above round-off): coplanar spheres give
+    // pores at one height, whose "slope" would be noise
     const double var = syy * sw - sy * sy;
-    if (sw > 0 && var > 0) {
+    if (sw > 0 && var > 1e-9 * syy * sw) {
       const double slope = (syp * sw - sy * sp) / var;
       const double icpt = (sp - slope * sy) / sw;
       if (slope < 0) {
+        r.bulk_fit = true;
         r.K_bulk = q / -slope;
         r.height_equivalent = -icpt / slope;
       }

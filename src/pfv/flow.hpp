@@ -167,7 +167,10 @@ struct PermeabilityResult {
   double height = 0.0;     ///< top plane height H [m]
   /// Bulk values from a linear fit of the pore pressure p(y) over 0.2 H < y < 0.7 H (away from
   /// the wall and the loose top layer): K_bulk = q / |dp/dy|, and the height where the fit
-  /// reaches p = 0 (the equivalent free-surface height of a homogeneous layer).
+  /// reaches p = 0 (the equivalent free-surface height of a homogeneous layer). Only with
+  /// `bulk_fit`: a layer with fewer than two pore heights in that range (one sphere thick, e.g.
+  /// coplanar spheres) or with a pressure not falling upwards has no bulk value (both stay 0).
+  bool bulk_fit = false;
   double K_bulk = 0.0;
   double height_equivalent = 0.0;
   /// Largest per-pore continuity residual of the solve, over the imposed flux [-].

@@ -42,3 +42,17 @@ set_tests_properties(cli.interrupt PROPERTIES LABELS "smoke;cli" TIMEOUT 900)
 # Every figure script answers --help (exit 0, its usage).
 add_test(NAME cli.plot_help COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_help.sh /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/plot)
 set_tests_properties(cli.plot_help PROPERTIES LABELS "unit;cli" TIMEOUT 300)
+
+# SIGTERM during the start-up of inject (reading, triangulation, calibration: before the first
+# step): exit 128 + 15, no run file, no temporary (issue 16).
+add_test(NAME cli.startup_signal
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/startup_signal.py
+                 $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/startup_signal)
+set_tests_properties(cli.startup_signal PROPERTIES LABELS "smoke;cli" TIMEOUT 600)
+
+# A layer one sphere thick (4 coplanar spheres) in permeability: no bulk fit, said so (null, a
+# note), --band-check refused naming the file (issue 16).
+add_test(NAME cli.thin_layer
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/thin_layer.py
+                 $<TARGET_FILE:fluidize> ${CMAKE_CURRENT_BINARY_DIR}/thin_layer)
+set_tests_properties(cli.thin_layer PROPERTIES LABELS "unit;cli" TIMEOUT 300)

@@ -217,6 +217,9 @@ TEST(InjectionLoop, ProgressFollowsLevelsThatEndBeforeTheirCap) {
   ASSERT_LT(sum.sim_time_s, 0.25 * 6 * s.hold.max_duration) << "levels ended well before their cap";
   for (std::size_t i = 0; i < obs.reports.size(); ++i) {
     const ProgressInfo& p = obs.reports[i];
+    // the progress line shows floor(fraction) levels done: the running level must not count
+    EXPECT_GE(p.fraction, p.level) << "report " << i << ": the levels before the running one are done";
+    EXPECT_LT(p.fraction, p.level + 1) << "report " << i << ": the running level " << p.level << " is not done";
     if (p.level == 0) continue;  // before any level has ended, the cap is all there is
     const double steps_done = 100.0 * static_cast<double>(i + 1);  // a report every 100 steps
     const double actual = 6.0 * steps_done / total;
