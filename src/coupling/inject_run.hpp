@@ -40,14 +40,20 @@ struct InjectOptions {
   /// step with the files and summary.json so far ("complete": false), then InjectInterrupted.
   /// Polled also between the phases of the start-up (InjectInterrupted::startup).
   std::function<int()> poll_signal;
+  /// Resume: the run state of a checkpoint (io::Checkpoint::state, read and checked by the
+  /// caller against this scenario). The folder is then kept as it is (no --force, no refusal);
+  /// the run continues from that state, rewriting the tables as they were at the checkpoint and
+  /// removing the per-level files written after it. Empty: a new run.
+  std::string resume_state;
 };
 
-/// Thrown by run_inject after an interrupted run has written its files.
+/// Thrown by run_inject after an interrupted run has written its files and its checkpoint.
 /// Thrown too when the signal comes during the start-up (reading, deposit, triangulation, the
 /// permeability calibration), at the next phase boundary or deposit sample: then `startup` is set,
-/// nothing was run and no run file (levels.csv, summary.json) was written.
+/// nothing was run and no run file (levels.csv, summary.json, checkpoint) was written.
 struct InjectInterrupted {
   int signal = 0;
+  int levels_done = 0;  ///< levels finished (in levels.csv)
   bool startup = false;
 };
 

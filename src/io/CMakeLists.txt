@@ -1,5 +1,7 @@
 add_library(fluidize_io
   atomic_file.cpp
+  checkpoint.cpp
+  columns.cpp
   csv.cpp
   packing_file.cpp
   scenario.cpp

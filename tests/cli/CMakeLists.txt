@@ -39,6 +39,13 @@ add_test(NAME cli.interrupt
                  $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/interrupt)
 set_tests_properties(cli.interrupt PROPERTIES LABELS "smoke;cli" TIMEOUT 900)
 
+# Checkpoints and --resume of inject: kill -9 at random moments and SIGTERM then resume, compared
+# bit for bit with an uninterrupted run; corrupt checkpoints and another scenario refused (issue 16).
+add_test(NAME cli.resume
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/resume.py
+                 $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/resume)
+set_tests_properties(cli.resume PROPERTIES LABELS "smoke;cli" TIMEOUT 900)
+
 # Every figure script answers --help (exit 0, its usage).
 add_test(NAME cli.plot_help COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_help.sh /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/plot)
 set_tests_properties(cli.plot_help PROPERTIES LABELS "unit;cli" TIMEOUT 300)
@@ -56,3 +63,21 @@ add_test(NAME cli.thin_layer
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/thin_layer.py
                  $<TARGET_FILE:fluidize> ${CMAKE_CURRENT_BINARY_DIR}/thin_layer)
 set_tests_properties(cli.thin_layer PROPERTIES LABELS "unit;cli" TIMEOUT 300)
+
+# The column dictionary in docs/outputs.md is the code's (`fluidize columns`), and the committed
+# study tables' headers are documented there.
+add_test(NAME cli.columns_doc
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/columns_doc.py $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.columns_doc PROPERTIES LABELS "unit;cli" TIMEOUT 60)
+
+# tools/rename_columns.py brings the old headers onto exactly the dictionary.
+add_test(NAME cli.rename_columns
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/rename_columns_check.py $<TARGET_FILE:fluidize>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/rename_columns)
+set_tests_properties(cli.rename_columns PROPERTIES LABELS "unit;cli" TIMEOUT 60)
+# bench/scale/tile.py (issue 14's 20k-100k layers) is an exact periodic copy: the smoke packing
+# tiled 2 x 2 keeps the porosity, the largest overlap and K (1e-9), with 4 x the pore cells.
+add_test(NAME cli.scale_tile
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scale_tile.py
+                 $<TARGET_FILE:fluidize> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scale_tile)
+set_tests_properties(cli.scale_tile PROPERTIES LABELS "unit;cli" TIMEOUT 300)
