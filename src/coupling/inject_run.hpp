@@ -38,6 +38,7 @@ struct InjectOptions {
   bool force = false;
   /// Polled every few steps: a signal number (SIGINT, SIGTERM) ends the run after the current
   /// step with the files and summary.json so far ("complete": false), then InjectInterrupted.
+  /// Polled also between the phases of the start-up (InjectInterrupted::startup).
   std::function<int()> poll_signal;
   /// Resume: the run state of a checkpoint (io::Checkpoint::state, read and checked by the
   /// caller against this scenario). The folder is then kept as it is (no --force, no refusal);
@@ -47,9 +48,13 @@ struct InjectOptions {
 };
 
 /// Thrown by run_inject after an interrupted run has written its files and its checkpoint.
+/// Thrown too when the signal comes during the start-up (reading, deposit, triangulation, the
+/// permeability calibration), at the next phase boundary or deposit sample: then `startup` is set,
+/// nothing was run and no run file (levels.csv, summary.json, checkpoint) was written.
 struct InjectInterrupted {
   int signal = 0;
   int levels_done = 0;  ///< levels finished (in levels.csv)
+  bool startup = false;
 };
 
 struct InjectResult {
