@@ -4,7 +4,8 @@
   - kill -9 at random moments (several seeds; one run killed twice), then --resume: levels.csv
     equals the uninterrupted run's cell for cell except the wall-time columns, and series.csv,
     measure/measure.csv and every VTK file and snapshot are byte-identical;
-  - SIGTERM, then --resume: the same;
+  - SIGTERM, then --resume: the same; and a kill -9 of a run solving the pressure every 4th step
+    (remesh.fluid_interval = 4, as the paper scenarios);
   - a truncated and a byte-flipped checkpoint are refused (exit 2, the checksum named) and
     nothing in the folder changes (never loaded);
   - another scenario is refused (exit 2) naming the first differing key and both values;
@@ -61,6 +62,15 @@ def files(d):
 timed = {"levels.csv", "summary.json", os.path.join("measure", "measure.json")}
 
 
+def interrupted(o, what):
+    """True when the kill landed before the run's end (else the resume has nothing to do: noted)."""
+    sj = os.path.join(o, "summary.json")
+    done = os.path.isfile(sj) and '"complete": true' in open(sj).read()
+    if done:
+        print("note: %s: the run ended before the kill (the machine sped up); nothing resumed" % what, file=sys.stderr)
+    return not done
+
+
 def same_as_reference(o, what):
     ok = table(os.path.join(o, "levels.csv")) == table(os.path.join(ref, "levels.csv"))
     check(ok, "%s: levels.csv equals the uninterrupted run's except the wall-time columns" % what)
@@ -90,11 +100,12 @@ for seed, kills in [(1, 1), (2, 1), (3, 2)]:
         time.sleep(rnd.uniform(0.2, 0.8) * full_s / kills)
         p.kill()
         p.wait()
+    really = interrupted(o, "seed %d" % seed)
     r = inject(o, "--resume")
     check(r.returncode == 0, "seed %d: resumed after %d kill -9: exit 0 (%s)" % (seed, kills, r.stderr[-300:]))
     if r.returncode == 0:
         same_as_reference(o, "seed %d (kill -9 x%d)" % (seed, kills))
-        resumed += 1
+        resumed += really
 
 # SIGTERM, then resume
 o = os.path.join(work, "term")
@@ -118,6 +129,27 @@ check(r.returncode == 0, "SIGTERM: resumed, exit 0 (%s)" % r.stderr[-300:])
 if r.returncode == 0:
     same_as_reference(o, "SIGTERM")
     resumed += 1
+
+# the paper scenarios solve the pressure every 4th step (forces held in between, mean velocities
+# over the 4 steps): the held forces and positions of the last solve are part of the state
+ref4 = os.path.join(work, "ref_fluid4")
+every4 = ["--set", "remesh.fluid_interval=4"]
+r = inject(ref4, *every4)
+check(r.returncode == 0, "fluid_interval = 4 reference run: exit 0 (%s)" % r.stderr[-300:])
+o = os.path.join(work, "kill_fluid4")
+p = subprocess.Popen([fb, "inject", smoke, "--out", o, "--quiet"] + every4 + interval, stdout=subprocess.DEVNULL,
+                     stderr=subprocess.DEVNULL)
+time.sleep(random.Random(4).uniform(0.3, 0.7) * full_s)
+p.kill()
+p.wait()
+really = interrupted(o, "fluid_interval = 4")
+r = inject(o, "--resume", *every4)
+check(r.returncode == 0, "fluid_interval = 4: resumed after kill -9: exit 0 (%s)" % r.stderr[-300:])
+if r.returncode == 0:
+    ref_saved, ref = ref, ref4
+    same_as_reference(o, "fluid_interval = 4 (kill -9)")
+    ref = ref_saved
+    resumed += really
 
 # another run in that folder without --resume: refused, pointing at --resume
 r = inject(term_copy)
@@ -158,5 +190,5 @@ r = inject(d, "--resume")
 check(r.returncode == 2 and "notes.txt" in r.stderr and "checkpoint.bin" in r.stderr,
       "--resume on a folder without checkpoint and with foreign files is refused: " + r.stderr.strip()[-300:])
 
-print("resume: %d of 4 interrupted runs resumed bit for bit; %d failure(s)" % (resumed, len(fails)), file=sys.stderr)
+print("resume: %d of 5 interrupted runs resumed bit for bit; %d failure(s)" % (resumed, len(fails)), file=sys.stderr)
 sys.exit(1 if fails else 0)
