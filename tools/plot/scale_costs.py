@@ -197,7 +197,9 @@ def main():
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     load = "load %.2f at start, %.2f at end" % (data.get("load_start", float("nan")), data.get("load_end", float("nan")))
-    fig.suptitle("fluidize cost against size (%s, %s, %s)" % (data.get("date", "?"), data.get("commit", "?"), load), fontsize=10)
+    partial = "; incomplete run" if data.get("complete") is False else ""
+    fig.suptitle("fluidize cost against size (%s, %s, %s%s)" % (data.get("date", "?"), data.get("commit", "?"), load, partial),
+                 fontsize=10)
     fig.tight_layout()
     fig.savefig(a.out_png, dpi=110)
     return 0
