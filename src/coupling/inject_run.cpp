@@ -96,6 +96,7 @@ class FileObserver final : public LoopObserver {
   std::uint64_t packing_hash = 0;      ///< of the initial layer, checked on resume
   long checkpoints_written = 0;
   double checkpoint_seconds = 0.0, checkpoint_bytes = 0.0;  ///< time and size of the last one
+  double checkpoint_total_s = 0.0;                          ///< time of all of them
 
   bool checkpoint_due() override {
     if (pending_signal_) return true;
@@ -116,6 +117,7 @@ class FileObserver final : public LoopObserver {
       checkpoint_bytes = static_cast<double>(io::write_checkpoint(out_ / io::kCheckpointName, c));
       last_checkpoint_ = std::chrono::steady_clock::now();
       checkpoint_seconds = std::chrono::duration<double>(last_checkpoint_ - t0).count();
+      checkpoint_total_s += checkpoint_seconds;
       ++checkpoints_written;
     }
     if (pending_signal_) throw InjectInterrupted{pending_signal_, levels_done_};
@@ -214,8 +216,8 @@ class FileObserver final : public LoopObserver {
     const auto pos = g.positions();
     d.points.assign(pos.begin(), pos.end());
     const auto rad = g.radii();
-    io::VtkArray r{"radius", 1, {rad.begin(), rad.end()}};
-    io::VtkArray v{"velocity", 3, {}}, ff{"fluid_force", 3, {}};
+    io::VtkArray r{"radius_m", 1, {rad.begin(), rad.end()}};
+    io::VtkArray v{"velocity_m_per_s", 3, {}}, ff{"fluid_force_N", 3, {}};
     for (const auto& x : g.velocities()) v.values.insert(v.values.end(), {x.x, x.y, x.z});
     for (std::size_t i = 0; i < pos.size(); ++i) {
       const Vec3 x = i < fluid_force.size() ? fluid_force[i] : Vec3{};
@@ -225,13 +227,13 @@ class FileObserver final : public LoopObserver {
     for (std::size_t i = 0; i < pos.size(); ++i) id.values.push_back(static_cast<double>(i));
     d.point_data = {id, r, v, ff};
     if (const auto w = g.spins(); w.size() == pos.size()) {
-      io::VtkArray spin{"spin", 3, {}};
+      io::VtkArray spin{"spin_rad_per_s", 3, {}};
       for (const auto& x : w) spin.values.insert(spin.values.end(), {x.x, x.y, x.z});
       d.point_data.push_back(std::move(spin));
     }
     if (pf)  // per-particle Laguerre porosity and Love-Weber stress (measure.fields)
       for (auto& a : measure::particle_vtk_arrays(*pf)) d.point_data.push_back(std::move(a));
-    d.field_data.emplace_back("time", time);
+    d.field_data.emplace_back("time_s", time);
     io::write_vtp(file, d, format);
   }
 
@@ -288,6 +290,12 @@ void check_same_box(const InjectConfig& c, const std::string& layer, bool made_x
   same(c.box_origin_z, "box.periodic_z", c.granular.boundaries.periodic_z, made_z, 'z');
 }
 
+/// A signal during the start-up (InjectOptions::poll_signal) stops it here, before any run file.
+void stop_if_signalled(const InjectOptions& opt) {
+  if (!opt.poll_signal) return;
+  if (const int sig = opt.poll_signal()) throw InjectInterrupted{sig, 0, true};
+}
+
 Layer load_layer(const InjectConfig& c, const InjectOptions& opt) {
   const PackingSource& src = c.packing;
   Layer layer;
@@ -314,7 +322,10 @@ Layer load_layer(const InjectConfig& c, const InjectOptions& opt) {
     }
     io::prepare_run_dir(opt.out, opt.force);
     if (!opt.quiet) fmt::print(stderr, "inject: depositing {} spheres ({})\n", dep.count, src.deposit.string());
-    layer.packing = dem::deposit(dep).packing;
+    dem::DepositObserver watch;  // a signal ends the deposit at its next sample
+    watch.sample = [&opt](const dem::System&, const dem::DepositSample&) { stop_if_signalled(opt); };
+    layer.packing = dem::deposit(dep, watch).packing;
+    stop_if_signalled(opt);
     layer.source = (opt.out / "packing.csv").string();
     io::write_packing(layer.source, layer.packing);
   }
@@ -396,6 +407,7 @@ LoopSettings loop_settings(const InjectConfig& c, const Scales& scales, double D
   ls.scales = scales;
   ls.remesh_interval = c.remesh.interval;
   ls.remesh_displacement = c.remesh.max_displacement * D;
+  ls.remesh_min_displacement = c.remesh.min_displacement * D;
   ls.fluid_interval = c.remesh.fluid_interval;
   ls.inlet_x0 = inlet.x0;
   ls.region_width = c.measure.region_width > 0.0 ? std::min(c.measure.region_width, period_x) : inlet.width;
@@ -451,8 +463,9 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
   j["kappa0_pfv"] = res.kappa0_pfv;
   j["kappa0_kc"] = res.kappa0_kc;
   const double D = res.scales.diameter;
-  j["kappa0_pfv_bulk"] = perm.K_bulk * c.flow.viscosity / (D * D);
-  j["height_equivalent_m"] = perm.height_equivalent;
+  // null for a layer one sphere thick (no bulk fit, pfv::PermeabilityResult::bulk_fit)
+  j["kappa0_pfv_bulk"] = perm.bulk_fit ? nlohmann::json(perm.K_bulk * c.flow.viscosity / (D * D)) : nlohmann::json(nullptr);
+  j["height_equivalent_m"] = perm.bulk_fit ? nlohmann::json(perm.height_equivalent) : nlohmann::json(nullptr);
   j["porosity_pfv"] = perm.porosity;
   j["porosity_note"] = {
       {"initial_porosity_volume, final_porosity_volume, levels.csv porosity_volume",
@@ -472,9 +485,16 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
   j["ghost_band"] = flow.ghost_band();
   j["ghost_widenings"] = flow.ghost_widenings();
   j["remeshes"] = t.remeshes;
+  j["remeshes_deferred"] = t.remeshes_deferred;
   j["solves"] = t.solves;
   j["time_split_s"] = {{"dem", t.dem_s}, {"remesh", t.remesh_s}, {"solve", t.solve_s},
                        {"forces", t.forces_s}, {"other", t.other_s}};
+  {
+    const auto& r = flow.remesh_split();
+    j["remesh_cpu_split_s"] = {{"triangulate", r.triangulate_cpu_s}, {"geometry", r.geometry_cpu_s},
+                               {"factorize", r.factorize_cpu_s}, {"of_which_ordering_analyse", r.analyse_cpu_s}};
+    j["remesh_orderings_reused"] = r.orderings_reused;
+  }
   j["step_ms"] = t.steps ? 1e3 * t.total_s / static_cast<double>(t.steps) : 0.0;
   if (!opt.scenario.is_null()) j["scenario"] = opt.scenario;
   if (!layer.deposit.is_null()) j["deposit_scenario"] = layer.deposit;
@@ -490,7 +510,9 @@ InjectSetup prepare_inject(const InjectConfig& c, const InjectOptions& opt) {
   if (resuming && opt.out.empty()) throw std::logic_error("prepare_inject: resuming needs the output folder");
   // empty: a driven run writing nothing; resumed: the folder of the run
   if (!opt.out.empty() && !resuming) io::check_run_dir(opt.out, opt.force);
+  stop_if_signalled(opt);
   Layer layer = load_layer(c, opt);
+  stop_if_signalled(opt);
   st.packing_source = layer.source;
   st.deposit_record = layer.deposit;
   const Packing& packing = layer.packing;
@@ -514,7 +536,9 @@ InjectSetup prepare_inject(const InjectConfig& c, const InjectOptions& opt) {
   res.aspect = bed0.height / l;
   // the pore model's box: the periods, or walls on the axes the layer was made walled on
   const pfv::FlowBox flow_box{l, s, 0.0, c.granular.boundaries.periodic_x, c.granular.boundaries.periodic_z};
+  stop_if_signalled(opt);
   const Calibration cal = calibrate(c.flow, flow_box, *st.granular, bed0.porosity);
+  stop_if_signalled(opt);  // the triangulation and its solve done, no output yet
   st.permeability = cal.perm;
   res.kappa0_pfv = cal.perm.K * c.flow.viscosity / (D * D);  // D of the packing as read
   res.kappa0_kc = cal.kappa0_kc;
@@ -630,6 +654,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   res.json["checkpoints"] = {{"written", obs.checkpoints_written},
                              {"last_bytes", obs.checkpoint_bytes},
                              {"last_write_s", obs.checkpoint_seconds},
+                             {"total_write_s", obs.checkpoint_total_s},
                              {"resumed", !opt.resume_state.empty()}};
   io::write_json_atomic(opt.out / "summary.json", res.json);
   {

@@ -34,7 +34,8 @@ void LoopSettings::check() const {
   if (levels_Q.empty()) throw std::invalid_argument("LoopSettings: no levels");
   for (double q : levels_Q)
     if (!(std::isfinite(q) && q >= 0.0)) throw std::invalid_argument("LoopSettings: level flux must be >= 0");
-  if (remesh_interval < 0 || remesh_displacement < 0.0 || (remesh_interval == 0 && remesh_displacement == 0.0))
+  if (remesh_interval < 0 || remesh_displacement < 0.0 || remesh_min_displacement < 0.0 ||
+      (remesh_interval == 0 && remesh_displacement == 0.0))
     throw std::invalid_argument("LoopSettings: need a remesh trigger");
   if (fluid_interval < 1 || series_interval < 1) throw std::invalid_argument("LoopSettings: intervals must be >= 1");
   if (!(region_width > 0.0) || !(height_column > 0.0))
@@ -135,8 +136,16 @@ void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_in
   // Remesh policy: count or displacement, whichever first.
   t0 = Clock::now();
   bool due = s_.remesh_interval > 0 && since_remesh_ >= s_.remesh_interval;
-  if (!due && s_.remesh_displacement > 0.0)
-    due = max_displacement(g_.positions(), at_remesh_, image_x_, image_z_) > s_.remesh_displacement;
+  const bool floor = due && s_.remesh_min_displacement > 0.0;
+  if (floor || (!due && s_.remesh_displacement > 0.0)) {
+    const double moved = max_displacement(g_.positions(), at_remesh_, image_x_, image_z_);
+    // the count trigger only once some grain has moved past the floor (checked again each step)
+    if (floor) {
+      due = moved > s_.remesh_min_displacement;
+      if (!due && since_remesh_ == s_.remesh_interval) ++t_.remeshes_deferred;
+    }
+    if (!due && s_.remesh_displacement > 0.0) due = moved > s_.remesh_displacement;
+  }
   t_.other_s += seconds_since(t0);
   if (due) {
     remesh();
@@ -246,7 +255,9 @@ LevelRecord InjectionLoop::hold_level(double Q, LoopObserver& obs) {
       const double expect = lev > 0 ? cap * share_used_ / lev : cap;
       const double left = std::max(0.0, std::min(rem, expect - tl)) + (nlev - lev - 1) * expect;
       const double done = sim_done_ + tl;
-      pi.fraction = done + left > 0 ? nlev * done / (done + left) : lev;
+      // the estimate, kept within the running level: `lev` levels are done, not lev + 1
+      const double est = done + left > 0 ? nlev * done / (done + left) : lev;
+      pi.fraction = std::clamp(est, static_cast<double>(lev), std::nextafter(lev + 1.0, 0.0));
       pi.q_star = s_.scales.q_star(Q);
       pi.p_star = s_.scales.p_star(p_inlet_);
       const double w = seconds_since(wall0);

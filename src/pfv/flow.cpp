@@ -252,6 +252,11 @@ void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> r
   m.timings.factorize_cpu_s = cpu_now() - c2;
   m.timings.analyse_cpu_s = m.solver.analyse_cpu_s();
   m.timings.factor_nnz = m.solver.factor_nnz();
+  {
+    const auto& os = m.solver.ordering_stats();
+    m.timings.ordering_reused = os.reused;
+    m.timings.pores_kept = os.unknowns ? static_cast<double>(os.kept) / static_cast<double>(os.unknowns) : 0.0;
+  }
   m.timings.factor_flops = m.solver.factor_flops();
 
   m.wall_throats.clear();
@@ -345,6 +350,15 @@ void FlowSolver::restore_solution(Solution s) {
   m.pressure = std::move(s.pressure);
   m.force = std::move(s.force);
   m.torque = std::move(s.torque);
+}
+
+FlowSolver::OrderingState FlowSolver::ordering_state() const {
+  auto [perm, fill] = impl_->solver.ordering_memory();
+  return {std::move(perm), fill};
+}
+
+void FlowSolver::restore_ordering(OrderingState s) {
+  impl_->solver.restore_ordering(std::move(s.permutation), s.fresh_fill);
 }
 
 void FlowSolver::restore_ghost_band(double band, int widenings) {
@@ -545,11 +559,14 @@ PermeabilityResult measure_permeability(FlowSolver& flow, std::span<const double
       const double w = net.pore_volume[c], pc = net.pore_pressure[c];
       sw += w; sy += w * y; sp += w * pc; syy += w * y * y; syp += w * y * pc;
     }
+    // the pore heights must spread (relative variance above round-off): coplanar spheres give
+    // pores at one height, whose "slope" would be noise
     const double var = syy * sw - sy * sy;
-    if (sw > 0 && var > 0) {
+    if (sw > 0 && var > 1e-9 * syy * sw) {
       const double slope = (syp * sw - sy * sp) / var;
       const double icpt = (sp - slope * sy) / sw;
       if (slope < 0) {
+        r.bulk_fit = true;
         r.K_bulk = q / -slope;
         r.height_equivalent = -icpt / slope;
       }
