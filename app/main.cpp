@@ -40,6 +40,18 @@ void ensure_wait_policy(char** argv) {
 /// kills nothing half-done. inject keeps them blocked and polls them (a signal before its first
 /// step ends it with status 128 + signal and no run file); the other verbs take them back now, so
 /// a pending one ends them at once, as before.
+/// The threads a library started on loading (OpenBLAS, before OPENBLAS_NUM_THREADS=1 takes effect
+/// in the re-executed program) do not block the two signals, and a signal sent to the process may
+/// be delivered to one of them: until the re-exec this handler ends the program at once (nothing
+/// has been done yet). execv resets it to the default, with the mask kept.
+void exit_at_startup(int sig) { _exit(128 + sig); }
+void set_startup_handler(void (*handler)(int)) {
+  struct sigaction a {};
+  a.sa_handler = handler;
+  sigemptyset(&a.sa_mask);
+  sigaction(SIGINT, &a, nullptr);
+  sigaction(SIGTERM, &a, nullptr);
+}
 void set_startup_signals(int how) {
   sigset_t both;
   sigemptyset(&both);
@@ -53,6 +65,7 @@ void set_startup_signals(int how) {
 int main(int argc, char** argv) {
   using namespace fluidize;
   set_startup_signals(SIG_BLOCK);
+  set_startup_handler(exit_at_startup);
   ensure_wait_policy(argv);
   CLI::App app{
       "fluidize: localized fluidization of granular layers (closed-form Darcy model, coupled "
@@ -78,7 +91,10 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "fluidize: {}\n", e.what());
     return kExitBadInput;
   }
-  if (!app.got_subcommand("inject")) set_startup_signals(SIG_UNBLOCK);
+  if (!app.got_subcommand("inject")) {
+    set_startup_handler(SIG_DFL);
+    set_startup_signals(SIG_UNBLOCK);
+  }
   if (!action) {
     fmt::print(stderr, "fluidize: a verb is required\n{}", app.help());
     return kExitBadInput;
