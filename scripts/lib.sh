@@ -36,19 +36,29 @@ fluidize_install() {
   fi
 }
 
+# ccache as the compiler launcher when it is installed (a rebuild, or a second build folder of
+# the same sources, then costs little); nothing otherwise.
+fluidize_launcher() {
+  command -v ccache >/dev/null 2>&1 && echo "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache"
+  return 0
+}
+
 fluidize_build() {
-  cmake -S "$FLUIDIZE_ROOT" -B "$FLUIDIZE_BUILD" -DCMAKE_BUILD_TYPE=Release >&2
+  cmake -S "$FLUIDIZE_ROOT" -B "$FLUIDIZE_BUILD" -DCMAKE_BUILD_TYPE=Release $(fluidize_launcher) >&2
   cmake --build "$FLUIDIZE_BUILD" -j "$(nproc)" >&2
 }
 
 # The sanitizer build (scripts/test --sanitize): AddressSanitizer and UndefinedBehaviorSanitizer,
 # plus float-cast-overflow (a NaN or huge double cast to an integer), which GCC's `undefined` leaves
 # out; every finding stops the program (no recovery), so the test that met it fails. Its own build
-# folder, optimised (-O1) so that the suite stays within CI's time.
+# folder, optimised (-O1) so that the suite stays within CI's time. Without the benchmark programs
+# (not tests) and the Python module (a sanitized extension needs libasan preloaded into
+# /usr/bin/python3; the module's tests run in the normal build).
 FLUIDIZE_SANITIZE_BUILD="${FLUIDIZE_SANITIZE_BUILD:-$FLUIDIZE_ROOT/build-sanitize}"
 FLUIDIZE_SANITIZE_FLAGS="-O1 -g -DNDEBUG -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all"
 fluidize_build_sanitize() {
   cmake -S "$FLUIDIZE_ROOT" -B "$FLUIDIZE_SANITIZE_BUILD" -DCMAKE_BUILD_TYPE=None \
+        $(fluidize_launcher) -DFLUIDIZE_BUILD_BENCH=OFF -DFLUIDIZE_BUILD_PYTHON=OFF \
         -DCMAKE_CXX_FLAGS="$FLUIDIZE_SANITIZE_FLAGS" -DCMAKE_C_FLAGS="$FLUIDIZE_SANITIZE_FLAGS" \
         -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow" \
         -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow" >&2
