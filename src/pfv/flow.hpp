@@ -65,6 +65,8 @@ struct FlowTimings {
   double rates_cpu_s = 0.0, solve_cpu_s = 0.0, forces_cpu_s = 0.0;
   double analyse_cpu_s = 0.0;  ///< part of factorize_cpu_s spent in the symbolic analysis
   double factor_nnz = 0.0;     ///< nonzeros of the Cholesky factor
+  bool ordering_reused = false;  ///< the last remesh kept the previous mesh's ordering
+  double pores_kept = 0.0;     ///< fraction of the free pores found in the previous mesh
   double factor_flops = 0.0;   ///< flops of the numeric factorization
 };
 
@@ -113,6 +115,15 @@ class FlowSolver {
   void restore_solution(Solution s);
   /// Puts back the ghost band and widening count of a checkpoint, before its remesh().
   void restore_ghost_band(double band, int widenings);
+  /// The factor's permutation and the last fresh ordering's fill per unknown
+  /// (FlowParams::ordering_reuse), for checkpoints; restore_ordering() before the checkpoint's
+  /// remesh() makes that remesh factor with that permutation, as the saved run did.
+  struct OrderingState {
+    std::vector<int> permutation;
+    double fresh_fill = 0.0;
+  };
+  [[nodiscard]] OrderingState ordering_state() const;
+  void restore_ordering(OrderingState s);
 
   /// Sets the injection (may be called before or after remesh; redistributes Q over pores).
   void set_injection(const Injection& injection);
