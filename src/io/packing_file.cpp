@@ -270,9 +270,12 @@ void validate_packing(const Packing& p, const std::string& file) {
   const long nz = std::max(1L, static_cast<long>(p.period_z / cell));
   auto key_of = [&](long cx, long cy, long cz) { return (cy * nz + cz) * nx + cx; };
   std::unordered_map<long, std::vector<std::size_t>> grid;
-  auto cx_of = [&](double x) { return std::clamp(static_cast<long>(x / p.period_x * static_cast<double>(nx)), 0L, nx - 1); };
-  auto cz_of = [&](double z) { return std::clamp(static_cast<long>(z / p.period_z * static_cast<double>(nz)), 0L, nz - 1); };
-  auto cy_of = [&](double y) { return std::max(0L, static_cast<long>(y / cell)); };
+  // cell indices clamped as doubles before the cast: a centre far outside the period (x = -5.6e43,
+  // found by bench/fuzz) would otherwise be a float-to-integer overflow
+  auto index_of = [](double u, double hi) { return static_cast<long>(std::clamp(std::floor(u), 0.0, hi)); };
+  auto cx_of = [&](double x) { return index_of(x / p.period_x * static_cast<double>(nx), static_cast<double>(nx - 1)); };
+  auto cz_of = [&](double z) { return index_of(z / p.period_z * static_cast<double>(nz), static_cast<double>(nz - 1)); };
+  auto cy_of = [&](double y) { return index_of(y / cell, kMaxSizeInDiameters * D / cell + 1.0); };
   for (std::size_t i = 0; i < n; ++i)
     grid[key_of(cx_of(p.centers[i].x), cy_of(p.centers[i].y), cz_of(p.centers[i].z))].push_back(i);
   for (std::size_t i = 0; i < n; ++i) {
