@@ -55,6 +55,22 @@ int flood_from(const GridSpec& grid, std::vector<std::size_t>& stack, std::vecto
   return top;
 }
 
+// The regime and cavity height of a zone flooded from the inlet to row `top` (-1: nothing
+// connected; `reaches_top`: the zone crosses the bed's top row, a chimney).
+template <class Zone>
+void classify(Zone& z, const GridSpec& grid, int top, bool reaches_top, double height) {
+  if (top < 0) {
+    z.regime = Regime::static_expansion;
+  } else if (reaches_top) {
+    z.regime = Regime::chimney;
+    z.cavity_height = height;
+  } else {
+    z.regime = Regime::cavity;
+    z.cavity_height = grid.y_centre(top);
+  }
+  z.cavity_ratio = height > 0 ? z.cavity_height / height : 0.0;
+}
+
 }  // namespace
 
 const char* regime_name(Regime r) {
@@ -119,16 +135,7 @@ FluidizedZone fluidized_zone(const GridSpec& grid, std::span<const double> sigma
     });
     chimney = top_chimney == bed_rows - 1;
   }
-  if (top_row < 0) {
-    z.regime = Regime::static_expansion;
-  } else if (chimney) {
-    z.regime = Regime::chimney;
-    z.cavity_height = p.height;
-  } else {
-    z.regime = Regime::cavity;
-    z.cavity_height = grid.y_centre(top_row);
-  }
-  z.cavity_ratio = p.height > 0 ? z.cavity_height / p.height : 0.0;
+  classify(z, grid, top_row, chimney, p.height);
   return z;
 }
 
@@ -150,16 +157,7 @@ MotionZone moving_zone(const GridSpec& grid, std::span<const double> speed, cons
   std::vector<std::size_t> stack = inlet_seeds(grid, z.moving, p.x0, p.width, p.seed_height);
   for (std::size_t c : stack) z.connected[c] = 1;
   const int top = flood_from(grid, stack, z.connected, bed_rows, [&](std::size_t d) { return z.moving[d] == 1; });
-  if (top < 0) {
-    z.regime = Regime::static_expansion;
-  } else if (top == bed_rows - 1) {
-    z.regime = Regime::chimney;
-    z.cavity_height = p.height;
-  } else {
-    z.regime = Regime::cavity;
-    z.cavity_height = grid.y_centre(top);
-  }
-  z.cavity_ratio = p.height > 0 ? z.cavity_height / p.height : 0.0;
+  classify(z, grid, top, top == bed_rows - 1, p.height);
   return z;
 }
 
