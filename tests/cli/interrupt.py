@@ -16,23 +16,17 @@ import glob
 import json
 import os
 import random
-import shutil
 import signal
 import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from harness import check, fails, fresh_dir  # noqa: E402
+
 fb, src, work = sys.argv[1:4]
-shutil.rmtree(work, ignore_errors=True)
-os.makedirs(work)
+fresh_dir(work)
 smoke = os.path.join(src, "studies/inject/smoke.toml")
-fails = []
-
-
-def check(cond, msg):
-    print(("ok:   " if cond else "FAIL: ") + msg, file=sys.stderr)
-    if not cond:
-        fails.append(msg)
 
 
 def inject(out, *extra):

@@ -11,20 +11,14 @@ Usage: scenario_and_plots.py FLUIDIZE_BIN SOURCE_DIR WORK_DIR
 import glob
 import json
 import os
-import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from harness import check, fails, fresh_dir  # noqa: E402
+
 fb, src, work = sys.argv[1:4]
-shutil.rmtree(work, ignore_errors=True)
-os.makedirs(work)
-fails = []
-
-
-def check(cond, msg):
-    print(("ok:   " if cond else "FAIL: ") + msg, file=sys.stderr)
-    if not cond:
-        fails.append(msg)
+fresh_dir(work)
 
 
 def run(args, env=None, cwd=work):

@@ -8,20 +8,14 @@ Usage: thin_layer.py FLUIDIZE_BIN WORK_DIR
 """
 import json
 import os
-import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from harness import check, fails, fresh_dir  # noqa: E402
+
 fb, work = sys.argv[1:3]
-shutil.rmtree(work, ignore_errors=True)
-os.makedirs(work)
-fails = []
-
-
-def check(cond, msg):
-    print(("ok:   " if cond else "FAIL: ") + msg, file=sys.stderr)
-    if not cond:
-        fails.append(msg)
+fresh_dir(work)
 
 
 pack = os.path.join(work, "coplanar.csv")
