@@ -7,8 +7,8 @@
 
 `run` checks the report, every figure and that each figure's CSV has the columns of the committed
 reference table studies/reference/<figure>.csv (the full study's numbers). `resume` runs the
-points one at a time, kills snakemake (SIGTERM to its process group) once the first point's
-summary.json exists, reruns with --rerun-incomplete and checks that the finished point was not
+points one at a time, kills snakemake (SIGTERM to its process group) once the first point is
+complete (its inject.done exists), reruns with --rerun-incomplete and checks that the finished point was not
 run again (same summary.json, one log line per point) and that the others were; the rerun passes
 `--config RESUME=1`, so a point the kill left with a checkpoint goes on from it (its summary.json
 says so). `slurm` generates
@@ -46,7 +46,10 @@ def snakemake(binary, out, *extra, env=None, config=(), **kw):
 
 
 def summaries(out):
-    return sorted(glob.glob(os.path.join(out, "runs", "*", "summary.json")))
+    """summary.json of the complete points (inject.done beside it; a killed point has a summary.json
+    with complete = false and no marker)."""
+    return sorted(os.path.join(os.path.dirname(m), "summary.json")
+                  for m in glob.glob(os.path.join(out, "runs", "*", "inject.done")))
 
 
 def check_run(out):
@@ -99,19 +102,26 @@ def resume(binary, out):
     with open(log, "w") as lf:
         p = subprocess.Popen(cmd, stdout=lf, stderr=subprocess.STDOUT, start_new_session=True)
 
-    def first_done():
-        # the point's summary.json is written before snakemake records the job as finished; a kill
-        # in between rightly marks the point incomplete, so wait for snakemake's own "done" line
+    def running_checkpoint():
+        # a point that is not complete and has written its first checkpoint (at its first level end)
+        for c in glob.glob(os.path.join(out, "runs", "*", "checkpoint.bin")):
+            if not os.path.exists(os.path.join(os.path.dirname(c), "inject.done")):
+                return True
+        return False
+
+    def ready():
+        # the first point complete (snakemake's own "done" line) and the second one past its first
+        # level, so that the kill leaves it a checkpoint to resume from
         with open(log, encoding="utf-8", errors="replace") as f:
-            return bool(summaries(out)) and "steps (" in f.read()
+            return bool(summaries(out)) and "steps (" in f.read() and running_checkpoint()
 
     deadline = time.time() + 300
-    while time.time() < deadline and not first_done():
+    while time.time() < deadline and not ready():
         if p.poll() is not None:
-            fail("snakemake ended before the first point was done")
-        time.sleep(0.2)
-    if not first_done():
-        fail("no point finished within 300 s")
+            fail("snakemake ended before the second point had a checkpoint")
+        time.sleep(0.02)
+    if not ready():
+        fail("no point finished and the next checkpointed within 300 s")
     first = summaries(out)[0]
     stamp = (os.path.getmtime(first), open(first).read())
     os.killpg(p.pid, signal.SIGTERM)
@@ -125,7 +135,10 @@ def resume(binary, out):
         fail("every point finished before the kill: nothing to resume (the test did not test)")
     # the killed point (SIGTERM: it wrote a checkpoint, unless the signal came before its loop
     # began) goes on from its checkpoint with RESUME=1
-    checkpointed = sorted(os.path.dirname(c) for c in glob.glob(os.path.join(out, "runs", "*", "checkpoint.bin")))
+    checkpointed = sorted(os.path.dirname(c) for c in glob.glob(os.path.join(out, "runs", "*", "checkpoint.bin"))
+                          if not os.path.exists(os.path.join(os.path.dirname(c), "inject.done")))
+    if not checkpointed:
+        fail("the killed point left no checkpoint: the resume from one was not tested")
     r = snakemake(binary, out, "-c", "2", "--rerun-incomplete", "runs", config=["RESUME=1"])
     if r.returncode != 0:
         fail("the resumed snakemake failed:\n" + r.stderr[-3000:])
