@@ -95,12 +95,18 @@ struct System::Impl {
   std::vector<std::uint8_t> fixed;  // bit 0 translation, bit 1 rotation
 
   int T = 1;
-  // Per contact k of the Verlet list: the force on the owner i (the partner j gets -cf) and the
-  // torques on i and j, valid while hist[k].un != 0. Each particle sums its contacts in one fixed
-  // order (as partner by increasing k, then as owner by increasing k, then the walls), so the
-  // result does not depend on the number of threads, bit for bit.
-  std::vector<Vec3> cf, cti, ctj;
-  std::vector<std::uint32_t> rev_start, rev_k;  ///< contacts where a particle is the partner j
+  // The contact forces of a step, summed so that the result does not depend on the number of
+  // threads, bit for bit. Per particle i, own_sum[i] is the sum of the forces (and torques on i)
+  // of the entries it owns, in increasing k from zero, formed by the pair loop. Per entry k, the
+  // force with its torque on the partner j goes to part[rev_pos[k]], in the order of the partners,
+  // so that each particle reads its partner entries contiguously (j gets -f); zero while the pair
+  // does not touch, so the sum needs no test. Each particle adds, in this fixed order, its partner
+  // entries by increasing k, its own sum, then the walls.
+  struct EntryForce {
+    Vec3 f, t;
+  };
+  std::vector<EntryForce> own_sum, part;
+  std::vector<std::uint32_t> rev_start, rev_pos;  ///< partner entries of p: part[rev_start[p]..rev_start[p+1])
 
   // Verlet list (CSR) and history.
   std::vector<std::uint32_t> nstart, nj, old_start, old_j;
@@ -347,16 +353,16 @@ struct System::Impl {
       }
     }
     // Per-contact forces and the reverse lists (contacts by partner, in increasing k).
-    cf.resize(nj.size());
-    cti.resize(nj.size());
-    ctj.resize(nj.size());
+    // zero: the pair loop of this step writes every touching entry before the sums read them
+    own_sum.assign(n, EntryForce{});
+    part.assign(nj.size(), EntryForce{});
     rev_start.assign(n + 1, 0);
     for (std::uint32_t j : nj) ++rev_start[j + 1];
     for (std::size_t p = 0; p < n; ++p) rev_start[p + 1] += rev_start[p];
-    rev_k.resize(nj.size());
+    rev_pos.resize(nj.size());
     {
       std::vector<std::uint32_t> fill(rev_start.begin(), rev_start.end() - 1);
-      for (std::size_t k = 0; k < nj.size(); ++k) rev_k[fill[nj[k]]++] = static_cast<std::uint32_t>(k);
+      for (std::size_t k = 0; k < nj.size(); ++k) rev_pos[k] = fill[nj[k]]++;
     }
     // Thread ranges balanced by work (entries + a share for the particle itself).
     const double total = static_cast<double>(nj.size() + 2 * n);
@@ -385,9 +391,9 @@ struct System::Impl {
   // ---------------------------------------------------------------------------------------
   template <bool PX, bool PZ, bool VISC>
   [[gnu::always_inline]] inline void pair_forces(int t) {
-    Vec3* __restrict CF = cf.data();
-    Vec3* __restrict CTI = cti.data();
-    Vec3* __restrict CTJ = ctj.data();
+    EntryForce* __restrict OWN = own_sum.data();
+    EntryForce* __restrict PART = part.data();
+    const std::uint32_t* __restrict RP = rev_pos.data();
     const PosRad* __restrict P = xr.data();
     const Vec3* __restrict V = v.data();
     const Vec3* __restrict W = w.data();
@@ -404,6 +410,7 @@ struct System::Impl {
       const Vec3 vi = V[i], wi = W[i];
       const double ri = pi.r;
       const std::uint32_t k1 = nstart[i + 1];
+      Vec3 Fi{}, Ti{};
       for (std::uint32_t k = nstart[i]; k < k1; ++k) {
         const std::uint32_t j = J[k];
         const PosRad pj = P[j];
@@ -415,7 +422,10 @@ struct System::Impl {
         const double d2 = norm2(d);
         Hist& h = H[k];
         if (d2 >= rs * rs) {
-          if (h.un != 0.0) h = Hist{};
+          if (h.un != 0.0) {  // the contact ends: its entries read zero from now on
+            h = Hist{};
+            PART[RP[k]] = EntryForce{};
+          }
           continue;
         }
         const double dist = std::sqrt(d2);
@@ -435,10 +445,12 @@ struct System::Impl {
         h.fn = fn;
         h.un = un;
         const Vec3 tc = cross(nr, fs);
-        CF[k] = fs - fn * nr;
-        CTI[k] = ai * tc;
-        CTJ[k] = aj * tc;
+        const Vec3 fc = fs - fn * nr;
+        Fi += fc;
+        Ti += ai * tc;
+        PART[RP[k]] = EntryForce{fc, aj * tc};
       }
+      OWN[i] = EntryForce{Fi, Ti};
     }
   }
 
@@ -489,16 +501,11 @@ struct System::Impl {
       F.y -= weight[i];
       Vec3 Tt = ext_t[i];
       for (std::uint32_t q = rev_start[i]; q < rev_start[i + 1]; ++q) {
-        const std::uint32_t k = rev_k[q];
-        if (hist[k].un == 0.0) continue;
-        F -= cf[k];
-        Tt += ctj[k];
+        F -= part[q].f;
+        Tt += part[q].t;
       }
-      for (std::uint32_t k = nstart[i]; k < nstart[i + 1]; ++k) {
-        if (hist[k].un == 0.0) continue;
-        F += cf[k];
-        Tt += cti[k];
-      }
+      F += own_sum[i].f;
+      Tt += own_sum[i].t;
       for (const Wall& wl : walls) {
         const WallHist& wh = wl.hist[i];
         if (wh.un == 0.0) continue;
@@ -669,12 +676,12 @@ void System::save_state(ByteWriter& w) const {
   w.put<std::uint64_t>(s.n);
   w.put<std::int32_t>(s.T);
   w.put<std::uint64_t>(s.walls.size());
-  for (const auto* a : {&s.x, &s.v, &s.w, &s.ext_f, &s.ext_t, &s.f_out, &s.t_out, &s.x_build, &s.cf, &s.cti, &s.ctj})
+  for (const auto* a : {&s.x, &s.v, &s.w, &s.ext_f, &s.ext_t, &s.f_out, &s.t_out, &s.x_build})
     w.put_vector(*a);
   w.put_vector(s.xr);
   w.put_vector(s.weight);
   w.put_vector(s.fixed);
-  for (const auto* a : {&s.nstart, &s.nj, &s.owner_split, &s.rev_start, &s.rev_k}) w.put_vector(*a);
+  for (const auto* a : {&s.nstart, &s.nj, &s.owner_split, &s.rev_start, &s.rev_pos}) w.put_vector(*a);
   w.put_vector(s.hist);
   for (const Wall& wl : s.walls) {
     w.put_vector(wl.candidates);
@@ -700,7 +707,6 @@ void System::load_state(ByteReader& rd) {
     if (a.size() != n) throw std::runtime_error(std::string("checkpoint: DEM array ") + what + " has the wrong size");
   };
   for (auto* a : {&s.x, &s.v, &s.w, &s.ext_f, &s.ext_t, &s.f_out, &s.t_out, &s.x_build}) sized(*a, s.n, "of particles");
-  for (auto* a : {&s.cf, &s.cti, &s.ctj}) rd.get_vector(*a);
   sized(s.xr, s.n, "xr");
   sized(s.weight, s.n, "weight");
   sized(s.fixed, s.n, "fixed");
@@ -708,10 +714,16 @@ void System::load_state(ByteReader& rd) {
   rd.get_vector(s.nj);
   sized(s.owner_split, static_cast<std::size_t>(s.T) + 1, "owner_split");
   rd.get_vector(s.rev_start);
-  rd.get_vector(s.rev_k);
+  rd.get_vector(s.rev_pos);
   rd.get_vector(s.hist);
-  if (s.hist.size() != s.nj.size() || s.nstart.back() != s.nj.size())
+  if (s.hist.size() != s.nj.size() || s.nstart.back() != s.nj.size() ||
+      s.rev_pos.size() != s.nj.size() || s.rev_start.size() != s.n + 1)
     throw std::runtime_error("checkpoint: DEM neighbour list and contact histories disagree");
+  for (const std::uint32_t q : s.rev_pos)
+    if (q >= s.nj.size()) throw std::runtime_error("checkpoint: DEM partner index out of range");
+  // the step's force scratch: the next pair loop writes every touching entry
+  s.own_sum.assign(s.n, Impl::EntryForce{});
+  s.part.assign(s.nj.size(), Impl::EntryForce{});
   for (Wall& wl : s.walls) {
     rd.get_vector(wl.candidates);
     sized(wl.hist, s.n, "wall history");
