@@ -41,6 +41,10 @@ struct Mesh {
   std::vector<std::array<std::int8_t, 4>> nsx, nsz;
   std::size_t vertices = 0;  ///< vertices of the triangulation (spheres + ghosts + 2 walls)
   std::size_t hidden = 0;    ///< inserted points hidden by the regular triangulation
+  std::size_t inserted = 0;  ///< points inserted (spheres, ghosts, planes)
+  int passes = 0;            ///< insertions until every base cell was certified (1: the first band sufficed)
+  double band_min = 0.0;     ///< narrowest and widest ghost band of the final profile [m]
+  double band_max = 0.0;
   [[nodiscard]] std::size_t size() const { return vertex.size(); }
 };
 
@@ -53,10 +57,13 @@ class Triangulator {
   Triangulator& operator=(Triangulator&&) noexcept;
 
   /// Triangulates spheres (centres in [0, lx) x [0, lz), wrapped on the periodic axes), their
-  /// ghosts within `band` of the boundaries of the periodic axes, and very large spheres
-  /// standing for the planes y = 0 and y = top and, on each non-periodic axis, for the walls at
-  /// 0 and lx (lz). Throws GhostBandTooNarrow if a base cell's neighbour has no base copy (band
-  /// too narrow) or touches the infinite vertex.
+  /// ghosts within `band` [m] of the boundaries of the periodic axes at first, and very large
+  /// spheres standing for the planes y = 0 and y = top and, on each non-periodic axis, for the
+  /// walls at 0 and lx (lz). The band is then widened, slab by slab of height one max diameter,
+  /// until every base cell's orthosphere (with a max radius of margin) lies inside the ghosted
+  /// region and every neighbour has a base copy: the base cells are then exactly those of the
+  /// infinite periodic triangulation (docs/pfv.md, "Ghost band"). Throws GhostBandTooNarrow when
+  /// that needs more than kGhostBandMax max diameters.
   Mesh build(std::span<const Vec3> centers, std::span<const double> radii, double lx, double lz,
              bool periodic_x, bool periodic_z, double top, double band);
   [[nodiscard]] bool is_valid() const;

@@ -169,6 +169,9 @@ PowerCells power_cells(std::span<const Vec3> centers, std::span<const double> ra
     }
   }
   out.ghost_band = band;
+  out.points = mesh.inserted;
+  out.ghost_passes = mesh.passes;
+  out.ghost_band_max = mesh.band_max / dmax;
   out.triangulate_s = seconds_since(t0);
 
   const auto t1 = Clock::now();

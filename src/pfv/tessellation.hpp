@@ -45,7 +45,11 @@ struct PowerCells {
                                ///< walls of an axis: a layer one sphere thick); not counted, so
                                ///< the tiling is then short
   double top = 0.0;            ///< height of the top plane used [m]
-  double ghost_band = 0.0;     ///< ghost band used, in max diameters (widened if it was too narrow)
+  double ghost_band = 0.0;     ///< initial ghost band, in max diameters (the argument, or wider
+                               ///< after a retry at the widest band: wider_ghost_band)
+  std::size_t points = 0;      ///< points triangulated: spheres, ghosts and the planes
+  int ghost_passes = 0;        ///< insertions until every base cell was certified (1: the initial band sufficed)
+  double ghost_band_max = 0.0; ///< widest ghost band of the final profile, in max diameters
   double triangulate_s = 0.0;  ///< wall seconds of the triangulation
   double cells_s = 0.0;        ///< wall seconds of the flag sums
 };

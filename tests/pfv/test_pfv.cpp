@@ -322,11 +322,11 @@ TEST(PfvSolve, SupernodalBackSubstitutionSolvesAHighContrastLattice) {
   EXPECT_TRUE(p2 == p) << "back-substitution on 2 threads equals 1 thread bit for bit";
 }
 
-TEST(PfvMesh, GhostBandIsWidenedUntilThePoresClose) {
-  // The one ghost-band policy (FlowSolver::remesh): 12 spheres of 1 cm scattered in a
-  // 0.4 m x 0.4 m period have pores near the period boundaries that reach far beyond a band of one
-  // diameter. remesh widens the band 1.5x at a time (at most to 40 diameters), keeps the wider
-  // band for later remeshes, and gives the mesh a solver started at that band gives.
+TEST(PfvMesh, GhostBandIsWidenedWhereThePoresNeedIt) {
+  // The ghost band (docs/pfv.md, "Ghost band"): 12 spheres of 1 cm scattered in a 0.4 m x 0.4 m
+  // period have pores near the period boundaries that reach far beyond a band of one diameter.
+  // The triangulation widens the band slab by slab until every base pore's orthosphere is inside
+  // the ghosts, so remesh needs no retry and gives the mesh of the widest band (40 diameters).
   Rng rng(11);
   std::vector<Vec3> c;
   std::vector<double> r;
@@ -338,23 +338,21 @@ TEST(PfvMesh, GhostBandIsWidenedUntilThePoresClose) {
   narrow.ghost_band = 1.0;
   FlowSolver a(narrow);
   EXPECT_NO_THROW(a.remesh(c, r, {0.4, 0.4, 0.0})) << "a too narrow band is widened, not an error";
-  const int widenings = a.ghost_widenings();
-  EXPECT_GE(widenings, 1) << "the 1-diameter band had to be widened";
-  EXPECT_NEAR(a.ghost_band(), std::min(40.0, std::pow(1.5, widenings)), 1e-12)
-      << "band = min(40, 1.5^k) diameters after k widenings";
-  a.remesh(c, r, {0.4, 0.4, 0.0});
-  EXPECT_EQ(a.ghost_widenings(), widenings) << "the later remesh starts from the wider band";
+  EXPECT_EQ(a.ghost_widenings(), 0) << "widened inside the triangulation: no retry of the whole mesh";
+  EXPECT_DOUBLE_EQ(a.ghost_band(), 1.0) << "the initial band is kept";
   FlowParams wide;
-  wide.ghost_band = a.ghost_band();
+  wide.ghost_band = kGhostBandMax;
   FlowSolver b(wide);
   b.remesh(c, r, {0.4, 0.4, 0.0});
-  EXPECT_EQ(b.ghost_widenings(), 0) << "started at the final band: no widening";
-  EXPECT_EQ(a.pores(), b.pores()) << "widening gives the mesh of the wider band";
+  EXPECT_EQ(a.pores(), b.pores()) << "the widened band gives the mesh of the widest band";
+  EXPECT_EQ(a.throats(), b.throats()) << "the widened band gives the mesh of the widest band";
   EXPECT_NEAR(a.total_volume(), 0.4 * 0.4 * a.top(), 1e-12 * 0.4 * 0.4 * a.top())
       << "the pores tile the box: sum of pore volumes = l s H";
-  // The power cells of the same cloud follow the same policy (wider_ghost_band).
+  // The power cells of the same cloud use the same triangulation: widened in more than one pass.
   const PowerCells cells = power_cells(c, r, FlowBox{0.4, 0.4, 0.0}, 1.0);
-  EXPECT_DOUBLE_EQ(cells.ghost_band, a.ghost_band()) << "power_cells widens as remesh does";
+  EXPECT_GT(cells.ghost_passes, 1) << "the 1-diameter band had to be widened";
+  EXPECT_GT(cells.ghost_band_max, 1.0) << "the 1-diameter band had to be widened";
+  EXPECT_DOUBLE_EQ(cells.ghost_band, 1.0) << "no retry of the whole mesh";
   EXPECT_EQ(wider_ghost_band(kGhostBandMax), 0.0) << "no band beyond kGhostBandMax";
   EXPECT_DOUBLE_EQ(wider_ghost_band(30.0), kGhostBandMax) << "the last step stops at 40";
 
