@@ -22,12 +22,12 @@ enum class FillOrdering {
 };
 
 /// Widest periodic ghost band [max sphere diameters]: the top of FlowParams::ghost_band's range and
-/// the limit of FlowSolver::remesh's widening (about the combined limit of the earlier per-call
-/// retries, 10 x 1.6^3).
+/// of the profile the triangulation widens to (docs/pfv.md, "Ghost band").
 inline constexpr double kGhostBandMax = 40.0;
 
-/// The one ghost-band policy of pfv (FlowSolver::remesh and power_cells): a band the
-/// triangulation finds too narrow is widened by this factor, up to kGhostBandMax.
+/// The retry of FlowSolver::remesh and power_cells when the triangulation throws
+/// GhostBandTooNarrow (a pore wider than kGhostBandMax): the starting band is widened by this
+/// factor, up to kGhostBandMax, before the error is passed on.
 inline constexpr double kGhostBandGrowth = 1.5;
 
 /// The next, wider band after `band` [max diameters], or 0 when `band` is already the widest.
@@ -55,8 +55,10 @@ struct FlowBox {
 struct FlowParams {
   double viscosity = kPaperViscosity;  ///< mu [Pa s]
   double permeability_factor = 1.0;    ///< multiplies every conductance [-]
-  /// Width of the band of periodic ghost copies on each side, in max sphere diameters [-]. A
-  /// band too narrow for a packing is widened by FlowSolver::remesh (up to 40, see there).
+  /// Starting width of the band of periodic ghost copies on each side, in max sphere diameters
+  /// [-]. The triangulation widens it, slab by slab, wherever a base pore's orthosphere reaches
+  /// further (docs/pfv.md, "Ghost band"), so the mesh does not depend on it; it only sets the
+  /// work: 2.5 is what the paper layer (deposit_5000) needs, inserted in one pass.
   double ghost_band = 2.5;
   /// Extra gap between the top of the packing (max y + r) and the free-top plane [m].
   double top_gap = 0.0;
@@ -99,9 +101,9 @@ struct Injection {
   double flux = 0.0;   ///< total volume flux Q [m^3/s] (>= 0 upward into the bed)
 };
 
-/// The triangulation throws this when the band of periodic ghost copies is too narrow for the
-/// pores near the period boundaries; FlowSolver::remesh widens the band and retries, and throws
-/// it only when the widest band (40 diameters) is still too narrow.
+/// The triangulation throws this when a pore near the period boundaries would need ghosts beyond
+/// the widest band (kGhostBandMax max diameters: a very sparse packing); FlowSolver::remesh
+/// retries from wider starting bands and passes it on when the widest one also fails.
 struct GhostBandTooNarrow : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

@@ -159,6 +159,12 @@ TEST(InjectConfig, StudyScenariosMergeToTheirFormerValues) {
         EXPECT_EQ(values["fluid.solver"], "cholmod") << name << ": " << key << " is unused by the cholmod solver";
         continue;
       }
+      // issue 14: the triangulation widens the ghost band where a pore needs it, so the mesh no
+      // longer depends on it and paper.toml dropped its 4.0 (tests/pfv/test_ghost_band.cpp)
+      if (key == "fluid.ghost_band" && old == nlohmann::json(4.0)) {
+        EXPECT_EQ(values[key].get<double>(), pfv::FlowParams{}.ghost_band) << name << ": " << key << " = the default now";
+        continue;
+      }
       EXPECT_EQ(values[key], old) << name << ": " << key << " merges to its former value";
     }
     for (const auto& [key, v] : values.items())
