@@ -122,8 +122,6 @@ def measured(out, manifest):
         m.setdefault("aperture_rows", []).append(r)
     for r in read_csv(os.path.join(fig, "DEM_diagram.csv")):
         m.setdefault("diagram_rows", []).append(r)
-    for r in read_csv(os.path.join(fig, "measure_levels.csv")):
-        m.setdefault("measure_rows", []).append(r)
     if "sensitivity_peaks" in m:
         pk = [float(r["peak_p_star"]) for r in m["sensitivity_peaks"]]
         P = [float(r["peak_p_inlet_Pa"]) for r in m["sensitivity_peaks"]]
