@@ -44,9 +44,10 @@ namespace {
 /// What `--resume` does with the folder (docs/running.md, "Checkpoints and --resume").
 enum class ResumeAction { fresh, restart, resume, complete };
 
-/// Keys that may differ between the run and its resumption (they change no result).
+/// Keys that may differ between the run and its resumption (they change no result: every result
+/// is the same for any thread count, bit for bit).
 const std::vector<std::string>& resume_ignored_keys() {
-  static const std::vector<std::string> k = {"output.checkpoint_interval"};
+  static const std::vector<std::string> k = {"output.checkpoint_interval", "run.threads"};
   return k;
 }
 

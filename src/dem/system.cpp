@@ -364,16 +364,7 @@ struct System::Impl {
       std::vector<std::uint32_t> fill(rev_start.begin(), rev_start.end() - 1);
       for (std::size_t k = 0; k < nj.size(); ++k) rev_pos[k] = fill[nj[k]]++;
     }
-    // Thread ranges balanced by work (entries + a share for the particle itself).
-    const double total = static_cast<double>(nj.size() + 2 * n);
-    owner_split[0] = 0;
-    std::size_t i = 0;
-    for (int t = 1; t < T; ++t) {
-      const double target = total * t / T;
-      while (i < n && static_cast<double>(nstart[i] + 2 * i) < target) ++i;
-      owner_split[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(i);
-    }
-    owner_split[static_cast<std::size_t>(T)] = static_cast<std::uint32_t>(n);
+    split_owners();
     // Wall candidates.
     for (Wall& wl : walls) {
       wl.candidates.clear();
@@ -386,6 +377,20 @@ struct System::Impl {
     x_build = x;
     dirty = false;
     ++tim.rebuilds;
+  }
+
+  /// Thread ranges of the pair loop, balanced by work (entries + a share for the particle
+  /// itself). They decide only who computes what, never the result (see acc/part above).
+  void split_owners() {
+    owner_split.assign(static_cast<std::size_t>(T) + 1, 0);
+    const double total = static_cast<double>(nj.size() + 2 * n);
+    std::size_t i = 0;
+    for (int t = 1; t < T; ++t) {
+      const double target = total * t / T;
+      while (i < n && static_cast<double>(nstart[i] + 2 * i) < target) ++i;
+      owner_split[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(i);
+    }
+    owner_split[static_cast<std::size_t>(T)] = static_cast<std::uint32_t>(n);
   }
 
   // ---------------------------------------------------------------------------------------
@@ -674,14 +679,13 @@ const SystemConfig& System::config() const { return impl_->cfg; }
 void System::save_state(ByteWriter& w) const {
   const Impl& s = *impl_;
   w.put<std::uint64_t>(s.n);
-  w.put<std::int32_t>(s.T);
   w.put<std::uint64_t>(s.walls.size());
   for (const auto* a : {&s.x, &s.v, &s.w, &s.ext_f, &s.ext_t, &s.f_out, &s.t_out, &s.x_build})
     w.put_vector(*a);
   w.put_vector(s.xr);
   w.put_vector(s.weight);
   w.put_vector(s.fixed);
-  for (const auto* a : {&s.nstart, &s.nj, &s.owner_split, &s.rev_start, &s.rev_pos}) w.put_vector(*a);
+  for (const auto* a : {&s.nstart, &s.nj, &s.rev_start, &s.rev_pos}) w.put_vector(*a);
   w.put_vector(s.hist);
   for (const Wall& wl : s.walls) {
     w.put_vector(wl.candidates);
@@ -700,7 +704,6 @@ void System::save_state(ByteWriter& w) const {
 void System::load_state(ByteReader& rd) {
   Impl& s = *impl_;
   if (rd.get<std::uint64_t>() != s.n) throw std::runtime_error("checkpoint: particle count differs from the packing");
-  if (rd.get<std::int32_t>() != s.T) throw std::runtime_error("checkpoint: DEM thread count differs");
   if (rd.get<std::uint64_t>() != s.walls.size()) throw std::runtime_error("checkpoint: DEM walls differ");
   auto sized = [&](auto& a, std::size_t n, const char* what) {
     rd.get_vector(a);
@@ -712,7 +715,6 @@ void System::load_state(ByteReader& rd) {
   sized(s.fixed, s.n, "fixed");
   sized(s.nstart, s.n + 1, "nstart");
   rd.get_vector(s.nj);
-  sized(s.owner_split, static_cast<std::size_t>(s.T) + 1, "owner_split");
   rd.get_vector(s.rev_start);
   rd.get_vector(s.rev_pos);
   rd.get_vector(s.hist);
@@ -724,6 +726,7 @@ void System::load_state(ByteReader& rd) {
   // the step's force scratch: the next pair loop writes every touching entry
   s.own_sum.assign(s.n, Impl::EntryForce{});
   s.part.assign(s.nj.size(), Impl::EntryForce{});
+  s.split_owners();  // for this run's thread count: the results do not depend on it
   for (Wall& wl : s.walls) {
     rd.get_vector(wl.candidates);
     sized(wl.hist, s.n, "wall history");

@@ -161,10 +161,11 @@ class System {
   // --- checkpoints ----------------------------------------------------------------------------
   /// Writes the dynamic state (positions, velocities, spins, external forces, the neighbour list
   /// with its contact histories, the wall histories, time, steps). A System built from the same
-  /// packing and configuration that loads it steps on bit for bit as this one.
+  /// packing and configuration that loads it steps on bit for bit as this one, whatever its
+  /// thread count.
   void save_state(ByteWriter& w) const;
   /// Throws std::runtime_error when the state is not one of a System like this one (particle
-  /// count, threads, walls, array sizes).
+  /// count, walls, array sizes).
   void load_state(ByteReader& r);
 
   // --- measurements ---------------------------------------------------------------------------

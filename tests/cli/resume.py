@@ -4,7 +4,7 @@
   - kill -9 at random moments (several seeds; one run killed twice), then --resume: levels.csv
     equals the uninterrupted run's cell for cell except the wall-time columns, and series.csv,
     measure/measure.csv and every VTK file and snapshot are byte-identical;
-  - SIGTERM, then --resume: the same; and a kill -9 of a run solving the pressure every 4th step
+  - SIGTERM, then --resume: the same, also when resumed with --threads 2; and a kill -9 of a run solving the pressure every 4th step
     (remesh.fluid_interval = 4, as the paper scenarios);
   - a truncated and a byte-flipped checkpoint are refused (exit 2, the checksum named) and
     nothing in the folder changes (never loaded);
@@ -119,6 +119,14 @@ check(p.returncode == 128 + signal.SIGTERM and os.path.isfile(os.path.join(o, "c
       "SIGTERM: exit 143 with a checkpoint and the command to resume (%s)" % err.strip()[-300:])
 term_copy = os.path.join(work, "term_copy")
 shutil.copytree(o, term_copy)
+# results do not depend on the thread count, so a run may go on with another one (a job resumed
+# on a node with other cores): the one-thread run resumed on two threads equals the reference
+o2 = os.path.join(work, "term_two_threads")
+shutil.copytree(o, o2)
+r = inject(o2, "--resume", "--threads", "2")
+check(r.returncode == 0, "SIGTERM, resumed with --threads 2: exit 0 (%s)" % r.stderr[-300:])
+if r.returncode == 0:
+    same_as_reference(o2, "SIGTERM, resumed with --threads 2")
 r = inject(o, "--resume")
 check(r.returncode == 0, "SIGTERM: resumed, exit 0 (%s)" % r.stderr[-300:])
 if r.returncode == 0:
