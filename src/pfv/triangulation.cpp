@@ -242,6 +242,12 @@ Mesh Triangulator::build(std::span<const Vec3> centers, std::span<const double> 
     return std::clamp(s, 0, nslab - 1);
   };
   std::vector<double> want(static_cast<std::size_t>(nslab), band);   // the profile asked for
+  // The pores bounded by the free-top plane span the dips of the surface and reach further: the
+  // slabs within one diameter of the top start at 1.5 bands (a calibration: deposit_5000 needs
+  // 2.4 D there, YADE's looser periodic_5000 and periodic_1000 3.0 D, against 1.3-1.7 D below;
+  // docs/pfv.md). It saves an insertion pass, at about 1 % more points.
+  for (int s = 0; s < nslab; ++s)
+    if ((s + 1) * h > top - h) want[static_cast<std::size_t>(s)] = 1.5 * band;
   std::vector<double> have(static_cast<std::size_t>(nslab), -1.0);   // the profile inserted (-1: no pass yet)
   std::vector<std::pair<WPoint, VertexInfo>> pts;
   pts.reserve(n * 2 + 6);

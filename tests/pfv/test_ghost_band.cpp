@@ -141,7 +141,7 @@ TEST(PfvGhostBand, PaperLayerNetworkDoesNotDependOnTheBand) {
   const PowerCells narrow_cells = power_cells(p.centers, p.radii, box, 1.0);
   const PowerCells wide_cells = power_cells(p.centers, p.radii, box, 6.0);
   EXPECT_GT(narrow_cells.ghost_passes, 1) << "1 D is too narrow for some pores of this layer: widened";
-  EXPECT_GT(narrow_cells.ghost_band_max, 1.0) << "1 D is too narrow for some pores of this layer: widened";
+  EXPECT_GT(narrow_cells.ghost_band_max, 1.5) << "1 D (1.5 D in the top slab) is too narrow for some pores of this layer: widened";
   EXPECT_LT(narrow_cells.points, wide_cells.points) << "the widened profile holds fewer points than 6 D";
   double vmax = 0.0;
   for (double v : wide_cells.volume) vmax = std::max(vmax, v);

@@ -351,7 +351,7 @@ TEST(PfvMesh, GhostBandIsWidenedWhereThePoresNeedIt) {
   // The power cells of the same cloud use the same triangulation: widened in more than one pass.
   const PowerCells cells = power_cells(c, r, FlowBox{0.4, 0.4, 0.0}, 1.0);
   EXPECT_GT(cells.ghost_passes, 1) << "the 1-diameter band had to be widened";
-  EXPECT_GT(cells.ghost_band_max, 1.0) << "the 1-diameter band had to be widened";
+  EXPECT_GT(cells.ghost_band_max, 1.5) << "the 1-diameter band (1.5 in the top slab) had to be widened";
   EXPECT_DOUBLE_EQ(cells.ghost_band, 1.0) << "no retry of the whole mesh";
   EXPECT_EQ(wider_ghost_band(kGhostBandMax), 0.0) << "no band beyond kGhostBandMax";
   EXPECT_DOUBLE_EQ(wider_ghost_band(30.0), kGhostBandMax) << "the last step stops at 40";
