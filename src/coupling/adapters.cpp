@@ -1,6 +1,7 @@
 #include "coupling/adapters.hpp"
 
 #include <stdexcept>
+#include <utility>
 
 #include "core/binary.hpp"
 
@@ -29,9 +30,48 @@ PfvFlow::PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, con
   flow_.set_injection(inlet_);
 }
 
+PfvFlow::~PfvFlow() { join_build(); }
+
+void PfvFlow::join_build() {
+  if (worker_.joinable()) worker_.join();
+}
+
 void PfvFlow::remesh(std::span<const Vec3> positions, std::span<const double> radii) {
+  if (worker_.joinable()) throw std::logic_error("PfvFlow::remesh: a background remesh is in progress");
   flow_.remesh(positions, radii, box_);  // widens the ghost band itself when needed
-  const auto& t = flow_.timings();
+  count_remesh(flow_.timings());
+}
+
+void PfvFlow::start_remesh(std::span<const Vec3> positions, std::span<const double> radii) {
+  if (worker_.joinable()) throw std::logic_error("PfvFlow::start_remesh: a background remesh is in progress");
+  build_positions_.assign(positions.begin(), positions.end());
+  build_radii_.assign(radii.begin(), radii.end());
+  built_ = pfv::FlowMesh{};
+  failed_ = nullptr;
+  // The thread inherits the caller's signal mask (the inject verb blocks SIGINT and SIGTERM in
+  // every thread and polls them), so no signal handler runs inside the build.
+  worker_ = std::thread([this] {
+    try {
+      built_ = flow_.build(build_positions_, build_radii_, box_, 1);
+    } catch (...) {
+      failed_ = std::current_exception();
+    }
+  });
+}
+
+void PfvFlow::finish_remesh(std::span<const Vec3> positions, std::span<const double> radii) {
+  if (!worker_.joinable()) {  // nothing started: in line
+    remesh(positions, radii);
+    return;
+  }
+  worker_.join();
+  if (failed_) std::rethrow_exception(std::exchange(failed_, nullptr));
+  const pfv::FlowTimings t = built_.timings();
+  flow_.commit(std::move(built_));
+  count_remesh(t);
+}
+
+void PfvFlow::count_remesh(const pfv::FlowTimings& t) {
   split_.triangulate_cpu_s += t.triangulate_cpu_s;
   split_.geometry_cpu_s += t.geometry_cpu_s;
   split_.factorize_cpu_s += t.factorize_cpu_s;

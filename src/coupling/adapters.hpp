@@ -2,7 +2,9 @@
 // of the pfv module (pfv::FlowSolver). Nothing here reaches into either module's internals.
 #pragma once
 
+#include <exception>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "coupling/models.hpp"
@@ -43,7 +45,16 @@ class PfvFlow final : public FlowModel {
   /// gives the periods or wall distances and which axes are walled; its top is ignored (the
   /// free top follows the packing at each remesh).
   PfvFlow(const pfv::FlowParams& params, const pfv::Injection& inlet, const pfv::FlowBox& box);
+  ~PfvFlow() override;  ///< waits for a mesh still in build (and drops it)
+  PfvFlow(const PfvFlow&) = delete;
+  PfvFlow& operator=(const PfvFlow&) = delete;
   void remesh(std::span<const Vec3> positions, std::span<const double> radii) override;
+  /// Builds the next mesh on a std::thread of its own (pfv::FlowSolver::build on a copy of the
+  /// spheres, its geometry on one OpenMP thread: the loop keeps the others) while this object
+  /// goes on solving on the current mesh; finish_remesh joins it and commits the mesh. An error
+  /// of the build is thrown by finish_remesh.
+  void start_remesh(std::span<const Vec3> positions, std::span<const double> radii) override;
+  void finish_remesh(std::span<const Vec3> positions, std::span<const double> radii) override;
   void set_injection(double Q) override;
   double solve(std::span<const Vec3> positions, std::span<const Vec3> velocities) override;
   void forces(std::vector<Vec3>& force, std::vector<Vec3>& torque) override;
@@ -67,7 +78,14 @@ class PfvFlow final : public FlowModel {
 
  private:
   pfv::FlowSolver flow_;
+  void count_remesh(const pfv::FlowTimings& t);
+  void join_build();
   RemeshSplit split_;
+  std::thread worker_;           // the build in progress, if any
+  pfv::FlowMesh built_;          // its result
+  std::exception_ptr failed_;    // or its error
+  std::vector<Vec3> build_positions_;
+  std::vector<double> build_radii_;
   pfv::Injection inlet_;
   pfv::FlowBox box_;
 };

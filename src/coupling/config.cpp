@@ -88,7 +88,11 @@ const ParamTable<RemeshParams>& remesh_table() {
                 "the interval trigger waits until some grain moved more than this since the last remesh "
                 "(0 = off: remesh every interval steps even in a bed at rest)")
           .integer("fluid_interval", &RemeshParams::fluid_interval, closed(1, 1000),
-                   "DEM steps per pressure solve (1 = every step; forces held in between)");
+                   "DEM steps per pressure solve (1 = every step; forces held in between)")
+          .integer("background_lag", &RemeshParams::background_lag, closed(0, 1e6),
+                   "build each new mesh on a second thread while the run goes on with the current one, "
+                   "and put it in use this many steps after the remesh was due (0 = build it in line; "
+                   "below remesh.interval)");
   return t;
 }
 
@@ -196,6 +200,10 @@ InjectConfig read_inject_config(const ParamSource& s) {
   remesh_table().read(s, c.remesh);
   if (c.remesh.interval == 0 && c.remesh.max_displacement == 0.0)
     throw s.error("remesh.interval", "must be > 0 when remesh.max_displacement = 0 (some remesh trigger is needed)");
+  if (c.remesh.interval > 0 && c.remesh.background_lag >= c.remesh.interval)
+    throw s.error("remesh.background_lag",
+                  fmt::format("must be < remesh.interval = {} (the mesh in build must be in use before the next "
+                              "remesh is due)", c.remesh.interval));
 
   measure_table().read(s, c.measure);
   measure::measure_table().read(s, c.reading);

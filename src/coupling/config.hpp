@@ -60,6 +60,7 @@ struct RemeshParams {
   double max_displacement = 0.5;  ///< in D since the last remesh (0 = off)
   double min_displacement = 0.0;  ///< in D: the interval trigger waits for this displacement (0 = off)
   long fluid_interval = 1;        ///< DEM steps per pressure solve
+  long background_lag = 0;        ///< steps the next mesh is built in the background (0 = in line)
 };
 
 /// [measure]: porosity and height measurements of the run, and whether the level-end measures

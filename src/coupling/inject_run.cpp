@@ -409,6 +409,7 @@ LoopSettings loop_settings(const InjectConfig& c, const Scales& scales, double D
   ls.remesh_displacement = c.remesh.max_displacement * D;
   ls.remesh_min_displacement = c.remesh.min_displacement * D;
   ls.fluid_interval = c.remesh.fluid_interval;
+  ls.remesh_lag = c.remesh.background_lag;
   ls.inlet_x0 = inlet.x0;
   ls.region_width = c.measure.region_width > 0.0 ? std::min(c.measure.region_width, period_x) : inlet.width;
   ls.exclude_bottom = c.measure.exclude_bottom * D;

@@ -37,6 +37,8 @@ void LoopSettings::check() const {
   if (remesh_interval < 0 || remesh_displacement < 0.0 || remesh_min_displacement < 0.0 ||
       (remesh_interval == 0 && remesh_displacement == 0.0))
     throw std::invalid_argument("LoopSettings: need a remesh trigger");
+  if (remesh_lag < 0 || (remesh_interval > 0 && remesh_lag >= remesh_interval))
+    throw std::invalid_argument("LoopSettings: remesh_lag must be >= 0 and < remesh_interval");
   if (fluid_interval < 1 || series_interval < 1) throw std::invalid_argument("LoopSettings: intervals must be >= 1");
   if (!(region_width > 0.0) || !(height_column > 0.0))
     throw std::invalid_argument("LoopSettings: region_width and height_column must be > 0");
@@ -92,6 +94,52 @@ void InjectionLoop::remesh() {
   since_remesh_ = 0;
 }
 
+void InjectionLoop::start_remesh() {
+  const auto t0 = Clock::now();
+  const auto pos = g_.positions();
+  at_build_.assign(pos.begin(), pos.end());
+  f_.start_remesh(at_build_, g_.radii());
+  pending_ = true;
+  pending_left_ = s_.remesh_lag;
+  since_remesh_ = 0;
+  t_.remesh_s += seconds_since(t0);
+}
+
+void InjectionLoop::finish_remesh() {
+  const auto t0 = Clock::now();
+  f_.finish_remesh(at_build_, g_.radii());  // waits for the build if it is not done
+  t_.remesh_s += seconds_since(t0);
+  ++t_.remeshes;
+  at_remesh_.swap(at_build_);
+  at_build_.clear();
+  pending_ = false;
+}
+
+// Remesh policy: count or displacement, whichever first.
+void InjectionLoop::remesh_policy() {
+  const auto t0 = Clock::now();
+  bool due = s_.remesh_interval > 0 && since_remesh_ >= s_.remesh_interval;
+  const bool floor = due && s_.remesh_min_displacement > 0.0;
+  if (floor || (!due && s_.remesh_displacement > 0.0)) {
+    const double moved = max_displacement(g_.positions(), at_remesh_, image_x_, image_z_);
+    // the count trigger only once some grain has moved past the floor (checked again each step)
+    if (floor) {
+      due = moved > s_.remesh_min_displacement;
+      if (!due && since_remesh_ == s_.remesh_interval) ++t_.remeshes_deferred;
+    }
+    if (!due && s_.remesh_displacement > 0.0) due = moved > s_.remesh_displacement;
+  }
+  t_.other_s += seconds_since(t0);
+  if (due) {
+    if (s_.remesh_lag > 0) {
+      start_remesh();
+    } else {
+      remesh();
+      since_solve_ = 0;  // solve on the new mesh at the next step
+    }
+  }
+}
+
 void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_inlet) {
   const double dt = g_.time_step();
   // 1–2: fluid, every fluid_interval steps (and always first after a remesh).
@@ -133,23 +181,14 @@ void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_in
   ++since_remesh_;
   ++t_.steps;
   sim_time_ += dt;
-  // Remesh policy: count or displacement, whichever first.
-  t0 = Clock::now();
-  bool due = s_.remesh_interval > 0 && since_remesh_ >= s_.remesh_interval;
-  const bool floor = due && s_.remesh_min_displacement > 0.0;
-  if (floor || (!due && s_.remesh_displacement > 0.0)) {
-    const double moved = max_displacement(g_.positions(), at_remesh_, image_x_, image_z_);
-    // the count trigger only once some grain has moved past the floor (checked again each step)
-    if (floor) {
-      due = moved > s_.remesh_min_displacement;
-      if (!due && since_remesh_ == s_.remesh_interval) ++t_.remeshes_deferred;
+  // A mesh in build is put in use after its lag; no trigger meanwhile.
+  if (pending_) {
+    if (--pending_left_ == 0) {
+      finish_remesh();
+      since_solve_ = 0;  // solve on the new mesh at the next step
     }
-    if (!due && s_.remesh_displacement > 0.0) due = moved > s_.remesh_displacement;
-  }
-  t_.other_s += seconds_since(t0);
-  if (due) {
-    remesh();
-    since_solve_ = 0;  // solve on the new mesh at the next step
+  } else {
+    remesh_policy();
   }
   if (t_.steps % s_.series_interval == 0) {
     t0 = Clock::now();
@@ -362,6 +401,14 @@ void InjectionLoop::save(ByteWriter& w) const {
     w.put(level_Q_);
     clock_->save(w);
   }
+  if (s_.remesh_lag > 0) {  // a mesh in build: its positions and the steps left (only with a lag,
+                            // so that a run without one keeps its checkpoint format)
+    w.put<std::uint8_t>(pending_ ? 1 : 0);
+    if (pending_) {
+      w.put<std::int64_t>(pending_left_);
+      w.put_vector(at_build_);
+    }
+  }
   g_.save_state(w);
   f_.save_state(w);
 }
@@ -401,10 +448,21 @@ void InjectionLoop::load(ByteReader& r) {
     clock_.emplace(s_.hold, s_.scales.sigma0);
     clock_->load(r);
   }
+  pending_ = false;
+  if (s_.remesh_lag > 0) {
+    pending_ = r.get<std::uint8_t>() != 0;
+    if (pending_) {
+      pending_left_ = static_cast<long>(r.get<std::int64_t>());
+      r.get_vector(at_build_);
+      if (pending_left_ < 1 || pending_left_ > s_.remesh_lag || at_build_.size() != n)
+        throw std::runtime_error("checkpoint: the mesh in build does not fit the particles or the lag");
+    }
+  }
   g_.load_state(r);
   // the pore model: its mesh again on the positions of the last remesh, at the current flux
   f_.set_injection(current_Q_);
   f_.load_state(r, at_remesh_, g_.radii());
+  if (pending_) f_.start_remesh(at_build_, g_.radii());  // the mesh in build, again
   start_ = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(elapsed));
   restored_ = true;
 }

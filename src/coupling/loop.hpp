@@ -6,6 +6,13 @@
 //      solve (displacement / elapsed time), so the volume change of every pore is accounted for;
 //   2. fluid forces and torques into the DEM external-force arrays (held until the next solve);
 //   3. one DEM step (gravity on the buoyant weight, so the pressure is the excess pressure).
+// With `remesh_lag` L > 0 a remesh due after step s starts a new mesh on the positions of step s
+// (FlowModel::start_remesh, built on another thread by the pfv adapter), the run goes on with the
+// current mesh for L steps and the new one is used from step s + L + 1 on (after the DEM step
+// s + L): a fixed lag, so the run does not depend on the machine's speed or the thread count. The
+// triggers count from the start (step s) and are not looked at while a mesh is in build (L is
+// below remesh_interval). A checkpoint holds a mesh in build as its positions and the steps left;
+// the resumed run builds it again.
 // Remesh when `remesh_interval` steps have passed or when some grain moved more than
 // `remesh_displacement` since the last remesh, whichever comes first; with
 // `remesh_min_displacement` > 0 the count trigger waits until some grain has moved more than that
@@ -37,6 +44,9 @@ struct LoopSettings {
   double remesh_displacement = 0;  ///< [m]; 0 = no displacement trigger
   double remesh_min_displacement = 0;  ///< [m]; count trigger only past this displacement (0 = always)
   long fluid_interval = 1;         ///< DEM steps per pressure solve
+  /// Steps between the start of a remesh and its new mesh's use (FlowModel::start_remesh, which
+  /// may build it on another thread); 0 = remesh in line. Below remesh_interval when that is > 0.
+  long remesh_lag = 0;
   double inlet_x0 = 0.0;           ///< centre of the porosity band [m]
   double region_width = 0.0;       ///< width of the porosity band above the inlet [m]
   double exclude_bottom = 0.0;     ///< layer left out at the bottom [m]
@@ -146,6 +156,9 @@ class InjectionLoop {
  private:
   void do_step(double Q, int level, LoopObserver& obs, double& p_inlet);
   void remesh();
+  void remesh_policy();  // after a DEM step: remesh (or start one) when a trigger is due
+  void start_remesh();   // remesh_lag > 0: the next mesh begins on the current positions
+  void finish_remesh();  // ... and is put in use remesh_lag steps later
   void settle(LoopObserver& obs);
   bool begun_ = false;
   bool restored_ = false;      // load() was called: begin() does not remesh again
@@ -167,6 +180,11 @@ class InjectionLoop {
   double image_x_, image_z_;  // periods of the periodic axes, 0 for a walled axis
   std::vector<Vec3> force_, torque_, at_remesh_, at_solve_, mean_vel_;
   long since_remesh_ = 0, since_solve_ = 0;
+  // a remesh in progress (remesh_lag > 0): the steps until its mesh is used and the positions it
+  // is built on; at_remesh_ stays the positions of the mesh in use (a checkpoint rebuilds it)
+  bool pending_ = false;
+  long pending_left_ = 0;
+  std::vector<Vec3> at_build_;
   double sim_time_ = 0.0;
   Timings t_;
   double max_residual_ = 0.0;

@@ -56,6 +56,16 @@ class FlowModel {
   /// Rebuilds the pore network on these spheres (triangulation, geometry, factorization) and finds
   /// the inlet cells again.
   virtual void remesh(std::span<const Vec3> positions, std::span<const double> radii) = 0;
+  /// A remesh in two calls, for a mesh built while the current one is still used: start_remesh
+  /// begins the pore network of these spheres (it may build it on another thread, from its own
+  /// copy of them); the model goes on with its current mesh (solve, forces, set_injection) until
+  /// finish_remesh, given the same spheres, puts the new one in use (waiting for it if needed).
+  /// The result equals remesh() at the finish on the positions of the start. At most one remesh
+  /// is in progress. Default: start does nothing, finish calls remesh().
+  virtual void start_remesh(std::span<const Vec3> /*positions*/, std::span<const double> /*radii*/) {}
+  virtual void finish_remesh(std::span<const Vec3> positions, std::span<const double> radii) {
+    remesh(positions, radii);
+  }
   /// Total injected flux Q [m³/s] from now on.
   virtual void set_injection(double Q) = 0;
   /// Pore volume rates from the sphere velocities, then the pressure solve; returns the inlet

@@ -33,22 +33,15 @@ double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 }  // namespace
 
-struct FlowSolver::Impl {
-  FlowParams params;
-  Injection injection;
+// Everything a remesh derives from the positions: built by FlowSolver::build, moved into the
+// solver (its base) by commit.
+struct FlowMesh::State {
   detail::Triangulator tri;
-  detail::Geometry geo;       // per pore / per throat arrays of the current mesh
+  detail::Geometry geo;       // per pore / per throat arrays of the mesh
   detail::PressureSolver solver;
   std::size_t nspheres = 0;
   double lx = 0, lz = 0, top = 0;
   bool periodic_x = true, periodic_z = true;
-  bool meshed = false;
-  int ghost_widenings = 0;
-
-  std::vector<double> rate;      // dV/dt per pore
-  std::vector<double> source;    // Q_i per pore
-  std::vector<double> pressure;  // per pore
-  std::vector<Vec3> force, torque;
   // Fluid force and torque as one sparse operator, sphere by sphere (built at remesh from the
   // per-throat coefficients): sphere s gets sum over its pores c of (p_c - p_ref) * coef, with
   // coef = {force per Pa, torque per Pa} summed over the throats of s that bound c (+ on the
@@ -57,7 +50,36 @@ struct FlowSolver::Impl {
   // entries of 6 doubles per sphere against 36 throat slots) and the pass only gathers.
   std::vector<int> fop_ptr, fop_pore;
   std::vector<std::array<double, 6>> fop_coef;
-  void build_force_operator();
+  void build_force_operator(int threads);
+  std::vector<std::size_t> wall_throats;  // throats with a viscous share on a wall
+  std::vector<std::size_t> top_throats;   // throats between a free pore and a p = 0 pore
+  FlowTimings built;        // the remesh fields of FlowTimings for this mesh
+  double band_used = 0.0;   // ghost band of this mesh [max diameters]
+  int widened = 0;          // widenings it took from the band the build started with
+};
+
+FlowMesh::FlowMesh() = default;
+FlowMesh::~FlowMesh() = default;
+FlowMesh::FlowMesh(FlowMesh&&) noexcept = default;
+FlowMesh& FlowMesh::operator=(FlowMesh&&) noexcept = default;
+const FlowTimings& FlowMesh::timings() const {
+  if (!state_) throw std::logic_error("pfv::FlowMesh::timings: empty mesh");
+  return state_->built;
+}
+
+struct FlowSolver::Impl : FlowMesh::State {
+  FlowParams params;
+  Injection injection;
+  bool meshed = false;
+  int ghost_widenings = 0;
+  // restore_ordering() not yet used by a build (cleared by commit)
+  bool has_restored = false;
+  OrderingState restored;
+
+  std::vector<double> rate;      // dV/dt per pore
+  std::vector<double> source;    // Q_i per pore
+  std::vector<double> pressure;  // per pore
+  std::vector<Vec3> force, torque;
   [[nodiscard]] int threads() const { return params.threads > 0 ? params.threads : omp_get_max_threads(); }
   std::array<Vec3, detail::kPlanes> wall_force{};  // per plane index (-id - 1)
   FlowTimings timings;
@@ -67,8 +89,6 @@ struct FlowSolver::Impl {
   std::vector<double> share;
   Injection share_of;
   bool share_valid = false;
-  std::vector<std::size_t> wall_throats;  // throats with a viscous share on a wall
-  std::vector<std::size_t> top_throats;   // throats between a free pore and a p = 0 pore
   std::vector<std::size_t> inlet_pores;   // pores with a share of the injection, ascending
   double free_source_sum = 0.0;           // sum of Q_i over the free pores (distribute_injection)
   double free_rate_sum = 0.0;             // sum of dV_i/dt over the free pores (set_velocities)
@@ -116,7 +136,7 @@ FlowSolver::~FlowSolver() = default;
 FlowSolver::FlowSolver(FlowSolver&&) noexcept = default;
 FlowSolver& FlowSolver::operator=(FlowSolver&&) noexcept = default;
 
-void FlowSolver::Impl::build_force_operator() {
+void FlowMesh::State::build_force_operator(int threads) {
   const auto& g = geo;
   const std::size_t nt = g.throats();
   // throat slots of every sphere (CSR, throat order): 3 t + k
@@ -141,7 +161,7 @@ void FlowSolver::Impl::build_force_operator() {
   const auto nsph = static_cast<std::ptrdiff_t>(nspheres);
   // body(s, pore, q, side) for every slot q of sphere s and both pores of its throat, in order
   auto each_sphere = [&](auto&& body) {
-#pragma omp parallel num_threads(threads())
+#pragma omp parallel num_threads(threads)
     {
       std::vector<int> seen(np, -1), where(np, 0);
 #pragma omp for schedule(static)
@@ -188,85 +208,123 @@ void FlowSolver::Impl::build_force_operator() {
 
 void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> radii,
                         const FlowBox& box) {
-  Impl& m = *impl_;
+  commit(build(centers, radii, box));
+}
+
+FlowMesh FlowSolver::build(std::span<const Vec3> centers, std::span<const double> radii, const FlowBox& box,
+                           int geometry_threads) const {
+  const Impl& m = *impl_;
   if (centers.size() != radii.size())
     throw std::invalid_argument("pfv::remesh: centers and radii differ in size");
   if (centers.size() < 4) throw std::invalid_argument("pfv::remesh: fewer than 4 spheres");
   if (!(box.period_x > 0) || !(box.period_z > 0))
     throw std::invalid_argument("pfv::remesh: periods must be > 0");
+  FlowMesh out;
+  out.state_ = std::make_unique<FlowMesh::State>();
+  FlowMesh::State& st = *out.state_;
+  FlowParams params = m.params;  // the band may widen below
+  if (geometry_threads > 0) params.threads = geometry_threads;
+  const int threads = params.threads > 0 ? params.threads : omp_get_max_threads();
   const auto t0 = Clock::now();
   const double c0 = cpu_now();
-  m.lx = box.period_x;
-  m.lz = box.period_z;
-  m.periodic_x = box.periodic_x;
-  m.periodic_z = box.periodic_z;
+  st.lx = box.period_x;
+  st.lz = box.period_z;
+  st.periodic_x = box.periodic_x;
+  st.periodic_z = box.periodic_z;
   std::vector<Vec3> wrapped(centers.begin(), centers.end());
   double top = 0.0, dmax = 0.0;
   for (std::size_t i = 0; i < wrapped.size(); ++i) {
     Vec3& c = wrapped[i];
-    if (m.periodic_x) {
-      c.x -= m.lx * std::floor(c.x / m.lx);
-      if (c.x >= m.lx) c.x -= m.lx;
-    } else if (!(c.x > 0.0 && c.x < m.lx)) {
+    if (st.periodic_x) {
+      c.x -= st.lx * std::floor(c.x / st.lx);
+      if (c.x >= st.lx) c.x -= st.lx;
+    } else if (!(c.x > 0.0 && c.x < st.lx)) {
       throw std::invalid_argument("pfv::remesh: a sphere centre lies outside the walls x = 0, l");
     }
-    if (m.periodic_z) {
-      c.z -= m.lz * std::floor(c.z / m.lz);
-      if (c.z >= m.lz) c.z -= m.lz;
-    } else if (!(c.z > 0.0 && c.z < m.lz)) {
+    if (st.periodic_z) {
+      c.z -= st.lz * std::floor(c.z / st.lz);
+      if (c.z >= st.lz) c.z -= st.lz;
+    } else if (!(c.z > 0.0 && c.z < st.lz)) {
       throw std::invalid_argument("pfv::remesh: a sphere centre lies outside the walls z = 0, s");
     }
     if (!(radii[i] > 0)) throw std::invalid_argument("pfv::remesh: radius <= 0");
     top = std::max(top, c.y + radii[i]);
     dmax = std::max(dmax, 2 * radii[i]);
   }
-  m.top = box.top > 0 ? box.top : top + m.params.top_gap;
+  st.top = box.top > 0 ? box.top : top + params.top_gap;
   detail::Mesh mesh;
   for (;;) {  // the one ghost-band policy (types.hpp, wider_ghost_band)
     try {
-      mesh = m.tri.build(wrapped, radii, m.lx, m.lz, m.periodic_x, m.periodic_z, m.top,
-                         m.params.ghost_band * dmax);
+      mesh = st.tri.build(wrapped, radii, st.lx, st.lz, st.periodic_x, st.periodic_z, st.top,
+                          params.ghost_band * dmax);
       break;
     } catch (const GhostBandTooNarrow&) {
-      const double wider = wider_ghost_band(m.params.ghost_band);
+      const double wider = wider_ghost_band(params.ghost_band);
       if (wider == 0.0) throw;
-      m.params.ghost_band = wider;
-      ++m.ghost_widenings;
+      params.ghost_band = wider;
+      ++st.widened;
     }
   }
-  m.timings.triangulate_s = seconds_since(t0);
-  m.timings.triangulate_cpu_s = cpu_now() - c0;
+  st.band_used = params.ghost_band;
+  FlowTimings& tm = st.built;
+  tm.triangulate_s = seconds_since(t0);
+  tm.triangulate_cpu_s = cpu_now() - c0;
 
   const auto t1 = Clock::now();
   const double c1 = cpu_now();
-  m.geo = detail::build_geometry(mesh, wrapped, radii, m.lx, m.lz, m.top, m.params);
-  m.nspheres = centers.size();
-  m.build_force_operator();
-  m.timings.geometry_s = seconds_since(t1);
-  m.timings.geometry_cpu_s = cpu_now() - c1;
+  st.geo = detail::build_geometry(mesh, wrapped, radii, st.lx, st.lz, st.top, params);
+  st.nspheres = centers.size();
+  st.build_force_operator(threads);
+  tm.geometry_s = seconds_since(t1);
+  tm.geometry_cpu_s = cpu_now() - c1;
 
   const auto t2 = Clock::now();
   const double c2 = cpu_now();
-  m.solver.setup(m.geo, m.params);
-  m.timings.factorize_s = seconds_since(t2);
-  m.timings.factorize_cpu_s = cpu_now() - c2;
-  m.timings.analyse_cpu_s = m.solver.analyse_cpu_s();
-  m.timings.factor_nnz = m.solver.factor_nnz();
+  if (m.has_restored) st.solver.restore_ordering(m.restored.permutation, m.restored.fresh_fill);
+  params.threads = m.params.threads;  // the factor's solves run on the solver's threads
+  st.solver.setup(st.geo, params, m.meshed && !m.has_restored ? &m.solver : nullptr);
+  tm.factorize_s = seconds_since(t2);
+  tm.factorize_cpu_s = cpu_now() - c2;
+  tm.analyse_cpu_s = st.solver.analyse_cpu_s();
+  tm.factor_nnz = st.solver.factor_nnz();
   {
-    const auto& os = m.solver.ordering_stats();
-    m.timings.ordering_reused = os.reused;
-    m.timings.pores_kept = os.unknowns ? static_cast<double>(os.kept) / static_cast<double>(os.unknowns) : 0.0;
+    const auto& os = st.solver.ordering_stats();
+    tm.ordering_reused = os.reused;
+    tm.pores_kept = os.unknowns ? static_cast<double>(os.kept) / static_cast<double>(os.unknowns) : 0.0;
   }
-  m.timings.factor_flops = m.solver.factor_flops();
+  tm.factor_flops = st.solver.factor_flops();
 
-  m.wall_throats.clear();
-  m.top_throats.clear();
-  for (std::size_t t = 0; t < m.geo.throats(); ++t) {
-    if (m.geo.throat_wall[t][0] != 0) m.wall_throats.push_back(t);
-    const bool ti = m.geo.kind[static_cast<std::size_t>(m.geo.throat_pore[t][0])] == detail::PoreKind::top;
-    const bool tj = m.geo.kind[static_cast<std::size_t>(m.geo.throat_pore[t][1])] == detail::PoreKind::top;
-    if (ti != tj) m.top_throats.push_back(t);
+  for (std::size_t t = 0; t < st.geo.throats(); ++t) {
+    if (st.geo.throat_wall[t][0] != 0) st.wall_throats.push_back(t);
+    const bool ti = st.geo.kind[static_cast<std::size_t>(st.geo.throat_pore[t][0])] == detail::PoreKind::top;
+    const bool tj = st.geo.kind[static_cast<std::size_t>(st.geo.throat_pore[t][1])] == detail::PoreKind::top;
+    if (ti != tj) st.top_throats.push_back(t);
   }
+  return out;
+}
+
+void FlowSolver::commit(FlowMesh mesh) {
+  Impl& m = *impl_;
+  if (mesh.empty()) throw std::logic_error("pfv::FlowSolver::commit: empty mesh");
+  FlowMesh::State& st = *mesh.state_;
+  m.params.ghost_band = st.band_used;
+  m.ghost_widenings += st.widened;
+  const FlowTimings& b = st.built;
+  m.timings.triangulate_s = b.triangulate_s;
+  m.timings.triangulate_cpu_s = b.triangulate_cpu_s;
+  m.timings.geometry_s = b.geometry_s;
+  m.timings.geometry_cpu_s = b.geometry_cpu_s;
+  m.timings.factorize_s = b.factorize_s;
+  m.timings.factorize_cpu_s = b.factorize_cpu_s;
+  m.timings.analyse_cpu_s = b.analyse_cpu_s;
+  m.timings.factor_nnz = b.factor_nnz;
+  m.timings.ordering_reused = b.ordering_reused;
+  m.timings.pores_kept = b.pores_kept;
+  m.timings.factor_flops = b.factor_flops;
+  // the old mesh goes to `mesh` and is freed with it
+  std::swap(static_cast<FlowMesh::State&>(m), st);
+  m.has_restored = false;
+  m.restored = {};
   m.meshed = true;
   m.share_valid = false;
   m.rate.assign(m.geo.pores(), 0.0);
@@ -358,7 +416,8 @@ FlowSolver::OrderingState FlowSolver::ordering_state() const {
 }
 
 void FlowSolver::restore_ordering(OrderingState s) {
-  impl_->solver.restore_ordering(std::move(s.permutation), s.fresh_fill);
+  impl_->restored = std::move(s);
+  impl_->has_restored = true;
 }
 
 void FlowSolver::restore_ghost_band(double band, int widenings) {

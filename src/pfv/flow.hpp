@@ -78,6 +78,26 @@ struct MassBalance {
   double max_residual = 0.0;   ///< max_i |sum_j g_ij (p_i - p_j) + dV_i/dt - Q_i|
 };
 
+/// A pore mesh built by FlowSolver::build() and not yet in use: the triangulation, pore
+/// geometry, conductances, force operator and factor of one set of positions. Move-only; empty
+/// once committed (FlowSolver::commit) or default-constructed.
+class FlowMesh {
+ public:
+  FlowMesh();
+  ~FlowMesh();
+  FlowMesh(FlowMesh&&) noexcept;
+  FlowMesh& operator=(FlowMesh&&) noexcept;
+  [[nodiscard]] bool empty() const { return !state_; }
+  /// Wall and CPU seconds of its triangulation, geometry and factorization, its factor's size
+  /// and what the ordering reuse did (the remesh fields of FlowTimings).
+  [[nodiscard]] const FlowTimings& timings() const;
+
+ private:
+  friend class FlowSolver;
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 class FlowSolver {
  public:
   /// Throws InputError if a parameter is out of range.
@@ -97,6 +117,22 @@ class FlowSolver {
   /// triangulation rebuilt; the wider band is kept for the later remeshes. GhostBandTooNarrow
   /// only when 40 diameters are still too narrow.
   void remesh(std::span<const Vec3> centers, std::span<const double> radii, const FlowBox& box);
+  /// remesh() in two parts: build() does all the work of a remesh into a FlowMesh and changes
+  /// nothing here; commit() puts that mesh in use (a cheap swap: the per-pore arrays are reset
+  /// and the injection redistributed, as remesh does). remesh(c, r, b) is commit(build(c, r, b)),
+  /// bit for bit. What build() makes is a function of its arguments, of params() (the ghost band
+  /// as widened so far) and of the current mesh's factor ordering (FlowParams::ordering_reuse),
+  /// or of a restore_ordering() not yet committed. `geometry_threads` > 0 caps the OpenMP
+  /// threads of the geometry (the result does not depend on it); the factor keeps params().threads
+  /// for its solves.
+  /// Thread safety: build() only reads this object's parameters and the current factor's
+  /// ordering memory, so it may run on another thread while this thread calls set_velocities(),
+  /// solve(), compute_forces(), set_injection() and the const accessors; not concurrently with
+  /// remesh(), commit(), restore_ghost_band(), restore_ordering() or moving this object. Commit
+  /// a mesh only to the solver that built it, before any other remesh or commit.
+  [[nodiscard]] FlowMesh build(std::span<const Vec3> centers, std::span<const double> radii,
+                               const FlowBox& box, int geometry_threads = 0) const;
+  void commit(FlowMesh mesh);
   /// The parameters in use (ghost_band as widened by remesh).
   [[nodiscard]] const FlowParams& params() const;
   /// The ghost band used now [max diameters] (FlowParams::ghost_band, or wider after a widening).

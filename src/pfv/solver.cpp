@@ -211,8 +211,10 @@ double PressureSolver::factor_nnz() const {
   return static_cast<double>(impl_->L->is_super ? impl_->L->xsize : impl_->L->nzmax);
 }
 
-void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
+void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const PressureSolver* previous) {
   Impl& m = *impl_;
+  const Impl* prev = previous && previous != this ? previous->impl_.get() : nullptr;
+  if (prev) m.fresh_fill = prev->fresh_fill;  // carried over while the ordering is reused
   m.release();
   m.kind = params.solver;
   m.threads = params.threads > 0 ? params.threads : omp_get_max_threads();
@@ -324,7 +326,7 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
     m.L = cholmod_analyze_p(A, restored.data(), nullptr, 0, &m.cc);
     m.cc.postorder = postorder;
     m.stats.reused = m.L != nullptr;
-  } else if (params.ordering_reuse > 0.0 && !m.last_rank.empty() && m.fresh_fill > 0.0) {
+  } else if (params.ordering_reuse > 0.0 && prev && !prev->last_rank.empty() && m.fresh_fill > 0.0) {
     // The last factor's order for the pores that persist. A new pore goes just before the
     // lowest common ancestor, in the last elimination tree, of its persisting neighbours: it
     // then joins the separator that splits them, as nested dissection would have placed it, and
@@ -335,8 +337,8 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
     std::vector<double> rank(nu, kUnplaced);
     std::size_t kept = 0;
     for (std::size_t i = 0; i < nu; ++i) {
-      const auto it = m.last_rank.find(key_of(i));
-      if (it != m.last_rank.end()) {
+      const auto it = prev->last_rank.find(key_of(i));
+      if (it != prev->last_rank.end()) {
         rank[i] = it->second;
         ++kept;
       }
@@ -358,7 +360,7 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params) {
         continue;
       }
       int v = lo;
-      while (v >= 0 && v < hi) v = m.last_parent[static_cast<std::size_t>(v)];
+      while (v >= 0 && v < hi) v = prev->last_parent[static_cast<std::size_t>(v)];
       placed[i] = v < 0 ? 1e18 : v - 0.5;  // a forest: no common ancestor, last
     }
     rank.swap(placed);

@@ -29,8 +29,11 @@ class PressureSolver {
   PressureSolver(PressureSolver&&) noexcept;
   PressureSolver& operator=(PressureSolver&&) noexcept;
 
-  /// Assembles the matrix of `geo` and, for CHOLMOD, analyses and factorizes it.
-  void setup(const Geometry& geo, const FlowParams& params);
+  /// Assembles the matrix of `geo` and, for CHOLMOD, analyses and factorizes it. `previous`:
+  /// the factor of the last mesh, whose ordering FlowParams::ordering_reuse maps onto this one
+  /// (only read, so it may be solving on another thread meanwhile); nullptr for none. Each
+  /// solver has its own cholmod_common: two solvers may be set up or solved on two threads.
+  void setup(const Geometry& geo, const FlowParams& params, const PressureSolver* previous);
   /// p (size = pores) from the sources and volume rates per pore; p = 0 in top pores.
   void solve(const std::vector<double>& source, const std::vector<double>& rate,
              std::vector<double>& p);

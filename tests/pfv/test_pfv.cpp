@@ -293,7 +293,7 @@ TEST(PfvSolve, SupernodalBackSubstitutionSolvesAHighContrastLattice) {
   detail::PressureSolver solver;
   FlowParams one;
   one.threads = 1;
-  solver.setup(g, one);
+  solver.setup(g, one, nullptr);
   std::vector<double> source(g.pores(), 0.0), rate(g.pores()), p(g.pores());
   for (auto& r : rate) r = rng.uniform(-1.0, 1.0);
   solver.solve(source, rate, p);
@@ -316,7 +316,7 @@ TEST(PfvSolve, SupernodalBackSubstitutionSolvesAHighContrastLattice) {
   FlowParams two;
   two.threads = 2;
   detail::PressureSolver parallel;
-  parallel.setup(g, two);
+  parallel.setup(g, two, nullptr);
   std::vector<double> p2(g.pores());
   parallel.solve(source, rate, p2);
   EXPECT_TRUE(p2 == p) << "back-substitution on 2 threads equals 1 thread bit for bit";
