@@ -5,7 +5,8 @@
     equals the uninterrupted run's cell for cell except the wall-time columns, and series.csv,
     measure/measure.csv and every VTK file and snapshot are byte-identical;
   - SIGTERM, then --resume: the same; and a kill -9 of a run solving the pressure every 4th step
-    (remesh.fluid_interval = 4, as the paper scenarios);
+    (remesh.fluid_interval = 4, as the paper scenarios); and a SIGTERM of a run building its
+    meshes in the background (remesh.background_lag = 150);
   - a truncated and a byte-flipped checkpoint are refused (exit 2, the checksum named) and
     nothing in the folder changes (never loaded);
   - another scenario is refused (exit 2) naming the first differing key and both values;
@@ -146,6 +147,33 @@ if r.returncode == 0:
     ref = ref_saved
     resumed += really
 
+# the next mesh built in the background (remesh.background_lag = 150 of the smoke's 200-step
+# interval, so most checkpoints hold a mesh in build, which the resumed run builds again): SIGTERM
+# once the second level is written, then --resume
+reflag = os.path.join(work, "ref_lag")
+lag = ["--set", "remesh.background_lag=150"]
+r = inject(reflag, *lag)
+check(r.returncode == 0, "background lag reference run: exit 0 (%s)" % r.stderr[-300:])
+o = os.path.join(work, "term_lag")
+p = subprocess.Popen([fb, "inject", smoke, "--out", o, "--quiet"] + lag + interval, stdout=subprocess.DEVNULL,
+                     stderr=subprocess.PIPE, text=True)
+levels_lag = os.path.join(o, "levels.csv")
+while p.poll() is None:
+    if os.path.isfile(levels_lag) and sum(1 for _ in open(levels_lag)) >= 3:
+        break
+    time.sleep(0.01)
+p.send_signal(signal.SIGTERM)
+_, err = p.communicate(timeout=60)
+check(p.returncode == 128 + signal.SIGTERM and os.path.isfile(os.path.join(o, "checkpoint.bin")),
+      "background lag, SIGTERM: exit 143 with a checkpoint (%s)" % err.strip()[-300:])
+r = inject(o, "--resume", *lag)
+check(r.returncode == 0, "background lag: resumed after SIGTERM, exit 0 (%s)" % r.stderr[-300:])
+if r.returncode == 0:
+    ref_saved, ref = ref, reflag
+    same_as_reference(o, "background lag 150 (SIGTERM)")
+    ref = ref_saved
+    resumed += 1
+
 # another run in that folder without --resume: refused, pointing at --resume
 r = inject(term_copy)
 check(r.returncode == 2 and "--resume" in r.stderr, "a rerun without --resume is refused and names --resume: " +
@@ -185,5 +213,5 @@ r = inject(d, "--resume")
 check(r.returncode == 2 and "notes.txt" in r.stderr and "checkpoint.bin" in r.stderr,
       "--resume on a folder without checkpoint and with foreign files is refused: " + r.stderr.strip()[-300:])
 
-print("resume: %d of 5 interrupted runs resumed bit for bit; %d failure(s)" % (resumed, len(fails)), file=sys.stderr)
+print("resume: %d of 6 interrupted runs resumed bit for bit; %d failure(s)" % (resumed, len(fails)), file=sys.stderr)
 sys.exit(1 if fails else 0)

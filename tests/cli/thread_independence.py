@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Results do not depend on the thread count (issue 16): the smoke deposit and the smoke inject
 cycle with run.threads = 1 and 2 give the same files bit for bit (packing.csv, series.csv;
-levels.csv except its wall-time column; summary.json's steps and porosity).
+levels.csv except its wall-time column; summary.json's steps and porosity); the inject cycle also
+with the next mesh built in the background (remesh.background_lag = 150).
 Usage: thread_independence.py FLUIDIZE_BIN SOURCE_DIR WORK_DIR
 """
 import csv
@@ -17,8 +18,8 @@ fb, src, work = sys.argv[1:4]
 fresh_dir(work)
 
 
-def run(verb, scenario, threads, *sets):
-    out = os.path.join(work, "%s_%d" % (verb, threads))
+def run(verb, scenario, threads, *sets, tag=""):
+    out = os.path.join(work, "%s_%d%s" % (verb, threads, tag))
     args = [fb, verb, os.path.join(src, scenario), "--out", out, "--quiet", "--threads", str(threads)]
     for s in sets:
         args += ["--set", s]
@@ -47,5 +48,17 @@ rows = [list(csv.DictReader(open(os.path.join(d, "levels.csv")))) for d in (i1, 
 differ = [(k, r[k], q[k]) for r, q in zip(*rows) for k in r if "wall_time" not in k and r[k] != q[k]]
 check(len(rows[0]) == len(rows[1]) > 0 and not differ,
       "levels.csv identical except wall time (%d rows; differing cells %s)" % (len(rows[0]), differ[:3]))
+# the next mesh built on a second thread (remesh.background_lag, issue 14): still the same files
+lag = "remesh.background_lag=150"
+l1 = run("inject", "studies/inject/smoke.toml", 1, lag, tag="_lag")
+l2 = run("inject", "studies/inject/smoke.toml", 2, lag, tag="_lag")
+same_bytes(l1, l2, "series.csv")
+rows = [list(csv.DictReader(open(os.path.join(d, "levels.csv")))) for d in (l1, l2)]
+differ = [(k, r[k], q[k]) for r, q in zip(*rows) for k in r if "wall_time" not in k and r[k] != q[k]]
+check(len(rows[0]) == len(rows[1]) > 0 and not differ,
+      "background lag 150: levels.csv identical with 1 and 2 threads except wall time (%d rows; differing cells %s)"
+      % (len(rows[0]), differ[:3]))
+check(open(os.path.join(l1, "series.csv"), "rb").read() != open(os.path.join(i1, "series.csv"), "rb").read(),
+      "the background lag changes the run (the option is on)")
 print("thread_independence: %d failure(s)" % len(fails), file=sys.stderr)
 sys.exit(1 if fails else 0)

@@ -68,6 +68,9 @@ TEST(InjectConfig, BadInputNamesFileKeyValueAndRule) {
   EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[remesh]\ninterval = 0\nmax_displacement = 0\n"),
             "run.toml: remesh.interval = 0: must be > 0 when remesh.max_displacement = 0 (some remesh "
             "trigger is needed)");
+  EXPECT_EQ(message_of("[packing]\nfile = \"p.csv\"\n[remesh]\ninterval = 100\nbackground_lag = 100\n"),
+            "run.toml: remesh.background_lag = 100: must be < remesh.interval = 100 (the mesh in build must be "
+            "in use before the next remesh is due)");
 }
 
 TEST(InjectConfig, SchemaDocumentsEveryKey) {
@@ -143,7 +146,9 @@ TEST(InjectConfig, StudyScenariosMergeToTheirFormerValues) {
       // an output encoding only (the former runs wrote ASCII VTK; the physics does not see it)
       {"output.vtk_format", "binary"},
       // issue 14's remesh floor came after the table; off in every former run
-      {"remesh.min_displacement", 0.0}};
+      {"remesh.min_displacement", 0.0},
+      // issue 14's background remesh came after the table; off (in line) in every former run
+      {"remesh.background_lag", 0}};
   int files = 0, composed = 0;
   for (const auto& [name, diff] : ref["scenarios"].items()) {
     const io::Scenario sc(dir / name, inject_schema());

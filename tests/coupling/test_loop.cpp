@@ -252,3 +252,85 @@ TEST(InjectionLoop, LevelOutputsFollowASolveEvenAfterARemeshAtTheLevelEnd) {
   for (std::size_t i = 0; i < obs.solved.size(); ++i)
     EXPECT_TRUE(obs.solved[i]) << "level " << i << ": the flow was solved on the mesh its outputs show";
 }
+
+namespace {
+
+// A flow model that records when the loop starts and finishes each remesh and on which positions.
+class LaggedFlow final : public FlowModel {
+ public:
+  explicit LaggedFlow(const long* steps) : steps_(steps) {}
+  void remesh(std::span<const Vec3> p, std::span<const double>) override {
+    ++inline_remeshes;
+    mesh_x = p[0].x;
+  }
+  void start_remesh(std::span<const Vec3> p, std::span<const double>) override {
+    EXPECT_FALSE(in_build) << "one remesh in progress at a time";
+    in_build = true;
+    start_step.push_back(*steps_);
+    build_x = p[0].x;
+  }
+  void finish_remesh(std::span<const Vec3> p, std::span<const double>) override {
+    EXPECT_TRUE(in_build) << "finish after a start";
+    EXPECT_EQ(p[0].x, build_x) << "the mesh put in use is the one of the start's positions";
+    in_build = false;
+    finish_step.push_back(*steps_);
+    mesh_x = build_x;
+  }
+  void set_injection(double Q) override { Q_ = Q; }
+  double solve(std::span<const Vec3>, std::span<const Vec3>) override { return 1e5 * Q_; }
+  void forces(std::vector<Vec3>& f, std::vector<Vec3>& t) override {
+    for (auto& v : f) v = Vec3{};
+    for (auto& v : t) v = Vec3{};
+  }
+  double mass_residual() const override { return 0.0; }
+  std::size_t cells() const override { return 1; }
+  void write_network_vtk(const std::filesystem::path&, const std::filesystem::path&, bool) const override {}
+  int inline_remeshes = 0;
+  bool in_build = false;
+  double mesh_x = -1.0, build_x = -1.0;
+  std::vector<long> start_step, finish_step;
+
+ private:
+  const long* steps_;
+  double Q_ = 0.0;
+};
+
+}  // namespace
+
+TEST(InjectionLoop, BackgroundRemeshIsUsedExactlyLagStepsAfterItsStart) {
+  const double dt = 1e-4;
+  Ballistic g({1.0, 0, 0}, dt);
+  auto s = settings({1e-3, 2e-3});
+  s.remesh_interval = 30;
+  s.remesh_lag = 10;
+  long steps = 0;  // the loop's step count, as the observer saw it after the last step
+  LaggedFlow f(&steps);
+  InjectionLoop loop(s, g, f);
+  struct Count final : LoopObserver {
+    long* steps = nullptr;
+    const InjectionLoop* loop = nullptr;
+    bool checkpoint_due() override {
+      *steps = loop->timings().steps;  // asked after every step
+      return false;
+    }
+  } obs;
+  obs.steps = &steps;
+  obs.loop = &loop;
+  const auto sum = loop.run(obs);
+  EXPECT_EQ(f.inline_remeshes, 1) << "only the first remesh (begin) is in line";
+  ASSERT_GE(f.start_step.size(), 5u) << "200 steps, a remesh due every 30";
+  ASSERT_GE(f.finish_step.size(), f.start_step.size() - 1);
+  for (std::size_t i = 0; i < f.finish_step.size(); ++i)
+    EXPECT_EQ(f.finish_step[i] - f.start_step[i], 10) << "new mesh in use exactly remesh_lag steps after its start (" << i << ")";
+  for (std::size_t i = 1; i < f.start_step.size(); ++i)
+    EXPECT_EQ(f.start_step[i] - f.start_step[i - 1], 30) << "the count trigger counts from the start of the last remesh";
+  EXPECT_EQ(sum.timings.remeshes, 1 + static_cast<long>(f.finish_step.size())) << "remeshes counted when put in use";
+  EXPECT_THROW(
+      {
+        auto bad = settings({1e-3});
+        bad.remesh_lag = 30;
+        InjectionLoop l2(bad, g, f);
+      },
+      std::invalid_argument)
+      << "a lag of remesh_interval steps or more is refused";
+}

@@ -241,3 +241,28 @@ TEST(InjectSmoke, SolvingEveryEighthStepKeepsLevelPressures) {
   }
   EXPECT_LT(e.summary.timings.solves, b.summary.timings.solves * 6 / 10) << "about half the solves of every 4 steps";
 }
+
+// Building each next mesh in the background (remesh.background_lag, issue 14): the run goes on
+// with the current mesh for `lag` steps after a remesh is due. On the smoke cycle (remesh every
+// 200 steps or 0.1 D) the level p* of lags 50, 100 and 150 differed from the in-line remesh by at
+// most 1.6e-4 (at p* = 1.007, q* = 1.2e-3); the tolerance is 2e-3 in p* (0.2 % of sigma'0, the
+// size of one level's p* standard deviation here). Lag 0 is the in-line remesh bit for bit.
+TEST(InjectSmoke, BackgroundRemeshKeepsLevelPressures) {
+  auto inline_c = load_inject_config(study("smoke.toml"));
+  inline_c.output.vtk_levels = 0;
+  auto lagged = inline_c;
+  lagged.remesh.background_lag = 150;
+  InjectOptions oi, ol;
+  oi.out = out_dir("remesh_inline");
+  ol.out = out_dir("remesh_lag150");
+  oi.quiet = ol.quiet = true;
+  const auto a = run_inject(inline_c, oi);
+  const auto b = run_inject(lagged, ol);
+  ASSERT_EQ(a.summary.levels.size(), b.summary.levels.size());
+  for (std::size_t i = 0; i < a.summary.levels.size(); ++i)
+    EXPECT_NEAR(b.summary.levels[i].p_star, a.summary.levels[i].p_star, 2e-3)
+        << "background remesh, lag 150 steps: level p* within 2e-3 of the in-line remesh (level " << i << ")";
+  EXPECT_GT(b.summary.timings.remeshes, 10) << "the lagged run remeshes";
+  EXPECT_NE(b.summary.levels[3].p_star, a.summary.levels[3].p_star) << "the lag changes the run (it is on)";
+  EXPECT_LT(b.summary.max_mass_residual, 1e-6) << "mass balance of every solve, on the meshes built in the background";
+}
