@@ -8,6 +8,7 @@
 #include <string>
 #include <cmath>
 #include <numeric>
+#include <thread>
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
@@ -459,6 +460,64 @@ TEST(PfvSolve, OrderingKeptAcrossRemeshesGivesTheSamePressures) {
     EXPECT_LE(dmax, 1e-9 * pmax) << "kept and fresh ordering: same pressures to round-off (remesh " << r << ")";
   }
   EXPECT_GE(reused, 2) << "the mapped ordering is taken at most remeshes after a 1e-3 D move";
+}
+
+}  // namespace
+}  // namespace fluidize::pfv
+
+namespace fluidize::pfv {
+namespace {
+
+// FlowSolver::build on a second thread while the solver keeps solving on its current mesh, then
+// commit: the same pressures, forces and factor ordering, bit for bit, as remesh() in line, with
+// the ordering kept from the mesh in use (the coupling's remesh.background_lag relies on both).
+TEST(PfvSolve, BuildOnAnotherThreadWhileSolvingEqualsRemesh) {
+  const Packing p = testing::fcc_packing(6, 5, 3, 0.01, 1.06, 0.01, 21);
+  FlowParams fp;
+  fp.ordering_reuse = 0.10;
+  fp.threads = 2;
+  FlowSolver a(fp), b(fp);
+  const FlowBox box{p.period_x, p.period_z, 0.0};
+  const Injection inj{Aperture::band, 0.5 * p.period_x, 0.0, 0.2 * p.period_x, 1e-5};
+  Rng rng(22);
+  std::vector<Vec3> c(p.centers.begin(), p.centers.end()), v(p.size());
+  for (auto& x : v) x = Vec3{rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)};
+  for (FlowSolver* f : {&a, &b}) {
+    f->remesh(c, p.radii, box);
+    f->set_injection(inj);
+  }
+  int reused = 0;
+  for (int r = 0; r < 3; ++r) {
+    for (auto& x : c) x += Vec3{rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)} * 0.01;
+    a.remesh(c, p.radii, box);
+    FlowMesh built;
+    std::thread worker([&] { built = b.build(c, p.radii, box, 1); });
+    for (int k = 0; k < 20; ++k) {  // the old mesh in use meanwhile
+      b.set_velocities(v);
+      b.solve();
+      b.compute_forces();
+    }
+    worker.join();
+    ASSERT_FALSE(built.empty());
+    b.commit(std::move(built));
+    EXPECT_TRUE(built.empty()) << "a committed mesh is moved from";
+    for (FlowSolver* f : {&a, &b}) {
+      f->set_velocities(v);
+      f->solve();
+      f->compute_forces();
+    }
+    EXPECT_EQ(a.pores(), b.pores()) << "the same mesh (remesh " << r << ")";
+    EXPECT_EQ(a.pressures(), b.pressures()) << "build + commit: the pressures of remesh, bit for bit (remesh " << r << ")";
+    ASSERT_EQ(a.forces().size(), b.forces().size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.forces().size(); ++i)
+      for (int k = 0; k < 3; ++k) differ += a.forces()[i][k] != b.forces()[i][k] ? 1 : 0;
+    EXPECT_EQ(differ, 0u) << "build + commit: the forces of remesh, bit for bit (remesh " << r << ")";
+    EXPECT_EQ(a.ordering_state().permutation, b.ordering_state().permutation) << "the same factor ordering";
+    EXPECT_EQ(a.timings().ordering_reused, b.timings().ordering_reused);
+    reused += b.timings().ordering_reused ? 1 : 0;
+  }
+  EXPECT_GE(reused, 1) << "the build kept the ordering of the mesh in use at least once";
 }
 
 }  // namespace
