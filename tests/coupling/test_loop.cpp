@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/binary.hpp"
 #include "coupling/loop.hpp"
 
 using namespace fluidize;
@@ -274,8 +275,11 @@ class LaggedFlow final : public FlowModel {
     EXPECT_EQ(p[0].x, build_x) << "the mesh put in use is the one of the start's positions";
     in_build = false;
     finish_step.push_back(*steps_);
+    finish_x.push_back(build_x);
     mesh_x = build_x;
   }
+  void save_state(ByteWriter&) const override {}
+  void load_state(ByteReader&, std::span<const Vec3> p, std::span<const double> r) override { remesh(p, r); }
   void set_injection(double Q) override { Q_ = Q; }
   double solve(std::span<const Vec3>, std::span<const Vec3>) override { return 1e5 * Q_; }
   void forces(std::vector<Vec3>& f, std::vector<Vec3>& t) override {
@@ -289,6 +293,7 @@ class LaggedFlow final : public FlowModel {
   bool in_build = false;
   double mesh_x = -1.0, build_x = -1.0;
   std::vector<long> start_step, finish_step;
+  std::vector<double> finish_x;
 
  private:
   const long* steps_;
@@ -333,4 +338,99 @@ TEST(InjectionLoop, BackgroundRemeshIsUsedExactlyLagStepsAfterItsStart) {
       },
       std::invalid_argument)
       << "a lag of remesh_interval steps or more is refused";
+}
+
+namespace {
+
+// Ballistic with checkpoints (its positions).
+class Drift final : public GranularModel {
+ public:
+  explicit Drift(double dt) : dt_(dt) {
+    for (int i = 0; i < 40; ++i) {
+      pos_.push_back({0.05 + 0.1 * (i % 10), 0.05 + 0.1 * (i / 10), 0.05});
+      vel_.push_back({1.0, 0.0, 0.0});
+      rad_.push_back(0.05);
+    }
+  }
+  std::size_t size() const override { return pos_.size(); }
+  double time_step() const override { return dt_; }
+  double period_x() const override { return 1.0; }
+  double period_z() const override { return 0.1; }
+  std::span<const Vec3> positions() const override { return pos_; }
+  std::span<const Vec3> velocities() const override { return vel_; }
+  std::span<const double> radii() const override { return rad_; }
+  void set_external(std::span<const Vec3>, std::span<const Vec3>) override {}
+  void step() override {
+    for (auto& p : pos_) {
+      p.x += dt_;
+      p.x -= std::floor(p.x);
+    }
+  }
+  double kinetic_energy() const override { return 0.0; }
+  void save_state(ByteWriter& w) const override { w.put_vector(pos_); }
+  void load_state(ByteReader& r) override { r.get_vector(pos_); }
+
+ private:
+  double dt_;
+  std::vector<Vec3> pos_, vel_;
+  std::vector<double> rad_;
+};
+
+}  // namespace
+
+// A checkpoint written while a mesh is in build (background lag) holds its positions and the
+// steps left: the resumed loop starts that build again and puts it in use at the same step, on the
+// same positions, as the uninterrupted loop.
+TEST(InjectionLoop, CheckpointWithAMeshInBuildResumesAtTheSameSteps) {
+  const double dt = 1e-4;
+  auto s = settings({1e-3, 2e-3});
+  s.remesh_interval = 30;
+  s.remesh_lag = 10;
+  struct Saver final : LoopObserver {
+    long* steps = nullptr;
+    const InjectionLoop* loop = nullptr;
+    long save_at = -1;
+    std::string bytes;
+    bool checkpoint_due() override {
+      *steps = loop->timings().steps;
+      return *steps == save_at;
+    }
+    void on_checkpoint(const InjectionLoop& l, bool level_end) override {
+      if (level_end || !bytes.empty()) return;
+      ByteWriter w;
+      l.save(w);
+      bytes = w.bytes();
+    }
+  };
+  long steps_a = 0, steps_b = 0;
+  Drift ga(dt), gb(dt);
+  LaggedFlow fa(&steps_a), fb(&steps_b);
+  InjectionLoop a(s, ga, fa);
+  Saver oa;
+  oa.steps = &steps_a;
+  oa.loop = &a;
+  oa.save_at = 35;  // the first build starts after step 30 and is used after step 40
+  const auto sa = a.run(oa);
+  ASSERT_FALSE(oa.bytes.empty()) << "a checkpoint at step 35";
+  ASSERT_GE(fa.start_step.size(), 2u);
+  ASSERT_EQ(fa.start_step[0], 29) << "the first build starts after step 30 (the stand-in sees the count of the step before)";
+
+  InjectionLoop b(s, gb, fb);
+  ByteReader r(oa.bytes);
+  b.load(r);
+  EXPECT_TRUE(fb.in_build) << "the resumed loop builds the mesh that was in build again";
+  EXPECT_EQ(fb.build_x, fa.finish_x[0]) << "... on the positions of its start";
+  Saver ob;
+  ob.steps = &steps_b;
+  ob.loop = &b;
+  steps_b = 35;
+  const auto sb = b.run(ob);
+  ASSERT_EQ(fb.finish_x.size(), fa.finish_x.size()) << "the same remeshes put in use";
+  for (std::size_t i = 0; i < fa.finish_x.size(); ++i) {
+    EXPECT_EQ(fb.finish_step[i], fa.finish_step[i]) << "put in use at the same step (" << i << ")";
+    EXPECT_EQ(fb.finish_x[i], fa.finish_x[i]) << "on the same positions (" << i << ")";
+  }
+  EXPECT_EQ(sb.timings.remeshes, sa.timings.remeshes);
+  EXPECT_EQ(sb.timings.steps, sa.timings.steps);
+  EXPECT_EQ(gb.positions()[0].x, ga.positions()[0].x) << "the same final state";
 }
