@@ -208,7 +208,18 @@ void FlowMesh::State::build_force_operator(int threads) {
 
 void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> radii,
                         const FlowBox& box) {
-  commit(build(centers, radii, box));
+  try {
+    commit(build(centers, radii, box));
+  } catch (const GhostBandTooNarrow&) {
+    // build widened the band up to the widest before it gave up: keep that band, as the
+    // later remeshes would start from it
+    Impl& m = *impl_;
+    for (double w = wider_ghost_band(m.params.ghost_band); w != 0.0; w = wider_ghost_band(m.params.ghost_band)) {
+      m.params.ghost_band = w;
+      ++m.ghost_widenings;
+    }
+    throw;
+  }
 }
 
 FlowMesh FlowSolver::build(std::span<const Vec3> centers, std::span<const double> radii, const FlowBox& box,
