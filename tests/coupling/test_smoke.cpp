@@ -250,6 +250,7 @@ TEST(InjectSmoke, SolvingEveryEighthStepKeepsLevelPressures) {
 TEST(InjectSmoke, BackgroundRemeshKeepsLevelPressures) {
   auto inline_c = load_inject_config(study("smoke.toml"));
   inline_c.output.vtk_levels = 0;
+  inline_c.measure.fields = inline_c.measure.snapshots = false;  // the level p* is what is compared
   auto lagged = inline_c;
   lagged.remesh.background_lag = 150;
   InjectOptions oi, ol;
