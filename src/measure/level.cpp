@@ -243,7 +243,9 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
   }
   m.zone_field = zone_field_name(s.shape);
   m.motion_field = motion_field_name(s.shape);
-  const std::vector<double>& zone_map = m.field(m.zone_field)->values;
+  // a copy: m.fields grows below, and a reference into it would dangle (ASan: heap-use-after-free
+  // in the fluidized-zone step once the vector reallocated)
+  const std::vector<double> zone_map = m.field(m.zone_field)->values;
 
   // --- grain-motion criterion ------------------------------------------------------------------
   {

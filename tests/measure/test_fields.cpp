@@ -413,5 +413,29 @@ TEST(LevelMeasures, DiscOrificeInTheWalledBoxReadsTheSlabThroughItsCentre) {
   EXPECT_EQ(measure_level(f, &ref, mp).motion.cavity_height, 0.0) << "motion outside the orifice's slab";
 }
 
+TEST(LevelMeasures, SlotAgainstItsReferenceReadsTheWholeDepth) {
+  // The slot (band) reading of a level against the start of the run: the same static layer as
+  // above, measured as a band orifice, against itself. This is the path where the zone map was a
+  // reference into the level's table of fields while the table grew (heap-use-after-free found by
+  // ASan in a coupled smoke run); the sanitized suite runs it.
+  Packing p = io::read_packing(std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/experiment/smoke_packing.csv");
+  dem::SystemConfig sc = testing::settle_config();
+  sc.boundaries.periodic_x = sc.boundaries.periodic_z = false;
+  dem::System sys(p, sc);
+  sys.run(3000);
+  MeasureParams mp;
+  mp.kernel_width = 0.5;
+  mp.motion_threshold = 0.005;
+  io::Snapshot s = disc_snapshot(sys, 0.014);
+  s.shape = "band";
+  const LevelMeasures m0 = measure_level(s, nullptr, mp);
+  EXPECT_EQ(m0.zone_field, "sigma_yy_mean") << "a band orifice reads the depth-averaged map";
+  const Reference ref = reference_of(m0);
+  const LevelMeasures still = measure_level(s, &ref, mp);
+  ASSERT_TRUE(still.has_reference);
+  EXPECT_EQ(still.zone.regime, Regime::static_expansion) << "the static layer against itself: ratio 1 everywhere";
+  EXPECT_EQ(still.zone.cavity_height, 0.0) << "static layer: H_c = 0 (sigma'_yy criterion)";
+}
+
 }  // namespace
 }  // namespace fluidize::measure
