@@ -112,10 +112,11 @@ class FlowSolver {
   /// radii: ghosts, regular triangulation, identification, geometry, conductances, matrix and
   /// factorization. Resets volume rates to zero and keeps the injection. Throws
   /// std::invalid_argument on mismatched sizes or a bad box.
-  /// Ghost band: when the band is too narrow for this packing (loose or agitated layers, a
-  /// chimney, a very uneven free surface), it is widened 1.5x (up to 40 max diameters) and the
-  /// triangulation rebuilt; the wider band is kept for the later remeshes. GhostBandTooNarrow
-  /// only when 40 diameters are still too narrow.
+  /// Ghost band: the triangulation certifies every base pore (its conflict ball inside the
+  /// ghosts) and raises the band locally, per slab, where one is not (docs/pfv.md, "Ghost band").
+  /// Only when a pore would need more than 40 max diameters is the whole band widened 1.5x and
+  /// the triangulation rebuilt (ghost_widenings counts those retries); GhostBandTooNarrow when 40
+  /// diameters are still too narrow.
   void remesh(std::span<const Vec3> centers, std::span<const double> radii, const FlowBox& box);
   /// remesh() in two parts: build() does all the work of a remesh into a FlowMesh and changes
   /// nothing here; commit() puts that mesh in use (a cheap swap: the per-pore arrays are reset
