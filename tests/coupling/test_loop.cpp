@@ -40,6 +40,9 @@ class Ballistic final : public GranularModel {
     }
   }
   double kinetic_energy() const override { return 0.0; }
+  // checkpoints: the positions are the whole state (the velocities never change)
+  void save_state(ByteWriter& w) const override { w.put_vector(pos_); }
+  void load_state(ByteReader& r) override { r.get_vector(pos_); }
   Vec3 last_force_;
   int sets_ = 0;
 
@@ -340,44 +343,6 @@ TEST(InjectionLoop, BackgroundRemeshIsUsedExactlyLagStepsAfterItsStart) {
       << "a lag of remesh_interval steps or more is refused";
 }
 
-namespace {
-
-// Ballistic with checkpoints (its positions).
-class Drift final : public GranularModel {
- public:
-  explicit Drift(double dt) : dt_(dt) {
-    for (int i = 0; i < 40; ++i) {
-      pos_.push_back({0.05 + 0.1 * (i % 10), 0.05 + 0.1 * (i / 10), 0.05});
-      vel_.push_back({1.0, 0.0, 0.0});
-      rad_.push_back(0.05);
-    }
-  }
-  std::size_t size() const override { return pos_.size(); }
-  double time_step() const override { return dt_; }
-  double period_x() const override { return 1.0; }
-  double period_z() const override { return 0.1; }
-  std::span<const Vec3> positions() const override { return pos_; }
-  std::span<const Vec3> velocities() const override { return vel_; }
-  std::span<const double> radii() const override { return rad_; }
-  void set_external(std::span<const Vec3>, std::span<const Vec3>) override {}
-  void step() override {
-    for (auto& p : pos_) {
-      p.x += dt_;
-      p.x -= std::floor(p.x);
-    }
-  }
-  double kinetic_energy() const override { return 0.0; }
-  void save_state(ByteWriter& w) const override { w.put_vector(pos_); }
-  void load_state(ByteReader& r) override { r.get_vector(pos_); }
-
- private:
-  double dt_;
-  std::vector<Vec3> pos_, vel_;
-  std::vector<double> rad_;
-};
-
-}  // namespace
-
 // A checkpoint written while a mesh is in build (background lag) holds its positions and the
 // steps left: the resumed loop starts that build again and puts it in use at the same step, on the
 // same positions, as the uninterrupted loop.
@@ -403,7 +368,7 @@ TEST(InjectionLoop, CheckpointWithAMeshInBuildResumesAtTheSameSteps) {
     }
   };
   long steps_a = 0, steps_b = 0;
-  Drift ga(dt), gb(dt);
+  Ballistic ga({1.0, 0.0, 0.0}, dt), gb({1.0, 0.0, 0.0}, dt);
   LaggedFlow fa(&steps_a), fb(&steps_b);
   InjectionLoop a(s, ga, fa);
   Saver oa;
