@@ -380,7 +380,7 @@ struct System::Impl {
   }
 
   /// Thread ranges of the pair loop, balanced by work (entries + a share for the particle
-  /// itself). They decide only who computes what, never the result (see acc/part above).
+  /// itself). They decide only who computes what, never the result (see own_sum/part above).
   void split_owners() {
     owner_split.assign(static_cast<std::size_t>(T) + 1, 0);
     const double total = static_cast<double>(nj.size() + 2 * n);
@@ -673,9 +673,10 @@ void System::set_gravity(double g) {
 const SystemConfig& System::config() const { return impl_->cfg; }
 // The whole dynamic state, so that a System built from the same packing and configuration and
 // given it steps on bit for bit as the one that saved it (coupling checkpoints): the Verlet list
-// and its contact histories (tangential springs), the wall histories, the last step's contact
-// forces, the displacement reference of the list and the counters. Scratch of a rebuild (cells)
-// is not state.
+// and its contact histories (tangential springs), the wall histories, the last step's forces on
+// each particle, the displacement reference of the list and the counters. Not state: scratch of
+// a rebuild (cells), the per-entry force sums (the next pair loop writes them before they are
+// read) and the thread ranges (recomputed for the loading System's thread count).
 void System::save_state(ByteWriter& w) const {
   const Impl& s = *impl_;
   w.put<std::uint64_t>(s.n);
