@@ -208,6 +208,10 @@ void FlowMesh::State::build_force_operator(int threads) {
 
 void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> radii,
                         const FlowBox& box) {
+  // The mesh in use is replaced, so its factor goes before the next one is made (two would be
+  // alive at the peak otherwise: +1.7 GB at 100k spheres); the build maps the ordering from
+  // what the solver keeps. A background build (build() beside the solves) keeps it, of course.
+  impl_->solver.release_factor();
   try {
     commit(build(centers, radii, box));
   } catch (const GhostBandTooNarrow&) {

@@ -192,6 +192,11 @@ int PressureSolver::last_iterations() const { return impl_->iterations; }
 double PressureSolver::analyse_cpu_s() const { return impl_->analyse_cpu_s; }
 double PressureSolver::factor_flops() const { return impl_->flops; }
 const OrderingStats& PressureSolver::ordering_stats() const { return impl_->stats; }
+void PressureSolver::release_factor() {
+  Impl& m = *impl_;
+  if (m.L) cholmod_free_factor(&m.L, &m.cc);
+}
+
 std::pair<std::vector<int>, double> PressureSolver::ordering_memory() const {
   const Impl& m = *impl_;
   std::vector<int> perm;
@@ -924,6 +929,7 @@ void PressureSolver::solve(const std::vector<double>& source, const std::vector<
   const std::size_t nu = m.pore_of.size();
   if (p.size() != m.unknown.size()) p.assign(m.unknown.size(), 0.0);
   if (m.kind == LinearSolver::cholmod) {
+    if (m.L == nullptr) throw std::logic_error("pfv: pressure solve without a factor (released by a remesh that failed)");
     // right-hand side gathered straight into the factor's order, solved in place, scattered
     // back to the pores; the p = 0 pores are set apart
     const int* pp = m.pore_perm.data();

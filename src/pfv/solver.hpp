@@ -49,6 +49,9 @@ class PressureSolver {
   /// mesh rebuilt on the same positions then gets the same factor, bit for bit).
   [[nodiscard]] std::pair<std::vector<int>, double> ordering_memory() const;
   void restore_ordering(std::vector<int> perm, double fresh_fill);
+  /// Frees the numeric factor (the largest part of a mesh: 1.5 GB at 100k spheres) and keeps what
+  /// the next setup() maps its ordering from; solve() then throws until the next setup().
+  void release_factor();
 
  private:
   struct Impl;
