@@ -67,13 +67,30 @@ def interrupted(o, what):
     return not done
 
 
-def same_as_reference(o, what):
-    ok = table(os.path.join(o, "levels.csv")) == table(os.path.join(ref, "levels.csv"))
+def terminate_after(o, rows, extra=()):
+    """Starts a checkpointing run in o, sends SIGTERM once levels.csv holds `rows` lines (header
+    included; a fixed sleep raced the run's end when the machine's load changed between the
+    reference run and this one); returns the exit status and stderr."""
+    p = subprocess.Popen([fb, "inject", smoke, "--out", o, "--quiet"] + list(extra) + interval,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    levels = os.path.join(o, "levels.csv")
+    while p.poll() is None:
+        if os.path.isfile(levels) and sum(1 for _ in open(levels)) >= rows:
+            break
+        time.sleep(0.01)
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=60)
+    return p.returncode, err
+
+
+def same_as_reference(o, what, reference=None):
+    base = reference or ref  # the uninterrupted smoke run unless another is given
+    ok = table(os.path.join(o, "levels.csv")) == table(os.path.join(base, "levels.csv"))
     check(ok, "%s: levels.csv equals the uninterrupted run's except the wall-time columns" % what)
-    fr, fo = files(ref), files(o)
+    fr, fo = files(base), files(o)
     check(fr == fo, "%s: the same files as the uninterrupted run (extra %s, missing %s)" % (
         what, sorted(set(fo) - set(fr)), sorted(set(fr) - set(fo))))
-    differ = [f for f in fr if f in fo and f not in timed and not filecmp.cmp(os.path.join(ref, f), os.path.join(o, f), shallow=False)]
+    differ = [f for f in fr if f in fo and f not in timed and not filecmp.cmp(os.path.join(base, f), os.path.join(o, f), shallow=False)]
     check(not differ, "%s: series.csv, measure tables, VTK files and snapshots byte-identical (differ: %s)" % (what, differ))
 
 
@@ -105,18 +122,8 @@ for seed, kills in [(1, 1), (2, 1), (3, 2)]:
 
 # SIGTERM, then resume
 o = os.path.join(work, "term")
-p = subprocess.Popen([fb, "inject", smoke, "--out", o, "--quiet"] + interval, stdout=subprocess.DEVNULL,
-                     stderr=subprocess.PIPE, text=True)
-# the signal goes once the first level is in levels.csv (a fixed sleep raced the run's end when the
-# machine's load changed between the reference run and this one)
-levels = os.path.join(o, "levels.csv")
-while p.poll() is None:
-    if os.path.isfile(levels) and sum(1 for _ in open(levels)) >= 2:
-        break
-    time.sleep(0.01)
-p.send_signal(signal.SIGTERM)
-_, err = p.communicate(timeout=60)
-check(p.returncode == 128 + signal.SIGTERM and os.path.isfile(os.path.join(o, "checkpoint.bin")) and "--resume" in err,
+status, err = terminate_after(o, 2)  # once the first level is in levels.csv
+check(status == 128 + signal.SIGTERM and os.path.isfile(os.path.join(o, "checkpoint.bin")) and "--resume" in err,
       "SIGTERM: exit 143 with a checkpoint and the command to resume (%s)" % err.strip()[-300:])
 term_copy = os.path.join(work, "term_copy")
 shutil.copytree(o, term_copy)
@@ -163,23 +170,13 @@ lag = ["--set", "remesh.background_lag=150"]
 r = inject(reflag, *lag)
 check(r.returncode == 0, "background lag reference run: exit 0 (%s)" % r.stderr[-300:])
 o = os.path.join(work, "term_lag")
-p = subprocess.Popen([fb, "inject", smoke, "--out", o, "--quiet"] + lag + interval, stdout=subprocess.DEVNULL,
-                     stderr=subprocess.PIPE, text=True)
-levels_lag = os.path.join(o, "levels.csv")
-while p.poll() is None:
-    if os.path.isfile(levels_lag) and sum(1 for _ in open(levels_lag)) >= 3:
-        break
-    time.sleep(0.01)
-p.send_signal(signal.SIGTERM)
-_, err = p.communicate(timeout=60)
-check(p.returncode == 128 + signal.SIGTERM and os.path.isfile(os.path.join(o, "checkpoint.bin")),
+status, err = terminate_after(o, 3, lag)
+check(status == 128 + signal.SIGTERM and os.path.isfile(os.path.join(o, "checkpoint.bin")),
       "background lag, SIGTERM: exit 143 with a checkpoint (%s)" % err.strip()[-300:])
 r = inject(o, "--resume", *lag)
 check(r.returncode == 0, "background lag: resumed after SIGTERM, exit 0 (%s)" % r.stderr[-300:])
 if r.returncode == 0:
-    ref_saved, ref = ref, reflag
-    same_as_reference(o, "background lag 150 (SIGTERM)")
-    ref = ref_saved
+    same_as_reference(o, "background lag 150 (SIGTERM)", reflag)
     resumed += 1
 
 # another run in that folder without --resume: refused, pointing at --resume
