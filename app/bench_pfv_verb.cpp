@@ -1,4 +1,5 @@
-// `fluidize bench pfv PACKING [--repeat N] [--steps M] [--solver cholmod|pcg] [--cold MB] [--json]`: times
+// `fluidize bench pfv PACKING [--repeat N] [--steps M] [--solver cholmod|pcg]
+// [--precision double|single] [--tolerance T] [--redraw F] [--cold MB] [--json]`: times
 // the PFV phases on a packing: one remesh (triangulation, geometry + conductances,
 // factorization) and one coupled step (volume rates from velocities, one solve, forces), with a
 // band injection a* = 0.1 at the box centre. Minimum over the repeats.
@@ -24,7 +25,9 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
     std::string packing;
     int repeat = 3;
     int steps = 50;
-    std::string solver, ordering;
+    std::string solver, ordering, precision;
+    double tolerance = -1.0;
+    double redraw = 1.0;
     bool json = false;
     double cold_mb = 0.0;
     double jitter = 0.0;
@@ -41,6 +44,15 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
       ->capture_default_str();
   add_choice_option(cmd, "--solver", pfv::fluid_table(), "fluid.solver", o->solver);
   add_choice_option(cmd, "--ordering", pfv::model_table(), "pfv.ordering", o->ordering);
+  add_choice_option(cmd, "--precision", pfv::fluid_table(), "fluid.factor_precision", o->precision);
+  cmd->add_option("--tolerance", o->tolerance,
+                  "fluid.solve_tolerance of the single-precision solve (default: the model's)")
+      ->check(CLI::Range(1e-14, 1e-4));
+  cmd->add_option("--redraw", o->redraw,
+                  "fraction of the random sphere velocities redrawn at each step, v = (1 - F) v + F u "
+                  "(1: new velocities every step; small: consecutive right-hand sides close, as in a "
+                  "coupled run, where the single-precision solve starts from the last pressure)")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cmd->add_option("--cold", o->cold_mb,
                   "MB of other data read after every step, as the DEM and the forces do between two "
                   "solves of a coupled run (0: the factor stays warm in the caches)")
@@ -60,7 +72,9 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
       const Packing p = io::read_packing(o->packing);
       pfv::FlowParams params;
       OptionValues names;  // the names parsed into the enums by the tables
-      names.v = {{"fluid.solver", o->solver}, {"pfv.ordering", o->ordering}};
+      names.v = {{"fluid.solver", o->solver}, {"pfv.ordering", o->ordering},
+                 {"fluid.factor_precision", o->precision}};
+      if (o->tolerance > 0.0) names.v["fluid.solve_tolerance"] = o->tolerance;
       if (o->reuse >= 0.0) names.v["pfv.ordering_reuse"] = o->reuse;
       pfv::fluid_table().read(names, params);
       pfv::model_table().read(names, params);
@@ -81,6 +95,8 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
       // sums over the remeshes after the first (those that can keep the ordering)
       double later_cpu = 0.0, later_fac_cpu = 0.0, later_analyse = 0.0, later_fill = 0.0, kept = 0.0;
       long reused = 0;
+      long iterations = 0, solves = 0;
+      int max_iterations = 0;
       for (int r = 0; r < o->repeat; ++r) {
         if (r > 0 && o->jitter > 0.0) {
           const double a = o->jitter * mean_d;
@@ -109,11 +125,17 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
         remesh_c = std::min(remesh_c, t.triangulate_cpu_s + t.geometry_cpu_s + t.factorize_cpu_s);
         flow.set_injection({pfv::Aperture::band, 0.5 * p.period_x, 0, 0.1 * p.period_x, 1e-4});
         for (int s = 0; s < o->steps; ++s) {
-          for (auto& x : v) x = Vec3{rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)};
+          for (auto& x : v) {
+            const Vec3 u{rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)};
+            x = o->redraw == 1.0 ? u : (1.0 - o->redraw) * x + o->redraw * u;
+          }
           flow.set_velocities(v);
           flow.solve();
           flow.compute_forces();
           for (std::size_t q = 0; q < other.size(); q += 8) sink += (other[q] += 1.0);
+          iterations += t.solve_iterations;
+          ++solves;
+          max_iterations = std::max(max_iterations, t.solve_iterations);
           rates = std::min(rates, t.rates_s);
           solve = std::min(solve, t.solve_s);
           forces = std::min(forces, t.forces_s);
@@ -138,6 +160,10 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
         j["remesh_s"] = remesh;
         j["rates_ms"] = 1e3 * rates;
         j["solve_ms"] = 1e3 * solve;
+        j["precision"] = o->precision;
+        j["redraw"] = o->redraw;
+        j["iterations_per_solve"] = static_cast<double>(iterations) / static_cast<double>(solves);
+        j["max_iterations"] = max_iterations;
         j["forces_ms"] = 1e3 * forces;
         j["step_ms"] = 1e3 * step;
         j["triangulate_cpu_s"] = tri_c;
@@ -164,6 +190,9 @@ void register_bench_pfv(CLI::App& bench, Action& action) {
                    remesh, tri, geo, fac);
         fmt::print("step {:.3f} ms = rates {:.3f} + solve {:.3f} + forces {:.3f}\n", 1e3 * step,
                    1e3 * rates, 1e3 * solve, 1e3 * forces);
+        if (iterations > 0)
+          fmt::print("precision {}: {:.2f} CG iterations per solve (max {}), redraw {}\n", o->precision,
+                     static_cast<double>(iterations) / static_cast<double>(solves), max_iterations, o->redraw);
         fmt::print("process CPU: remesh {:.4f} s (triangulate {:.4f}, geometry {:.4f}, factorize "
                    "{:.4f}), step {:.3f} ms\n", remesh_c, tri_c, geo_c, fac_c, 1e3 * step_c);
         if (o->repeat > 1) {

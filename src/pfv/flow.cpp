@@ -405,6 +405,7 @@ const std::vector<double>& FlowSolver::solve() {
   m.solver.solve(m.source, m.rate, m.pressure);
   m.timings.solve_s = seconds_since(t0);
   m.timings.solve_cpu_s = cpu_now() - c0;
+  m.timings.solve_iterations = m.solver.last_iterations();
   return m.pressure;
 }
 

@@ -68,6 +68,7 @@ struct FlowTimings {
   bool ordering_reused = false;  ///< the last remesh kept the previous mesh's ordering
   double pores_kept = 0.0;     ///< fraction of the free pores found in the previous mesh
   double factor_flops = 0.0;   ///< flops of the numeric factorization
+  int solve_iterations = 0;    ///< CG iterations of the last solve (0 for a direct one)
 };
 
 /// Mass balance of the last solve [m^3/s]: injected = outflow_top + sum dV/dt (to round-off).

@@ -10,6 +10,12 @@ const ParamTable<FlowParams>& fluid_table() {
                 "factor on every throat conductance")
           .choice("solver", &FlowParams::solver, {{"cholmod", LinearSolver::cholmod}, {"pcg", LinearSolver::pcg}},
                   "pressure solver: Cholesky once per remesh + back-substitution, or warm-started PCG")
+          .choice("factor_precision", &FlowParams::factor_precision,
+                  {{"double", FactorPrecision::double_}, {"single", FactorPrecision::single}},
+                  "cholmod: solve with the double factor, or with a float copy as the preconditioner of a "
+                  "double conjugate gradient warm-started from the last pressure")
+          .real("solve_tolerance", &FlowParams::solve_tolerance, "-", closed(1e-14, 1e-4),
+                "cholmod with factor_precision = single: relative residual ||b - A p|| / ||b|| of a solve")
           .real("pcg_tolerance", &FlowParams::pcg_tolerance, "-", open(0, 1), "pcg: relative residual")
           .real("ghost_band", &FlowParams::ghost_band, "D", closed(1, kGhostBandMax),
                 "periodic ghost band of the pore model per side, in max diameters (widened at a remesh "

@@ -1,5 +1,6 @@
 // The parameter tables of the pfv module (core/params.hpp), bound to FlowParams:
-//   fluid_table()  [fluid]  viscosity, permeability_factor, solver, pcg_tolerance, ghost_band:
+//   fluid_table()  [fluid]  viscosity, permeability_factor, solver, factor_precision, solve_tolerance,
+//                           pcg_tolerance, ghost_band:
 //                           the keys a scenario sets (the fluid density belongs to dem's buoyancy)
 //   model_table()  [pfv]    top_gap, g_min_ratio, g_max_ratio, ordering, ordering_reuse, pcg_max_iterations,
 //                           threads: set in code only (threads from [run]), validated alike.

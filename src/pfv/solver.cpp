@@ -14,6 +14,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <string>
 #include <cstddef>
 #include <ctime>
 #include <utility>
@@ -113,6 +115,28 @@ void single_threaded_blas() {
 
 }  // namespace
 
+/// The back-substitution's buffers in the value type T of the factor it reads: the right-hand side
+/// / solution in the factor's order, the gathered rows of one supernode, and per group of the
+/// two-way split its updates of the top rows and its scratch.
+template <typename T>
+struct SolveWork {
+  std::vector<T> y, gather, dots;
+  std::array<std::vector<T>, 2> acc, work2, dots2;
+  std::array<std::vector<T>, 2> root_part;  // backward partial sums of the dense root's two row halves
+  void size(std::size_t n, std::size_t max_rows, std::size_t top_rows, bool dense_root) {
+    y.assign(n, T(0));
+    gather.assign(max_rows, T(0));
+    dots.assign(max_rows, T(0));
+    for (auto& part : root_part) part.assign(dense_root ? top_rows : 0, T(0));
+    for (std::size_t g = 0; g < 2; ++g) {
+      acc[g].assign(top_rows, T(0));
+      work2[g].assign(max_rows, T(0));
+      dots2[g].assign(max_rows, T(0));
+    }
+  }
+  void clear() { *this = SolveWork{}; }
+};
+
 struct PressureSolver::Impl {
   cholmod_common cc{};
   cholmod_factor* L = nullptr;
@@ -127,24 +151,35 @@ struct PressureSolver::Impl {
   std::vector<int> row_ptr, col;
   std::vector<double> val, diag;
   std::vector<double> x_last;
-  // permuted right-hand side / solution and the gathered rows of one supernode
-  std::vector<double> y, gather, dots;
   std::vector<double> inv_diag;  // 1 / L_kk, in the factor's (permuted) order
+  SolveWork<double> wd;          // buffers of the double back-substitution
+  // Mixed precision (FactorPrecision::single): the factor's values and inv_diag in float (the
+  // double ones freed), the matrix in the factor's order (CSR), and the CG vectors.
+  FactorPrecision precision = FactorPrecision::double_;
+  double solve_tol = 1e-10;
+  std::vector<float> lx_f, inv_diag_f;
+  SolveWork<float> wf;
+  std::vector<int> fr_ptr, fr_col;
+  std::vector<double> fr_val;
+  std::vector<double> cg_b, cg_x, cg_r, cg_z, cg_d, cg_q;
   // Two-way split of the supernodal elimination tree (see schedule()): the subtrees of group 0
   // and of group 1 are independent; the top chain [top_begin, nsuper) depends on both.
   std::array<std::vector<std::pair<std::size_t, std::size_t>>, 2> group;
   std::size_t top_begin = 0;
   int split = 0;                           // first column of the top chain
-  std::array<std::vector<double>, 2> acc;  // group updates of top-chain rows
-  std::array<std::vector<double>, 2> work2, dots2;
   int threads = 1;                         // threads allowed to the back-substitution
   std::vector<int> pore_perm;     // factor order -> pore (pore_of[Perm[k]])
   std::vector<int> top_pores;     // pores held at p = 0
   bool dense_root = false;                 // the top chain is one dense root (see root_solve)
-  std::array<std::vector<double>, 2> root_part;  // backward partial sums of the two row halves
-  void root_solve(bool two, double* p);
   void schedule();
-  void back_substitute(double* p);  // y := A^-1 y in the factor's order, and p[pore] from it
+  // w.y := (L L^T)^-1 w.y in the factor's order with the factor values lx (double or float), and
+  // p[pore] from it when p is not null
+  template <typename T>
+  void back_substitute(SolveWork<T>& w, const T* lx, const T* idiag, double* p);
+  template <typename T>
+  void root_solve(SolveWork<T>& w, const T* lx, const T* idiag, bool two, double* p);
+  void make_single_copy();
+  void mixed_solve(const std::vector<double>& source, const std::vector<double>& rate, std::vector<double>& p);
   double analyse_cpu_s = 0, flops = 0;
   // Ordering kept across remeshes (FlowParams::ordering_reuse): each pore of the last factor,
   // named by its sorted vertices, with its place in that factor's order; the fill per unknown
@@ -178,6 +213,8 @@ struct PressureSolver::Impl {
   }
   void release() {
     if (L) cholmod_free_factor(&L, &cc);
+    lx_f = {};
+    inv_diag_f = {};
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
@@ -192,10 +229,7 @@ int PressureSolver::last_iterations() const { return impl_->iterations; }
 double PressureSolver::analyse_cpu_s() const { return impl_->analyse_cpu_s; }
 double PressureSolver::factor_flops() const { return impl_->flops; }
 const OrderingStats& PressureSolver::ordering_stats() const { return impl_->stats; }
-void PressureSolver::release_factor() {
-  Impl& m = *impl_;
-  if (m.L) cholmod_free_factor(&m.L, &m.cc);
-}
+void PressureSolver::release_factor() { impl_->release(); }
 
 std::pair<std::vector<int>, double> PressureSolver::ordering_memory() const {
   const Impl& m = *impl_;
@@ -224,6 +258,8 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
   m.kind = params.solver;
   m.threads = params.threads > 0 ? params.threads : omp_get_max_threads();
   m.tol = params.pcg_tolerance;
+  m.precision = params.factor_precision;
+  m.solve_tol = params.solve_tolerance;
   m.max_iter = params.pcg_max_iterations;
   const std::size_t np = geo.pores();
   m.unknown.assign(np, -1);
@@ -486,13 +522,7 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
   }
   if (!m.L->is_super)
     throw std::runtime_error("pfv: CHOLMOD returned a simplicial factor (supernodal expected)");
-  m.y.assign(nu, 0.0);
-  std::size_t max_rows = 0;
   const auto* pi = static_cast<const int*>(m.L->pi);
-  for (std::size_t sn = 0; sn < m.L->nsuper; ++sn)
-    max_rows = std::max(max_rows, static_cast<std::size_t>(pi[sn + 1] - pi[sn]));
-  m.gather.assign(max_rows, 0.0);
-  m.dots.assign(max_rows, 0.0);
   {
     const auto* su = static_cast<const int*>(m.L->super);
     const auto* lpx = static_cast<const int*>(m.L->px);
@@ -506,6 +536,7 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     }
   }
   m.schedule();
+  if (m.precision == FactorPrecision::single) m.make_single_copy();
 }
 
 namespace {
@@ -513,18 +544,19 @@ namespace {
 /// Forward solve with the dense lower triangle of columns [j0, j1) (column-major, leading
 /// dimension `ld`; `y` and `dk` indexed like the columns), four columns at a time: their 4x4
 /// diagonal block in order, then one pass over the triangle's rows below it, up to row j1.
-[[gnu::always_inline]] inline void triangle_forward(const double* blk, int ld, const double* dk, double* y,
+template <typename T>
+[[gnu::always_inline]] inline void triangle_forward(const T* blk, int ld, const T* dk, T* y,
                                                     int j0, int j1) {
   int jt = j0;
   for (; jt + 4 <= j1; jt += 4) {
-    const double* c0 = blk + static_cast<std::ptrdiff_t>(jt) * ld;
-    const double* c1 = c0 + ld;
-    const double* c2 = c1 + ld;
-    const double* c3 = c2 + ld;
-    const double y0 = y[jt] * dk[jt];
-    const double y1 = (y[jt + 1] - c0[jt + 1] * y0) * dk[jt + 1];
-    const double y2 = (y[jt + 2] - c0[jt + 2] * y0 - c1[jt + 2] * y1) * dk[jt + 2];
-    const double y3 = (y[jt + 3] - c0[jt + 3] * y0 - c1[jt + 3] * y1 - c2[jt + 3] * y2) * dk[jt + 3];
+    const T* c0 = blk + static_cast<std::ptrdiff_t>(jt) * ld;
+    const T* c1 = c0 + ld;
+    const T* c2 = c1 + ld;
+    const T* c3 = c2 + ld;
+    const T y0 = y[jt] * dk[jt];
+    const T y1 = (y[jt + 1] - c0[jt + 1] * y0) * dk[jt + 1];
+    const T y2 = (y[jt + 2] - c0[jt + 2] * y0 - c1[jt + 2] * y1) * dk[jt + 2];
+    const T y3 = (y[jt + 3] - c0[jt + 3] * y0 - c1[jt + 3] * y1 - c2[jt + 3] * y2) * dk[jt + 3];
     y[jt] = y0;
     y[jt + 1] = y1;
     y[jt + 2] = y2;
@@ -533,26 +565,27 @@ namespace {
     for (int i = jt + 4; i < j1; ++i) y[i] -= c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
   }
   for (; jt < j1; ++jt) {
-    const double* colj = blk + static_cast<std::ptrdiff_t>(jt) * ld;
-    const double yj = y[jt] * dk[jt];
+    const T* colj = blk + static_cast<std::ptrdiff_t>(jt) * ld;
+    const T yj = y[jt] * dk[jt];
     y[jt] = yj;
     for (int i = jt + 1; i < j1; ++i) y[i] -= colj[i] * yj;
   }
 }
 
 /// s[j] = sum over i in [lo, hi) of base[j ld + i] v[i], for j in [j0, j1), four columns per pass.
-[[gnu::always_inline]] inline void column_dots(const double* base, int ld, const double* v, int j0, int j1,
-                                               int lo, int hi, double* s) {
+template <typename T>
+[[gnu::always_inline]] inline void column_dots(const T* base, int ld, const T* v, int j0, int j1,
+                                               int lo, int hi, T* s) {
   int j = j0;
   for (; j + 4 <= j1; j += 4) {
-    const double* c0 = base + static_cast<std::ptrdiff_t>(j) * ld;
-    const double* c1 = c0 + ld;
-    const double* c2 = c1 + ld;
-    const double* c3 = c2 + ld;
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    const T* c0 = base + static_cast<std::ptrdiff_t>(j) * ld;
+    const T* c1 = c0 + ld;
+    const T* c2 = c1 + ld;
+    const T* c3 = c2 + ld;
+    T s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
 #pragma omp simd reduction(+ : s0, s1, s2, s3)
     for (int i = lo; i < hi; ++i) {
-      const double w = v[i];
+      const T w = v[i];
       s0 += c0[i] * w;
       s1 += c1[i] * w;
       s2 += c2[i] * w;
@@ -564,8 +597,8 @@ namespace {
     s[j + 3] = s3;
   }
   for (; j < j1; ++j) {
-    const double* c0 = base + static_cast<std::ptrdiff_t>(j) * ld;
-    double s0 = 0.0;
+    const T* c0 = base + static_cast<std::ptrdiff_t>(j) * ld;
+    T s0 = 0.0;
 #pragma omp simd reduction(+ : s0)
     for (int i = lo; i < hi; ++i) s0 += c0[i] * v[i];
     s[j] = s0;
@@ -574,31 +607,32 @@ namespace {
 
 /// Backward (transposed) solve with the same triangle, blocks of four columns from the last; the
 /// rows below j1 enter as s(j) = sa[j], or sa[j] + sb[j] when `sb` is given (two partial sums).
-[[gnu::always_inline]] inline void triangle_backward(const double* blk, int ld, const double* dk, double* y,
-                                                     int j0, int j1, const double* sa, const double* sb) {
+template <typename T>
+[[gnu::always_inline]] inline void triangle_backward(const T* blk, int ld, const T* dk, T* y,
+                                                     int j0, int j1, const T* sa, const T* sb) {
   auto below = [&](int j) { return sb != nullptr ? sa[j] + sb[j] : sa[j]; };
   int jt = j1;
   for (; jt - 4 >= j0; jt -= 4) {
     const int b = jt - 4;
-    const double* c0 = blk + static_cast<std::ptrdiff_t>(b) * ld;
-    const double* c1 = c0 + ld;
-    const double* c2 = c1 + ld;
-    double in[4];  // the block's rows below these four columns, already solved
+    const T* c0 = blk + static_cast<std::ptrdiff_t>(b) * ld;
+    const T* c1 = c0 + ld;
+    const T* c2 = c1 + ld;
+    T in[4];  // the block's rows below these four columns, already solved
     column_dots(c0, ld, y, 0, 4, jt, j1, in);
-    const double s0 = in[0] + below(b), s1 = in[1] + below(b + 1), s2 = in[2] + below(b + 2),
+    const T s0 = in[0] + below(b), s1 = in[1] + below(b + 1), s2 = in[2] + below(b + 2),
                  s3 = in[3] + below(b + 3);
-    const double y3 = (y[b + 3] - s3) * dk[b + 3];
-    const double y2 = (y[b + 2] - s2 - c2[b + 3] * y3) * dk[b + 2];
-    const double y1 = (y[b + 1] - s1 - c1[b + 2] * y2 - c1[b + 3] * y3) * dk[b + 1];
-    const double y0 = (y[b] - s0 - c0[b + 1] * y1 - c0[b + 2] * y2 - c0[b + 3] * y3) * dk[b];
+    const T y3 = (y[b + 3] - s3) * dk[b + 3];
+    const T y2 = (y[b + 2] - s2 - c2[b + 3] * y3) * dk[b + 2];
+    const T y1 = (y[b + 1] - s1 - c1[b + 2] * y2 - c1[b + 3] * y3) * dk[b + 1];
+    const T y0 = (y[b] - s0 - c0[b + 1] * y1 - c0[b + 2] * y2 - c0[b + 3] * y3) * dk[b];
     y[b] = y0;
     y[b + 1] = y1;
     y[b + 2] = y2;
     y[b + 3] = y3;
   }
   for (int jj = jt; jj-- > j0;) {
-    const double* colj = blk + static_cast<std::ptrdiff_t>(jj) * ld;
-    double sum = below(jj);
+    const T* colj = blk + static_cast<std::ptrdiff_t>(jj) * ld;
+    T sum = below(jj);
     for (int i = jj + 1; i < j1; ++i) sum += colj[i] * y[i];
     y[jj] = (y[jj] - sum) * dk[jj];
   }
@@ -611,55 +645,55 @@ namespace {
 /// `work` is scratch of the largest supernode's row count. Every dense product goes four columns
 /// per pass over the rows, in loops the compiler vectorizes, instead of one BLAS call (dtrsv +
 /// dgemv) per supernode as in cholmod_solve2: 2x faster on the paper packing (docs/pfv.md).
-__attribute__((target_clones("default", "arch=x86-64-v3")))
-void forward_supernodes(const cholmod_factor& f, const double* inv_diag, std::size_t begin,
-                        std::size_t end, int split, double* y, double* acc, double* work) {
+template <typename T>
+[[gnu::always_inline]] inline void forward_impl(const cholmod_factor& f, const T* lx, const T* inv_diag,
+                                             std::size_t begin, std::size_t end, int split, T* y, T* acc,
+                                             T* work) {
   const auto* super = static_cast<const int*>(f.super);
   const auto* pi = static_cast<const int*>(f.pi);
   const auto* px = static_cast<const int*>(f.px);
   const auto* ls = static_cast<const int*>(f.s);
-  const auto* lx = static_cast<const double*>(f.x);
   for (std::size_t sn = begin; sn < end; ++sn) {
     const int k1 = super[sn];
     const int ncol = super[sn + 1] - k1;
     const int nrow = pi[sn + 1] - pi[sn];
     const int nbelow = nrow - ncol;
     const int* rows = ls + pi[sn] + ncol;
-    const double* blk = lx + px[sn];
-    double* yk = y + k1;
-    const double* dk = inv_diag + k1;
+    const T* blk = lx + px[sn];
+    T* yk = y + k1;
+    const T* dk = inv_diag + k1;
     triangle_forward(blk, nrow, dk, yk, 0, ncol);
     if (nbelow == 0) continue;
     // rows below: work = B yk, the first columns assigned (no separate zeroing pass)
     int j = 0;
     if (ncol >= 4) {
-      const double* c0 = blk + ncol;
-      const double* c1 = c0 + nrow;
-      const double* c2 = c1 + nrow;
-      const double* c3 = c2 + nrow;
-      const double y0 = yk[0], y1 = yk[1], y2 = yk[2], y3 = yk[3];
+      const T* c0 = blk + ncol;
+      const T* c1 = c0 + nrow;
+      const T* c2 = c1 + nrow;
+      const T* c3 = c2 + nrow;
+      const T y0 = yk[0], y1 = yk[1], y2 = yk[2], y3 = yk[3];
 #pragma omp simd
       for (int i = 0; i < nbelow; ++i) work[i] = c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
       j = 4;
     } else {
-      const double* c0 = blk + ncol;
-      const double y0 = yk[0];
+      const T* c0 = blk + ncol;
+      const T y0 = yk[0];
 #pragma omp simd
       for (int i = 0; i < nbelow; ++i) work[i] = c0[i] * y0;
       j = 1;
     }
     for (; j + 4 <= ncol; j += 4) {
-      const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
-      const double* c1 = c0 + nrow;
-      const double* c2 = c1 + nrow;
-      const double* c3 = c2 + nrow;
-      const double y0 = yk[j], y1 = yk[j + 1], y2 = yk[j + 2], y3 = yk[j + 3];
+      const T* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
+      const T* c1 = c0 + nrow;
+      const T* c2 = c1 + nrow;
+      const T* c3 = c2 + nrow;
+      const T y0 = yk[j], y1 = yk[j + 1], y2 = yk[j + 2], y3 = yk[j + 3];
 #pragma omp simd
       for (int i = 0; i < nbelow; ++i) work[i] += c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
     }
     for (; j < ncol; ++j) {
-      const double* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
-      const double y0 = yk[j];
+      const T* c0 = blk + static_cast<std::ptrdiff_t>(j) * nrow + ncol;
+      const T y0 = yk[j];
 #pragma omp simd
       for (int i = 0; i < nbelow; ++i) work[i] += c0[i] * y0;
     }
@@ -673,15 +707,14 @@ void forward_supernodes(const cholmod_factor& f, const double* inv_diag, std::si
 /// Backward substitution L^T y = y over the supernodes [begin, end), in reverse order; reads the
 /// rows of later supernodes (already solved). `work` and `dots`: scratch as above. Each solved
 /// unknown k is also written to p[pore_of_k[k]].
-__attribute__((target_clones("default", "arch=x86-64-v3")))
-void backward_supernodes(const cholmod_factor& f, const double* inv_diag, std::size_t begin,
-                         std::size_t end, double* y, double* work, double* dots,
-                         const int* pore_of_k, double* p) {
+template <typename T>
+[[gnu::always_inline]] inline void backward_impl(const cholmod_factor& f, const T* lx, const T* inv_diag,
+                                              std::size_t begin, std::size_t end, T* y, T* work, T* dots,
+                                              const int* pore_of_k, double* p) {
   const auto* super = static_cast<const int*>(f.super);
   const auto* pi = static_cast<const int*>(f.pi);
   const auto* px = static_cast<const int*>(f.px);
   const auto* ls = static_cast<const int*>(f.s);
-  const auto* lx = static_cast<const double*>(f.x);
   // The supernodes are visited from the last to the first, but each is read upwards, a pattern
   // the hardware prefetcher does not follow from one small supernode to the next: keep the
   // 16 KB below the current block prefetched (paper packing, bench pfv: 2.23 -> 2.09 ms on one
@@ -695,20 +728,21 @@ void backward_supernodes(const cholmod_factor& f, const double* inv_diag, std::s
     const int nrow = pi[sn + 1] - pi[sn];
     const int nbelow = nrow - ncol;
     const int* rows = ls + pi[sn] + ncol;
-    const double* blk = lx + px[sn];
+    const T* blk = lx + px[sn];
     {
       const char* here = reinterpret_cast<const char*>(blk);
       const char* target = here - first > kAhead ? here - kAhead : first;
       if (fetched > here) fetched = here;
       for (; fetched > target; fetched -= 64) __builtin_prefetch(fetched - 64, 0, 2);
     }
-    double* yk = y + k1;
-    const double* dk = inv_diag + k1;
+    T* yk = y + k1;
+    const T* dk = inv_diag + k1;
     for (int i = 0; i < nbelow; ++i) work[i] = y[rows[i]];
     column_dots(blk + ncol, nrow, work, 0, ncol, 0, nbelow, dots);  // the rows below, solved
-    triangle_backward(blk, nrow, dk, yk, 0, ncol, dots, nullptr);
+    triangle_backward(blk, nrow, dk, yk, 0, ncol, dots, static_cast<const T*>(nullptr));
     // this supernode's unknowns are final: hand them to their pores while they are in cache
-    for (int c = 0; c < ncol; ++c) p[pore_of_k[k1 + c]] = yk[c];
+    if (p != nullptr)
+      for (int c = 0; c < ncol; ++c) p[pore_of_k[k1 + c]] = yk[c];
   }
 }
 
@@ -718,46 +752,80 @@ void backward_supernodes(const cholmod_factor& f, const double* inv_diag, std::s
 
 /// Forward, diagonal block [j0, j1) (the rows below it get the same updates, in the same order,
 /// from root_update_rows).
-__attribute__((target_clones("default", "arch=x86-64-v3")))
-void root_diag_forward(const double* blk, int ld, const double* dk, double* y, int j0, int j1) {
+template <typename T>
+[[gnu::always_inline]] inline void root_diag_forward_impl(const T* blk, int ld, const T* dk, T* y, int j0, int j1) {
   triangle_forward(blk, ld, dk, y, j0, j1);
 }
 
 /// Forward: rows [lo, hi) (below the block) minus the block's columns [j0, j1) times their solved
 /// unknowns, four columns per pass.
-__attribute__((target_clones("default", "arch=x86-64-v3")))
-void root_update_rows(const double* blk, int ld, double* y, int j0, int j1, int lo, int hi) {
+template <typename T>
+[[gnu::always_inline]] inline void root_update_rows_impl(const T* blk, int ld, T* y, int j0, int j1, int lo, int hi) {
   int jt = j0;
   for (; jt + 4 <= j1; jt += 4) {
-    const double* c0 = blk + static_cast<std::ptrdiff_t>(jt) * ld;
-    const double* c1 = c0 + ld;
-    const double* c2 = c1 + ld;
-    const double* c3 = c2 + ld;
-    const double y0 = y[jt], y1 = y[jt + 1], y2 = y[jt + 2], y3 = y[jt + 3];
+    const T* c0 = blk + static_cast<std::ptrdiff_t>(jt) * ld;
+    const T* c1 = c0 + ld;
+    const T* c2 = c1 + ld;
+    const T* c3 = c2 + ld;
+    const T y0 = y[jt], y1 = y[jt + 1], y2 = y[jt + 2], y3 = y[jt + 3];
 #pragma omp simd
     for (int i = lo; i < hi; ++i) y[i] -= c0[i] * y0 + c1[i] * y1 + c2[i] * y2 + c3[i] * y3;
   }
   for (; jt < j1; ++jt) {
-    const double* c0 = blk + static_cast<std::ptrdiff_t>(jt) * ld;
-    const double y0 = y[jt];
+    const T* c0 = blk + static_cast<std::ptrdiff_t>(jt) * ld;
+    const T y0 = y[jt];
 #pragma omp simd
     for (int i = lo; i < hi; ++i) y[i] -= c0[i] * y0;
   }
 }
 
 /// Backward: s[j] = sum over rows [lo, hi) of L(i, j) y(i), for the block's columns [j0, j1).
-__attribute__((target_clones("default", "arch=x86-64-v3")))
-void root_partial_dots(const double* blk, int ld, const double* y, int j0, int j1, int lo, int hi,
-                       double* s) {
+template <typename T>
+[[gnu::always_inline]] inline void root_partial_dots_impl(const T* blk, int ld, const T* y, int j0, int j1, int lo, int hi,
+                       T* s) {
   column_dots(blk, ld, y, j0, j1, lo, hi, s);
 }
 
 /// Backward, diagonal block [j0, j1), with the rows below it as the two partial sums sa + sb.
-__attribute__((target_clones("default", "arch=x86-64-v3")))
-void root_diag_backward(const double* blk, int ld, const double* dk, double* y, int j0, int j1,
-                        const double* sa, const double* sb) {
+template <typename T>
+[[gnu::always_inline]] inline void root_diag_backward_impl(const T* blk, int ld, const T* dk, T* y, int j0, int j1,
+                        const T* sa, const T* sb) {
   triangle_backward(blk, ld, dk, y, j0, j1, sa, sb);
 }
+
+
+// The kernels above for the double factor (the reference) and for its single-precision copy
+// (the preconditioner of the mixed solve): one AVX2 clone of each, chosen at load time.
+#define FLUIDIZE_KERNELS(T)                                                                              \
+  __attribute__((target_clones("default", "arch=x86-64-v3"))) void forward_supernodes(                 \
+      const cholmod_factor& f, const T* lx, const T* inv_diag, std::size_t begin, std::size_t end,     \
+      int split, T* y, T* acc, T* work) {                                                               \
+    forward_impl(f, lx, inv_diag, begin, end, split, y, acc, work);                                     \
+  }                                                                                                     \
+  __attribute__((target_clones("default", "arch=x86-64-v3"))) void backward_supernodes(                \
+      const cholmod_factor& f, const T* lx, const T* inv_diag, std::size_t begin, std::size_t end,     \
+      T* y, T* work, T* dots, const int* pore_of_k, double* p) {                                        \
+    backward_impl(f, lx, inv_diag, begin, end, y, work, dots, pore_of_k, p);                            \
+  }                                                                                                     \
+  __attribute__((target_clones("default", "arch=x86-64-v3"))) void root_diag_forward(                  \
+      const T* blk, int ld, const T* dk, T* y, int j0, int j1) {                                        \
+    root_diag_forward_impl(blk, ld, dk, y, j0, j1);                                                     \
+  }                                                                                                     \
+  __attribute__((target_clones("default", "arch=x86-64-v3"))) void root_update_rows(                   \
+      const T* blk, int ld, T* y, int j0, int j1, int lo, int hi) {                                     \
+    root_update_rows_impl(blk, ld, y, j0, j1, lo, hi);                                                  \
+  }                                                                                                     \
+  __attribute__((target_clones("default", "arch=x86-64-v3"))) void root_partial_dots(                  \
+      const T* blk, int ld, const T* y, int j0, int j1, int lo, int hi, T* s) {                         \
+    root_partial_dots_impl(blk, ld, y, j0, j1, lo, hi, s);                                              \
+  }                                                                                                     \
+  __attribute__((target_clones("default", "arch=x86-64-v3"))) void root_diag_backward(                 \
+      const T* blk, int ld, const T* dk, T* y, int j0, int j1, const T* sa, const T* sb) {              \
+    root_diag_backward_impl(blk, ld, dk, y, j0, j1, sa, sb);                                            \
+  }
+FLUIDIZE_KERNELS(double)
+FLUIDIZE_KERNELS(float)
+#undef FLUIDIZE_KERNELS
 
 }  // namespace
 
@@ -827,39 +895,42 @@ void PressureSolver::Impl::schedule() {
   // the paper packing) is solved by column blocks on two threads (root_solve).
   dense_root = top_begin + 1 == ns && pi[ns] - pi[ns - 1] == super[ns] - super[ns - 1] &&
                super[ns] - super[ns - 1] >= 128;
-  for (auto& part : root_part) part.assign(dense_root ? n - static_cast<std::size_t>(split) : 0, 0.0);
-  for (int g = 0; g < 2; ++g) {
-    acc[static_cast<std::size_t>(g)].assign(n - static_cast<std::size_t>(split), 0.0);
-    work2[static_cast<std::size_t>(g)].assign(gather.size(), 0.0);
-    dots2[static_cast<std::size_t>(g)].assign(gather.size(), 0.0);
-  }
+  std::size_t max_rows = 0;
+  for (std::size_t sn = 0; sn < ns; ++sn) max_rows = std::max(max_rows, static_cast<std::size_t>(pi[sn + 1] - pi[sn]));
+  const std::size_t top_rows = n - static_cast<std::size_t>(split);
+  wd.clear();
+  wf.clear();
+  if (precision == FactorPrecision::single) wf.size(n, max_rows, top_rows, dense_root);
+  else wd.size(n, max_rows, top_rows, dense_root);
 }
 
 // Forward: both groups (at once when two threads are allowed; the same arithmetic either way),
 // then their updates of the top rows in a fixed order, then the top chain. Backward: the top
 // chain, then both groups.
-void PressureSolver::Impl::back_substitute(double* p) {
+template <typename T>
+void PressureSolver::Impl::back_substitute(SolveWork<T>& w, const T* lx, const T* idiag, double* p) {
   const std::size_t n = pore_of.size();
   const auto ns = static_cast<std::size_t>(L->nsuper);
   const bool two = !group[0].empty() && !group[1].empty() && threads > 1;
+  T* y = w.y.data();
   auto forward_group = [&](std::size_t g) {
-    std::fill(acc[g].begin(), acc[g].end(), 0.0);
+    std::fill(w.acc[g].begin(), w.acc[g].end(), T(0));
     for (const auto& [lo, hi] : group[g])
-      forward_supernodes(*L, inv_diag.data(), lo, hi, split, y.data(), acc[g].data(), work2[g].data());
+      forward_supernodes(*L, lx, idiag, lo, hi, split, y, w.acc[g].data(), w.work2[g].data());
   };
   auto backward_group = [&](std::size_t g) {
     for (auto it = group[g].rbegin(); it != group[g].rend(); ++it)
-      backward_supernodes(*L, inv_diag.data(), it->first, it->second, y.data(), work2[g].data(), dots2[g].data(),
+      backward_supernodes(*L, lx, idiag, it->first, it->second, y, w.work2[g].data(), w.dots2[g].data(),
                           pore_perm.data(), p);
   };
   two_way(two, [&](int g) { forward_group(static_cast<std::size_t>(g)); });
   const auto s0 = static_cast<std::size_t>(split);
-  for (std::size_t k = s0; k < n; ++k) y[k] -= acc[0][k - s0] + acc[1][k - s0];
+  for (std::size_t k = s0; k < n; ++k) y[k] -= w.acc[0][k - s0] + w.acc[1][k - s0];
   if (dense_root) {
-    root_solve(threads > 1, p);
+    root_solve(w, lx, idiag, threads > 1, p);
   } else {
-    forward_supernodes(*L, inv_diag.data(), top_begin, ns, static_cast<int>(n), y.data(), nullptr, gather.data());
-    backward_supernodes(*L, inv_diag.data(), top_begin, ns, y.data(), gather.data(), dots.data(), pore_perm.data(), p);
+    forward_supernodes(*L, lx, idiag, top_begin, ns, static_cast<int>(n), y, static_cast<T*>(nullptr), w.gather.data());
+    backward_supernodes(*L, lx, idiag, top_begin, ns, y, w.gather.data(), w.dots.data(), pore_perm.data(), p);
   }
   two_way(two, [&](int g) { backward_group(static_cast<std::size_t>(g)); });
 }
@@ -869,15 +940,16 @@ void PressureSolver::Impl::back_substitute(double* p) {
 // the dot products of its columns with the rows below in the same two halves, then its diagonal
 // triangle (one thread). One thread runs the same halves one after the other, so the arithmetic
 // does not depend on the thread count.
-void PressureSolver::Impl::root_solve(bool two, double* p) {
+template <typename T>
+void PressureSolver::Impl::root_solve(SolveWork<T>& w, const T* lx, const T* idiag, bool two, double* p) {
   constexpr int kBlock = 64;
   const auto ns = static_cast<std::size_t>(L->nsuper);
   const int nt = static_cast<int>(pore_of.size()) - split;
-  const double* blk = static_cast<const double*>(L->x) + static_cast<const int*>(L->px)[ns - 1];
-  const double* dk = inv_diag.data() + split;
-  double* yr = y.data() + split;
-  double* sa = root_part[0].data();
-  double* sb = root_part[1].data();
+  const T* blk = lx + static_cast<const int*>(L->px)[ns - 1];
+  const T* dk = idiag + split;
+  T* yr = w.y.data() + split;
+  T* sa = w.root_part[0].data();
+  T* sb = w.root_part[1].data();
   auto rows_of = [&](int j1, int h, int& lo, int& hi) {
     const int mid = j1 + (nt - j1) / 2;
     lo = h == 0 ? j1 : mid;
@@ -920,7 +992,192 @@ void PressureSolver::Impl::root_solve(bool two, double* p) {
   } else {
     run(0, 1);
   }
-  for (int k = 0; k < nt; ++k) p[pore_perm[static_cast<std::size_t>(split + k)]] = yr[k];
+  if (p != nullptr)
+    for (int k = 0; k < nt; ++k) p[pore_perm[static_cast<std::size_t>(split + k)]] = yr[k];
+}
+
+namespace {
+
+/// Sum over [lo, hi) of f(k) in four interleaved partial sums added in a fixed order: the same
+/// rounding for any thread count (the ranges are fixed), and four independent chains.
+template <typename F>
+[[gnu::always_inline]] inline double sum4(std::size_t lo, std::size_t hi, F&& f) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  std::size_t k = lo;
+  for (; k + 4 <= hi; k += 4) {
+    s0 += f(k);
+    s1 += f(k + 1);
+    s2 += f(k + 2);
+    s3 += f(k + 3);
+  }
+  for (; k < hi; ++k) s0 += f(k);
+  return (s0 + s1) + (s2 + s3);
+}
+
+}  // namespace
+
+// The single-precision copy: the factor's values and reciprocal diagonal rounded to float (values
+// below the smallest normal float flushed to 0, so that no subnormal slows the kernels), the
+// double values freed (CHOLMOD keeps the factor as a symbolic supernodal one: its pattern,
+// permutation and size stay), and the matrix permuted into the factor's order for the residuals.
+void PressureSolver::Impl::make_single_copy() {
+  const std::size_t nx = L->xsize;
+  const auto* lx = static_cast<const double*>(L->x);
+  auto to_float = [](double v) {
+    return std::abs(v) < static_cast<double>(std::numeric_limits<float>::min()) ? 0.0F : static_cast<float>(v);
+  };
+  lx_f.resize(nx);
+  for (std::size_t k = 0; k < nx; ++k) lx_f[k] = to_float(lx[k]);
+  const std::size_t n = pore_of.size();
+  inv_diag_f.resize(n);
+  for (std::size_t k = 0; k < n; ++k) inv_diag_f[k] = to_float(inv_diag[k]);
+  inv_diag = {};
+  if (!cholmod_change_factor(CHOLMOD_PATTERN, 1, 1, 1, 1, L, &cc) || !L->is_super || L->xsize != nx)
+    throw std::runtime_error("pfv: could not free the double factor values");
+  const auto* perm = static_cast<const int*>(L->Perm);
+  std::vector<int> rank(n);
+  for (std::size_t k = 0; k < n; ++k) rank[static_cast<std::size_t>(perm[k])] = static_cast<int>(k);
+  fr_ptr.assign(n + 1, 0);
+  fr_col.resize(col.size());
+  fr_val.resize(col.size());
+  std::size_t pos = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(perm[k]);
+    for (int q = row_ptr[i]; q < row_ptr[i + 1]; ++q) {
+      fr_col[pos] = rank[static_cast<std::size_t>(col[static_cast<std::size_t>(q)])];
+      fr_val[pos] = val[static_cast<std::size_t>(q)];
+      ++pos;
+    }
+    fr_ptr[k + 1] = static_cast<int>(pos);
+  }
+  for (auto* v : {&cg_b, &cg_x, &cg_r, &cg_z, &cg_d, &cg_q}) v->assign(n, 0.0);
+}
+
+// Conjugate gradient on P A P^T x = b in double, preconditioned by the float factor
+// (M = L_f L_f^T, applied by the float back-substitution), from x0 = the pressures in p (the last
+// solution). Stops when the recursive double residual ||b - A x||_2 <= solve_tol ||b||_2; b = 0
+// gives x = 0 at once. The preconditioner is applied in rounded arithmetic, so beta is the
+// flexible (Polak-Ribiere) one, z_k+1 . (r_k+1 - r_k) / z_k . r_k. Every loop runs over two fixed
+// halves of the unknowns (on two threads when allowed) and every sum adds the halves' partial
+// sums in a fixed order: the result does not depend on the thread count.
+void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const std::vector<double>& rate,
+                                       std::vector<double>& p) {
+  constexpr int kMaxIterations = 50;
+  const std::size_t n = pore_of.size();
+  const int* pp = pore_perm.data();
+  const bool two = threads > 1;
+  double* b = cg_b.data();
+  double* x = cg_x.data();
+  double* r = cg_r.data();
+  double* z = cg_z.data();
+  double* d = cg_d.data();
+  double* q = cg_q.data();
+  const int* rp = fr_ptr.data();
+  const int* rc = fr_col.data();
+  const double* rv = fr_val.data();
+  std::array<std::array<double, 2>, 2> part{};
+  std::array<bool, 2> nonzero{};
+  auto halves = [&](auto&& f) {
+    two_way(two, [&](int h) {
+      const std::size_t lo = h == 0 ? 0 : n / 2, hi = h == 0 ? n / 2 : n;
+      f(static_cast<std::size_t>(h), lo, hi);
+    });
+  };
+  auto total = [&](int i) { return part[0][static_cast<std::size_t>(i)] + part[1][static_cast<std::size_t>(i)]; };
+  halves([&](std::size_t h, std::size_t lo, std::size_t hi) {
+    bool nz = false;
+    for (std::size_t k = lo; k < hi; ++k) {
+      const auto c = static_cast<std::size_t>(pp[k]);
+      b[k] = source[c] - rate[c];
+      x[k] = p[c];
+      nz = nz || x[k] != 0.0;
+    }
+    part[h][0] = sum4(lo, hi, [&](std::size_t k) { return b[k] * b[k]; });
+    nonzero[h] = nz;
+  });
+  const double bb = total(0);
+  iterations = 0;
+  if (bb == 0.0) {
+    std::fill(p.begin(), p.end(), 0.0);
+    return;
+  }
+  const double target = solve_tol * std::sqrt(bb);
+  const double target2 = target * target;
+  double rr = bb;
+  if (nonzero[0] || nonzero[1]) {
+    halves([&](std::size_t h, std::size_t lo, std::size_t hi) {
+      for (std::size_t k = lo; k < hi; ++k) {
+        double s = 0.0;
+        for (int e = rp[k]; e < rp[k + 1]; ++e) s += rv[e] * x[rc[e]];
+        r[k] = b[k] - s;
+      }
+      part[h][0] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
+    });
+    rr = total(0);
+  } else {
+    std::copy(b, b + n, r);
+  }
+  // z = M^-1 r with r scaled by a power of two (exact) to a norm near 1, so that no float under-
+  // or overflows whatever the units; part[h] = {r . z, z . q} per half
+  auto precondition = [&](double norm) {
+    const int e = std::ilogb(norm);
+    const double down = std::ldexp(1.0, -e), up = std::ldexp(1.0, e);
+    float* y = wf.y.data();
+    halves([&](std::size_t, std::size_t lo, std::size_t hi) {
+      for (std::size_t k = lo; k < hi; ++k) y[k] = static_cast<float>(r[k] * down);
+    });
+    back_substitute(wf, lx_f.data(), inv_diag_f.data(), static_cast<double*>(nullptr));
+    halves([&](std::size_t h, std::size_t lo, std::size_t hi) {
+      for (std::size_t k = lo; k < hi; ++k) z[k] = static_cast<double>(y[k]) * up;
+      part[h][0] = sum4(lo, hi, [&](std::size_t k) { return r[k] * z[k]; });
+      part[h][1] = sum4(lo, hi, [&](std::size_t k) { return z[k] * q[k]; });
+    });
+  };
+  if (rr > target2) {
+    precondition(std::sqrt(rr));
+    double rz = total(0);
+    std::copy(z, z + n, d);
+    while (true) {
+      if (iterations == kMaxIterations || !std::isfinite(rr))
+        throw std::runtime_error(
+            "pfv: the mixed-precision pressure solve did not converge (relative residual " +
+            std::to_string(std::sqrt(rr / bb)) + " after " + std::to_string(iterations) +
+            " iterations, fluid.solve_tolerance " + std::to_string(solve_tol) +
+            "); use fluid.factor_precision = \"double\"");
+      halves([&](std::size_t h, std::size_t lo, std::size_t hi) {
+        for (std::size_t k = lo; k < hi; ++k) {
+          double s = 0.0;
+          for (int e = rp[k]; e < rp[k + 1]; ++e) s += rv[e] * d[rc[e]];
+          q[k] = s;
+        }
+        part[h][0] = sum4(lo, hi, [&](std::size_t k) { return d[k] * q[k]; });
+      });
+      const double dq = total(0);
+      if (!(dq > 0.0)) throw std::runtime_error("pfv: mixed-precision solve: the matrix is not positive definite");
+      const double alpha = rz / dq;
+      halves([&](std::size_t h, std::size_t lo, std::size_t hi) {
+        for (std::size_t k = lo; k < hi; ++k) {
+          x[k] += alpha * d[k];
+          r[k] -= alpha * q[k];
+        }
+        part[h][0] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
+      });
+      rr = total(0);
+      ++iterations;
+      if (rr <= target2) break;
+      precondition(std::sqrt(rr));
+      const double rz_new = total(0);
+      const double beta = -alpha * total(1) / rz;
+      rz = rz_new;
+      halves([&](std::size_t, std::size_t lo, std::size_t hi) {
+        for (std::size_t k = lo; k < hi; ++k) d[k] = z[k] + beta * d[k];
+      });
+    }
+  }
+  halves([&](std::size_t, std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) p[static_cast<std::size_t>(pp[k])] = x[k];
+  });
+  for (const int c : top_pores) p[static_cast<std::size_t>(c)] = 0.0;
 }
 
 void PressureSolver::solve(const std::vector<double>& source, const std::vector<double>& rate,
@@ -930,10 +1187,14 @@ void PressureSolver::solve(const std::vector<double>& source, const std::vector<
   if (p.size() != m.unknown.size()) p.assign(m.unknown.size(), 0.0);
   if (m.kind == LinearSolver::cholmod) {
     if (m.L == nullptr) throw std::logic_error("pfv: pressure solve without a factor (released by a remesh that failed)");
+    if (m.precision == FactorPrecision::single) {
+      m.mixed_solve(source, rate, p);
+      return;
+    }
     // right-hand side gathered straight into the factor's order, solved in place, scattered
     // back to the pores; the p = 0 pores are set apart
     const int* pp = m.pore_perm.data();
-    double* y = m.y.data();
+    double* y = m.wd.y.data();
     const bool two = m.threads > 1;
     two_way(two, [&](int h) {
       const std::size_t lo = h == 0 ? 0 : nu / 2, hi = h == 0 ? nu / 2 : nu;
@@ -943,7 +1204,7 @@ void PressureSolver::solve(const std::vector<double>& source, const std::vector<
       }
     });
     m.iterations = 0;
-    m.back_substitute(p.data());
+    m.back_substitute(m.wd, static_cast<const double*>(m.L->x), m.inv_diag.data(), p.data());
     for (const int c : m.top_pores) p[static_cast<std::size_t>(c)] = 0.0;
     return;
   }

@@ -14,6 +14,15 @@ enum class LinearSolver {
   pcg,      ///< Jacobi-preconditioned conjugate gradient, warm-started from the last pressure
 };
 
+/// Precision of the factor used by the CHOLMOD solver's solves. The factorization is always in
+/// double; `single` keeps a float copy of it (the double values freed) and solves by conjugate
+/// gradient in double preconditioned by that copy, warm-started from the last pressure, to
+/// FlowParams::solve_tolerance (docs/pfv.md).
+enum class FactorPrecision {
+  double_,  ///< back-substitution with the double factor (the reference)
+  single,   ///< float factor as the preconditioner of a double CG (half the bytes per pass)
+};
+
 /// Fill-reducing ordering of the CHOLMOD factorization.
 enum class FillOrdering {
   metis,      ///< METIS nested dissection on the graph (best fill, slower analysis)
@@ -76,6 +85,9 @@ struct FlowParams {
   /// fraction [-]; 0 orders afresh at every remesh. Any ordering gives the same solution up to
   /// round-off; it changes only the fill and the time. Default 0.05: see docs/pfv.md.
   double ordering_reuse = 0.05;
+  FactorPrecision factor_precision = FactorPrecision::double_;
+  /// FactorPrecision::single: relative residual ||b - A p||_2 / ||b||_2 at which the solve stops.
+  double solve_tolerance = 1e-6;
   double pcg_tolerance = 1e-10;  ///< relative residual of the PCG option
   int pcg_max_iterations = 20000;
   /// OpenMP threads of the geometry loops and of the back-substitution (which uses at most 2:

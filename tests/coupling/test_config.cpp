@@ -148,7 +148,9 @@ TEST(InjectConfig, StudyScenariosMergeToTheirFormerValues) {
       // issue 14's remesh floor came after the table; off in every former run
       {"remesh.min_displacement", 0.0},
       // issue 14's background remesh came after the table; off (in line) in every former run
-      {"remesh.background_lag", 0}};
+      {"remesh.background_lag", 0},
+      // issue 14's mixed-precision solve came after the table; every former run solved in double
+      {"fluid.factor_precision", "double"}, {"fluid.solve_tolerance", 1e-6}};
   int files = 0, composed = 0;
   for (const auto& [name, diff] : ref["scenarios"].items()) {
     const io::Scenario sc(dir / name, inject_schema());

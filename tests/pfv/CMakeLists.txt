@@ -1,6 +1,6 @@
 # Tests of the pfv module.
 fluidize_add_test(pfv_tests
-  SOURCES test_pfv.cpp test_pfv_walls.cpp test_tessellation.cpp test_ghost_band.cpp
+  SOURCES test_pfv.cpp test_pfv_walls.cpp test_tessellation.cpp test_ghost_band.cpp test_mixed_precision.cpp
   LIBS fluidize_pfv fluidize_io fluidize_core
   LABELS "pfv;unit")
 fluidize_add_test(pfv_verification_tests

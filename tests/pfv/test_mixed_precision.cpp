@@ -1,0 +1,245 @@
+// The mixed-precision pressure solve (fluid.factor_precision = "single"): a float copy of the
+// CHOLMOD factor preconditions a conjugate gradient in double, warm-started from the last
+// pressure, stopped at ||b - A p||_2 <= solve_tolerance ||b||_2. Checked against the double
+// factor's direct solve on the paper packing (studies/data/deposit_5000.csv, 30,552 pores) and on
+// a lattice with conductances over six decades.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "io/packing_file.hpp"
+#include "pfv/flow.hpp"
+#include "pfv/geometry.hpp"
+#include "pfv/solver.hpp"
+
+namespace fluidize::pfv {
+namespace {
+
+const std::string kPacking = FLUIDIZE_SOURCE_DIR "/studies/data/deposit_5000.csv";
+
+/// (A p)_i = sum over the throats of pore i of g (p_i - p_j), for every pore (the p = 0 pores'
+/// entries are not equations: callers skip them).
+std::vector<double> apply(const PoreNetwork& net, const std::vector<double>& p) {
+  std::vector<double> out(p.size(), 0.0);
+  for (std::size_t t = 0; t < net.throat_pores.size(); ++t) {
+    const auto i = static_cast<std::size_t>(net.throat_pores[t][0]);
+    const auto j = static_cast<std::size_t>(net.throat_pores[t][1]);
+    const double q = net.throat_conductance[t] * (p[i] - p[j]);
+    out[i] += q;
+    out[j] -= q;
+  }
+  return out;
+}
+
+double norm2(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x * x;
+  return std::sqrt(s);
+}
+
+/// ||a - b||_2 / ||b||_2
+double rel_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0, n = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    d += (a[i] - b[i]) * (a[i] - b[i]);
+    n += b[i] * b[i];
+  }
+  return std::sqrt(d / n);
+}
+
+/// Relative residual ||A p - b|| / ||b|| over the free pores, with b = A p_ref (p_ref the double
+/// factor's direct solution, whose own relative residual is round-off, ~1e-15).
+double rel_residual(const PoreNetwork& net, const std::vector<double>& p, const std::vector<double>& p_ref) {
+  const auto ap = apply(net, p), b = apply(net, p_ref);
+  double r = 0.0, n = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (net.pore_kind[i] == 2) continue;
+    r += (ap[i] - b[i]) * (ap[i] - b[i]);
+    n += b[i] * b[i];
+  }
+  return std::sqrt(r / n);
+}
+
+struct Case {
+  Packing packing;
+  std::vector<Vec3> v;  // sphere velocities [m/s]
+  explicit Case(std::uint64_t seed) : packing(io::read_packing(kPacking)), v(packing.size()) {
+    Rng rng(seed);
+    // grains creeping at up to 1e-4 m/s: volume rates of the order of the injected flux's share
+    for (auto& x : v) x = Vec3{rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4)};
+  }
+  void setup(FlowSolver& f) const {
+    f.remesh(packing.centers, packing.radii, {packing.period_x, packing.period_z, 0.0});
+    f.set_injection({Aperture::band, 0.5 * packing.period_x, 0.0, 0.1 * packing.period_x, 1e-4});
+  }
+  /// the velocities of the next solve: each changed by `change` of its range
+  void perturb(double change, Rng& rng) {
+    for (auto& x : v)
+      x += Vec3{rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4)} * change;
+  }
+};
+
+FlowParams params(FactorPrecision precision, int threads, double tolerance = FlowParams{}.solve_tolerance) {
+  FlowParams fp;
+  fp.factor_precision = precision;
+  fp.solve_tolerance = tolerance;
+  fp.threads = threads;
+  return fp;
+}
+
+TEST(MixedPrecision, ColdAndWarmSolvesMatchTheDoubleFactor) {
+  if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
+  Case c(3);
+  for (const double tol : {1e-10, FlowParams{}.solve_tolerance}) {
+    FlowSolver ref(params(FactorPrecision::double_, 1)), mixed(params(FactorPrecision::single, 1, tol));
+    c.setup(ref);
+    c.setup(mixed);
+    EXPECT_EQ(mixed.timings().factor_nnz, ref.timings().factor_nnz) << "the same factor, stored in float";
+    Rng rng(11);
+    // the error of an iterate is bounded by its residual times the condition number, but the
+    // residual left is in the pores whose pressure it hardly moves: measured on this packing, a
+    // relative difference <= 3e-11 at tol = 1e-6 and <= 3.3e-13 at 1e-10
+    const double bound = 1e-8;
+    for (int solve = 0; solve < 4; ++solve) {
+      if (solve > 0) c.perturb(1e-2, rng);
+      for (FlowSolver* f : {&ref, &mixed}) {
+        f->set_velocities(c.v);
+        f->solve();
+      }
+      const auto& pr = ref.pressures();
+      const auto& pm = mixed.pressures();
+      const double diff = rel_diff(pm, pr);
+      const double res = rel_residual(mixed.network(), pm, pr);
+      const int it = mixed.timings().solve_iterations;
+      RecordProperty(fmt::format("tol_{:g}_solve_{}", tol, solve),
+                     fmt::format("iterations {} residual {:.2e} difference {:.2e}", it, res, diff));
+      EXPECT_LE(diff, bound) << "||p_single - p_double||_2 / ||p_double||_2 <= 1e-8, tol = " << tol << ", solve "
+                             << solve << " (0: cold start), " << it << " iterations";
+      // the stopping rule holds for the true residual (the CG's recursive one, to round-off)
+      EXPECT_LE(res, tol * (1.0 + 1e-3)) << "||b - A p|| / ||b|| <= tol = " << tol << ", solve " << solve;
+      EXPECT_GE(it, 1) << "a changed right-hand side takes at least one iteration";
+      if (solve > 0) {
+        // what makes it pay: from the last pressure, velocities changed by 1 % take one or two
+        // passes of the float factor (measured: 1 at the default tolerance, 2 at 1e-10)
+        EXPECT_LE(it, tol >= 1e-7 ? 1 : 2) << "warm start after a 1 % change of the velocities, tol " << tol;
+      }
+    }
+  }
+}
+
+TEST(MixedPrecision, OneAndTwoThreadsGiveTheSamePressuresBitForBit) {
+  if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
+  Case a(5), b(5);
+  FlowSolver one(params(FactorPrecision::single, 1)), two(params(FactorPrecision::single, 2));
+  a.setup(one);
+  b.setup(two);
+  Rng ra(2), rb(2);
+  for (int solve = 0; solve < 3; ++solve) {
+    if (solve > 0) {
+      a.perturb(0.05, ra);
+      b.perturb(0.05, rb);
+    }
+    one.set_velocities(a.v);
+    two.set_velocities(b.v);
+    one.solve();
+    two.solve();
+    EXPECT_TRUE(one.pressures() == two.pressures()) << "solve " << solve << ": 1 and 2 threads, bit for bit";
+    EXPECT_EQ(one.timings().solve_iterations, two.timings().solve_iterations);
+  }
+}
+
+TEST(MixedPrecision, ZeroRightHandSideGivesZeroAtOnce) {
+  if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
+  Case c(7);
+  FlowSolver f(params(FactorPrecision::single, 1));
+  f.remesh(c.packing.centers, c.packing.radii, {c.packing.period_x, c.packing.period_z, 0.0});
+  // no injection, no motion: b = 0 from x0 = 0
+  f.solve();
+  EXPECT_EQ(f.timings().solve_iterations, 0);
+  EXPECT_TRUE(std::all_of(f.pressures().begin(), f.pressures().end(), [](double p) { return p == 0.0; }))
+      << "b = 0, x0 = 0: p = 0 exactly";
+  // from a nonzero last pressure, b = 0 again: p = 0 exactly, not an iterate near it
+  f.set_velocities(c.v);
+  f.solve();
+  EXPECT_GT(norm2(f.pressures()), 0.0);
+  f.clear_volume_rates();
+  f.solve();
+  EXPECT_EQ(f.timings().solve_iterations, 0);
+  EXPECT_TRUE(std::all_of(f.pressures().begin(), f.pressures().end(), [](double p) { return p == 0.0; }))
+      << "b = 0 from a warm start: p = 0 exactly";
+}
+
+TEST(MixedPrecision, HighContrastLatticeConvergesToTheTolerance) {
+  // the 24^3 lattice of test_pfv.cpp (conductances 10^U(-6, 0)): the float factor of a badly
+  // conditioned matrix still preconditions well; the residual of A p = b against the matrix
+  constexpr int n = 24;
+  detail::Geometry g;
+  auto id = [](int i, int j, int k) { return (i * n + j) * n + k; };
+  Rng rng(5);
+  g.vertex.assign(static_cast<std::size_t>(n * n * n), {0, 0, 0, 0});
+  g.kind.assign(g.vertex.size(), detail::PoreKind::interior);
+  g.center.assign(g.vertex.size(), Vec3{});
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const auto c = static_cast<std::size_t>(id(i, j, k));
+        g.center[c] = Vec3{double(i), double(j), double(k)};
+        if (j == n - 1) g.kind[c] = detail::PoreKind::top;
+        const int nb[3] = {id((i + 1) % n, j, k), j + 1 < n ? id(i, j + 1, k) : -1, id(i, j, (k + 1) % n)};
+        for (int m : nb) {
+          if (m < 0) continue;
+          g.throat_pore.push_back({static_cast<int>(c), m});
+          g.conductance.push_back(std::pow(10.0, rng.uniform(-6.0, 0.0)));
+        }
+      }
+  const double tol = 1e-10;
+  detail::PressureSolver solver;
+  solver.setup(g, params(FactorPrecision::single, 2, tol), nullptr);
+  std::vector<double> source(g.pores(), 0.0), rate(g.pores()), p(g.pores(), 0.0);
+  for (auto& r : rate) r = rng.uniform(-1.0, 1.0);
+  for (int solve = 0; solve < 2; ++solve) {
+    if (solve > 0)
+      for (auto& r : rate) r += 1e-3 * rng.uniform(-1.0, 1.0);
+    solver.solve(source, rate, p);
+    std::vector<double> out(g.pores(), 0.0);
+    for (std::size_t t = 0; t < g.throats(); ++t) {
+      const auto a = static_cast<std::size_t>(g.throat_pore[t][0]);
+      const auto b = static_cast<std::size_t>(g.throat_pore[t][1]);
+      const double q = g.conductance[t] * (p[a] - p[b]);
+      out[a] += q;
+      out[b] -= q;
+    }
+    double r2 = 0.0, b2 = 0.0;
+    for (std::size_t c = 0; c < g.pores(); ++c) {
+      if (g.kind[c] == detail::PoreKind::top) continue;
+      const double bc = source[c] - rate[c];
+      r2 += (out[c] - bc) * (out[c] - bc);
+      b2 += bc * bc;
+    }
+    const double res = std::sqrt(r2 / b2);
+    RecordProperty(fmt::format("solve_{}", solve), fmt::format("iterations {} residual {:.2e}", solver.last_iterations(), res));
+    EXPECT_LE(res, tol * (1.0 + 1e-3)) << "||b - A p|| / ||b|| <= " << tol << ", solve " << solve;
+    EXPECT_LE(solver.last_iterations(), 6) << "six decades of conductance, solve " << solve;
+  }
+}
+
+TEST(MixedPrecision, BadParametersAreInputErrors) {
+  FlowParams fp;
+  fp.factor_precision = FactorPrecision::single;
+  fp.solve_tolerance = 0.0;
+  EXPECT_THROW(FlowSolver{fp}, InputError) << "solve_tolerance must be in [1e-14, 1e-4]";
+  fp.solve_tolerance = 1e-3;
+  EXPECT_THROW(FlowSolver{fp}, InputError) << "solve_tolerance must be in [1e-14, 1e-4]";
+  fp.solve_tolerance = 1e-8;
+  EXPECT_NO_THROW(FlowSolver{fp});
+}
+
+}  // namespace
+}  // namespace fluidize::pfv
