@@ -158,6 +158,7 @@ struct PressureSolver::Impl {
   FactorPrecision precision = FactorPrecision::double_;
   double solve_tol = 1e-10;
   std::vector<float> lx_f, inv_diag_f;
+  int factor_exp = 0;  // lx_f = float(2^factor_exp lx)
   SolveWork<float> wf;
   std::vector<int> fr_ptr, fr_col;
   std::vector<double> fr_val;
@@ -1016,9 +1017,11 @@ template <typename F>
 
 }  // namespace
 
-// The single-precision copy: the factor's values and reciprocal diagonal rounded to float (values
-// below the smallest normal float flushed to 0, so that no subnormal slows the kernels), the
-// double values freed (CHOLMOD keeps the factor as a symbolic supernodal one: its pattern,
+// The single-precision copy: the factor's values times a power of two s (exact) that brings the
+// largest sqrt(A_kk), a bound of every |L_ij|, near 1, rounded to float, and the reciprocal
+// diagonal divided by s, so that the float range holds the factor whatever the units or
+// permeability_factor; values below the smallest normal float flushed to 0, so that no subnormal
+// slows the kernels. Then the double values freed (CHOLMOD keeps the factor as a symbolic supernodal one: its pattern,
 // permutation and size stay), and the matrix permuted into the factor's order for the residuals.
 void PressureSolver::Impl::make_single_copy() {
   const std::size_t nx = L->xsize;
@@ -1026,11 +1029,13 @@ void PressureSolver::Impl::make_single_copy() {
   auto to_float = [](double v) {
     return std::abs(v) < static_cast<double>(std::numeric_limits<float>::min()) ? 0.0F : static_cast<float>(v);
   };
-  lx_f.resize(nx);
-  for (std::size_t k = 0; k < nx; ++k) lx_f[k] = to_float(lx[k]);
   const std::size_t n = pore_of.size();
+  const double amax = *std::max_element(diag.begin(), diag.end());
+  factor_exp = -std::ilogb(std::sqrt(amax));
+  lx_f.resize(nx);
+  for (std::size_t k = 0; k < nx; ++k) lx_f[k] = to_float(std::ldexp(lx[k], factor_exp));
   inv_diag_f.resize(n);
-  for (std::size_t k = 0; k < n; ++k) inv_diag_f[k] = to_float(inv_diag[k]);
+  for (std::size_t k = 0; k < n; ++k) inv_diag_f[k] = to_float(std::ldexp(inv_diag[k], -factor_exp));
   inv_diag = {};
   if (!cholmod_change_factor(CHOLMOD_PATTERN, 1, 1, 1, 1, L, &cc) || !L->is_super || L->xsize != nx)
     throw std::runtime_error("pfv: could not free the double factor values");
@@ -1117,11 +1122,12 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   } else {
     std::copy(b, b + n, r);
   }
-  // z = M^-1 r with r scaled by a power of two (exact) to a norm near 1, so that no float under-
-  // or overflows whatever the units; part[h] = {r . z, z . q} per half
+  // z = M^-1 r = s^2 (L_f L_f^T)^-1 r (L_f = s L, make_single_copy), with r scaled by a power of
+  // two (exact) to a norm near 1, so that no float under- or overflows whatever the units;
+  // part[h] = {r . z, z . q} per half
   auto precondition = [&](double norm) {
     const int e = std::ilogb(norm);
-    const double down = std::ldexp(1.0, -e), up = std::ldexp(1.0, e);
+    const double down = std::ldexp(1.0, -e), up = std::ldexp(1.0, e + 2 * factor_exp);
     float* y = wf.y.data();
     halves([&](std::size_t, std::size_t lo, std::size_t hi) {
       for (std::size_t k = lo; k < hi; ++k) y[k] = static_cast<float>(r[k] * down);
@@ -1153,7 +1159,9 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
         part[h][0] = sum4(lo, hi, [&](std::size_t k) { return d[k] * q[k]; });
       });
       const double dq = total(0);
-      if (!(dq > 0.0)) throw std::runtime_error("pfv: mixed-precision solve: the matrix is not positive definite");
+      if (!(dq > 0.0))
+        throw std::runtime_error("pfv: the mixed-precision pressure solve broke down (d . A d = " + std::to_string(dq) +
+                                 "); use fluid.factor_precision = \"double\"");
       const double alpha = rz / dq;
       halves([&](std::size_t h, std::size_t lo, std::size_t hi) {
         for (std::size_t k = lo; k < hi; ++k) {

@@ -85,7 +85,7 @@ struct FlowParams {
   /// fraction [-]; 0 orders afresh at every remesh. Any ordering gives the same solution up to
   /// round-off; it changes only the fill and the time. Default 0.05: see docs/pfv.md.
   double ordering_reuse = 0.05;
-  FactorPrecision factor_precision = FactorPrecision::double_;
+  FactorPrecision factor_precision = FactorPrecision::single;
   /// FactorPrecision::single: relative residual ||b - A p||_2 / ||b||_2 at which the solve stops.
   double solve_tolerance = 1e-6;
   double pcg_tolerance = 1e-10;  ///< relative residual of the PCG option

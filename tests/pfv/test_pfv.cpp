@@ -294,6 +294,7 @@ TEST(PfvSolve, SupernodalBackSubstitutionSolvesAHighContrastLattice) {
   detail::PressureSolver solver;
   FlowParams one;
   one.threads = 1;
+  one.factor_precision = FactorPrecision::double_;  // the direct solve (test_mixed_precision.cpp: the other)
   solver.setup(g, one, nullptr);
   std::vector<double> source(g.pores(), 0.0), rate(g.pores()), p(g.pores());
   for (auto& r : rate) r = rng.uniform(-1.0, 1.0);
@@ -314,7 +315,7 @@ TEST(PfvSolve, SupernodalBackSubstitutionSolvesAHighContrastLattice) {
   RecordProperty("worst_residual", fmt::format("{:.3e}", worst));
   EXPECT_GT(solver.factor_nnz(), 1e5) << "a 3D lattice fills in: large supernodes exercised";
   // the two halves of the elimination tree on two threads: the same arithmetic, bit for bit
-  FlowParams two;
+  FlowParams two = one;
   two.threads = 2;
   detail::PressureSolver parallel;
   parallel.setup(g, two, nullptr);
