@@ -1058,13 +1058,54 @@ void PressureSolver::Impl::make_single_copy() {
   for (auto* v : {&cg_b, &cg_x, &cg_r, &cg_z, &cg_d, &cg_q}) v->assign(n, 0.0);
 }
 
+namespace {
+
+/// The phases of a job on a team of two threads, or on one: phase(f) runs f(half) for this
+/// thread's half then waits for the other, or runs f(0) then f(1). The code between phases runs on
+/// both threads alike (the same arithmetic on the same sums), so it takes the same branches.
+struct Phases {
+  bool team = false;
+  int me = 0;
+  template <typename F>
+  void operator()(F&& f) const {
+    if (team) {
+      f(me);
+#pragma omp barrier
+    } else {
+      f(0);
+      f(1);
+    }
+  }
+};
+
+/// body(phases) on two threads when `parallel` and the runtime grants them, else on one.
+template <typename Body>
+void two_way_phases(bool parallel, Body&& body) {
+  if (parallel) {
+#pragma omp parallel num_threads(2)
+    {
+      if (omp_get_num_threads() == 2) {
+        body(Phases{true, omp_get_thread_num()});
+      } else {
+        body(Phases{});
+      }
+    }
+  } else {
+    body(Phases{});
+  }
+}
+
+}  // namespace
+
 // Conjugate gradient on P A P^T x = b in double, preconditioned by the float factor
 // (M = L_f L_f^T, applied by the float back-substitution), from x0 = the pressures in p (the last
 // solution). Stops when the recursive double residual ||b - A x||_2 <= solve_tol ||b||_2; b = 0
 // gives x = 0 at once. The preconditioner is applied in rounded arithmetic, so beta is the
 // flexible (Polak-Ribiere) one, z_k+1 . (r_k+1 - r_k) / z_k . r_k. Every loop runs over two fixed
-// halves of the unknowns (on two threads when allowed) and every sum adds the halves' partial
-// sums in a fixed order: the result does not depend on the thread count.
+// halves of the unknowns and every sum adds the halves' partial sums in a fixed order: the result
+// does not depend on the thread count. With two threads, the work before the first
+// preconditioning and the work between two are each one parallel region (phases separated by
+// barriers), each partial sum in its own slot, written once per region.
 void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const std::vector<double>& rate,
                                        std::vector<double>& p) {
   constexpr int kMaxIterations = 50;
@@ -1077,114 +1118,150 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   double* z = cg_z.data();
   double* d = cg_d.data();
   double* q = cg_q.data();
+  float* y = wf.y.data();
   const int* rp = fr_ptr.data();
   const int* rc = fr_col.data();
   const double* rv = fr_val.data();
-  std::array<std::array<double, 2>, 2> part{};
+  using Pair = std::array<double, 2>;
+  Pair s_bb{}, s_rr{}, s_rz{}, s_zq{}, s_dq{};
   std::array<bool, 2> nonzero{};
-  auto halves = [&](auto&& f) {
-    two_way(two, [&](int h) {
-      const std::size_t lo = h == 0 ? 0 : n / 2, hi = h == 0 ? n / 2 : n;
-      f(static_cast<std::size_t>(h), lo, hi);
-    });
+  auto range = [n](int h) {
+    return std::pair<std::size_t, std::size_t>{h == 0 ? 0 : n / 2, h == 0 ? n / 2 : n};
   };
-  auto total = [&](int i) { return part[0][static_cast<std::size_t>(i)] + part[1][static_cast<std::size_t>(i)]; };
-  halves([&](std::size_t h, std::size_t lo, std::size_t hi) {
-    bool nz = false;
-    for (std::size_t k = lo; k < hi; ++k) {
-      const auto c = static_cast<std::size_t>(pp[k]);
-      b[k] = source[c] - rate[c];
-      x[k] = p[c];
-      nz = nz || x[k] != 0.0;
-    }
-    part[h][0] = sum4(lo, hi, [&](std::size_t k) { return b[k] * b[k]; });
-    nonzero[h] = nz;
-  });
-  const double bb = total(0);
+  auto sum = [](const Pair& s) { return s[0] + s[1]; };
+  // r scaled by a power of two (exact) to a norm near 1 into the float buffer: with the factor's
+  // scale (L_f = 2^factor_exp L, make_single_copy) no float under- or overflows whatever the units
+  auto to_float = [&](int h, double rr) {
+    const double down = std::ldexp(1.0, -std::ilogb(std::sqrt(rr)));
+    const auto [lo, hi] = range(h);
+    for (std::size_t k = lo; k < hi; ++k) y[k] = static_cast<float>(r[k] * down);
+  };
+  auto scatter = [&](int h) {
+    const auto [lo, hi] = range(h);
+    for (std::size_t k = lo; k < hi; ++k) p[static_cast<std::size_t>(pp[k])] = x[k];
+  };
+  // shared results, written by thread 0 (or the one thread) after the last phase of a region
+  bool zero = false, done = false, broke = false;
+  double rr_out = 0.0, rz_prev = 0.0, alpha_prev = 0.0, dq_out = 0.0, bnorm2 = 0.0, target2 = 0.0;
   iterations = 0;
-  if (bb == 0.0) {
+  two_way_phases(two, [&](const Phases& ph) {
+    ph([&](int h) {
+      const auto [lo, hi] = range(h);
+      bool nz = false;
+      for (std::size_t k = lo; k < hi; ++k) {
+        const auto c = static_cast<std::size_t>(pp[k]);
+        b[k] = source[c] - rate[c];
+        x[k] = p[c];
+        nz = nz || x[k] != 0.0;
+      }
+      s_bb[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return b[k] * b[k]; });
+      nonzero[static_cast<std::size_t>(h)] = nz;
+    });
+    const double bb = sum(s_bb);
+    const double t = solve_tol * std::sqrt(bb);
+    const double t2 = t * t;
+    double rr = bb;
+    if (bb == 0.0) {
+      if (ph.me == 0) zero = true;
+      return;
+    }
+    if (nonzero[0] || nonzero[1]) {
+      ph([&](int h) {
+        const auto [lo, hi] = range(h);
+        for (std::size_t k = lo; k < hi; ++k) {
+          double s = 0.0;
+          for (int e = rp[k]; e < rp[k + 1]; ++e) s += rv[e] * x[rc[e]];
+          r[k] = b[k] - s;
+        }
+        s_rr[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
+      });
+      rr = sum(s_rr);
+    } else {
+      ph([&](int h) {
+        const auto [lo, hi] = range(h);
+        std::copy(b + lo, b + hi, r + lo);
+      });
+    }
+    const bool met = rr <= t2;
+    if (met) ph(scatter);
+    else ph([&](int h) { to_float(h, rr); });
+    if (ph.me == 0) {
+      done = met;
+      rr_out = rr;
+      bnorm2 = bb;
+      target2 = t2;
+    }
+  });
+  if (zero) {
     std::fill(p.begin(), p.end(), 0.0);
     return;
   }
-  const double target = solve_tol * std::sqrt(bb);
-  const double target2 = target * target;
-  double rr = bb;
-  if (nonzero[0] || nonzero[1]) {
-    halves([&](std::size_t h, std::size_t lo, std::size_t hi) {
-      for (std::size_t k = lo; k < hi; ++k) {
-        double s = 0.0;
-        for (int e = rp[k]; e < rp[k + 1]; ++e) s += rv[e] * x[rc[e]];
-        r[k] = b[k] - s;
-      }
-      part[h][0] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
-    });
-    rr = total(0);
-  } else {
-    std::copy(b, b + n, r);
-  }
-  // z = M^-1 r = s^2 (L_f L_f^T)^-1 r (L_f = s L, make_single_copy), with r scaled by a power of
-  // two (exact) to a norm near 1, so that no float under- or overflows whatever the units;
-  // part[h] = {r . z, z . q} per half
-  auto precondition = [&](double norm) {
-    const int e = std::ilogb(norm);
-    const double down = std::ldexp(1.0, -e), up = std::ldexp(1.0, e + 2 * factor_exp);
-    float* y = wf.y.data();
-    halves([&](std::size_t, std::size_t lo, std::size_t hi) {
-      for (std::size_t k = lo; k < hi; ++k) y[k] = static_cast<float>(r[k] * down);
-    });
+  while (!done) {
+    if (iterations == kMaxIterations || !std::isfinite(rr_out))
+      throw std::runtime_error(
+          "pfv: the mixed-precision pressure solve did not converge (relative residual " +
+          std::to_string(std::sqrt(rr_out / bnorm2)) + " after " + std::to_string(iterations) +
+          " iterations, fluid.solve_tolerance " + std::to_string(solve_tol) +
+          "); use fluid.factor_precision = \"double\"");
+    // z = M^-1 r = 2^(2 factor_exp) (L_f L_f^T)^-1 r
     back_substitute(wf, lx_f.data(), inv_diag_f.data(), static_cast<double*>(nullptr));
-    halves([&](std::size_t h, std::size_t lo, std::size_t hi) {
-      for (std::size_t k = lo; k < hi; ++k) z[k] = static_cast<double>(y[k]) * up;
-      part[h][0] = sum4(lo, hi, [&](std::size_t k) { return r[k] * z[k]; });
-      part[h][1] = sum4(lo, hi, [&](std::size_t k) { return z[k] * q[k]; });
-    });
-  };
-  if (rr > target2) {
-    precondition(std::sqrt(rr));
-    double rz = total(0);
-    std::copy(z, z + n, d);
-    while (true) {
-      if (iterations == kMaxIterations || !std::isfinite(rr))
-        throw std::runtime_error(
-            "pfv: the mixed-precision pressure solve did not converge (relative residual " +
-            std::to_string(std::sqrt(rr / bb)) + " after " + std::to_string(iterations) +
-            " iterations, fluid.solve_tolerance " + std::to_string(solve_tol) +
-            "); use fluid.factor_precision = \"double\"");
-      halves([&](std::size_t h, std::size_t lo, std::size_t hi) {
+    const double up = std::ldexp(1.0, std::ilogb(std::sqrt(rr_out)) + 2 * factor_exp);
+    const bool first = iterations == 0;
+    two_way_phases(two, [&](const Phases& ph) {
+      ph([&](int h) {
+        const auto [lo, hi] = range(h);
+        for (std::size_t k = lo; k < hi; ++k) z[k] = static_cast<double>(y[k]) * up;
+        s_rz[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * z[k]; });
+        s_zq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return z[k] * q[k]; });
+      });
+      const double rz = sum(s_rz);
+      const double beta = first ? 0.0 : -alpha_prev * sum(s_zq) / rz_prev;
+      ph([&](int h) {
+        const auto [lo, hi] = range(h);
+        for (std::size_t k = lo; k < hi; ++k) d[k] = z[k] + beta * d[k];
+      });
+      ph([&](int h) {
+        const auto [lo, hi] = range(h);
         for (std::size_t k = lo; k < hi; ++k) {
           double s = 0.0;
           for (int e = rp[k]; e < rp[k + 1]; ++e) s += rv[e] * d[rc[e]];
           q[k] = s;
         }
-        part[h][0] = sum4(lo, hi, [&](std::size_t k) { return d[k] * q[k]; });
+        s_dq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return d[k] * q[k]; });
       });
-      const double dq = total(0);
-      if (!(dq > 0.0))
-        throw std::runtime_error("pfv: the mixed-precision pressure solve broke down (d . A d = " + std::to_string(dq) +
-                                 "); use fluid.factor_precision = \"double\"");
+      const double dq = sum(s_dq);
+      if (!(dq > 0.0)) {
+        if (ph.me == 0) {
+          broke = true;
+          dq_out = dq;
+        }
+        return;
+      }
       const double alpha = rz / dq;
-      halves([&](std::size_t h, std::size_t lo, std::size_t hi) {
+      ph([&](int h) {
+        const auto [lo, hi] = range(h);
         for (std::size_t k = lo; k < hi; ++k) {
           x[k] += alpha * d[k];
           r[k] -= alpha * q[k];
         }
-        part[h][0] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
+        s_rr[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
       });
-      rr = total(0);
-      ++iterations;
-      if (rr <= target2) break;
-      precondition(std::sqrt(rr));
-      const double rz_new = total(0);
-      const double beta = -alpha * total(1) / rz;
-      rz = rz_new;
-      halves([&](std::size_t, std::size_t lo, std::size_t hi) {
-        for (std::size_t k = lo; k < hi; ++k) d[k] = z[k] + beta * d[k];
-      });
-    }
+      const double rr = sum(s_rr);
+      const bool met = rr <= target2;
+      if (met) ph(scatter);
+      else if (std::isfinite(rr)) ph([&](int h) { to_float(h, rr); });
+      if (ph.me == 0) {
+        done = met;
+        rr_out = rr;
+        rz_prev = rz;
+        alpha_prev = alpha;
+      }
+    });
+    if (broke)
+      throw std::runtime_error("pfv: the mixed-precision pressure solve broke down (d . A d = " +
+                               std::to_string(dq_out) + "); use fluid.factor_precision = \"double\"");
+    ++iterations;
   }
-  halves([&](std::size_t, std::size_t lo, std::size_t hi) {
-    for (std::size_t k = lo; k < hi; ++k) p[static_cast<std::size_t>(pp[k])] = x[k];
-  });
   for (const int c : top_pores) p[static_cast<std::size_t>(c)] = 0.0;
 }
 
