@@ -856,7 +856,11 @@ void PressureSolver::Impl::back_substitute(double* p) {
   const auto s0 = static_cast<std::size_t>(split);
   for (std::size_t k = s0; k < n; ++k) y[k] -= acc[0][k - s0] + acc[1][k - s0];
   if (dense_root) {
-    root_solve(threads > 1, p);
+    // The root runs on one thread. On two, its column blocks need 4 barriers each (44 per solve
+    // on the paper layer), and under the passive wait policy that the program sets (app/main.cpp)
+    // every barrier puts a thread to sleep and wakes it: 2.9 -> 1.6 s of solves in a two-level
+    // inject of the paper layer on two threads (load 2.7, 2026-12-24; docs/benchmarks.md).
+    root_solve(false, p);
   } else {
     forward_supernodes(*L, inv_diag.data(), top_begin, ns, static_cast<int>(n), y.data(), nullptr, gather.data());
     backward_supernodes(*L, inv_diag.data(), top_begin, ns, y.data(), gather.data(), dots.data(), pore_perm.data(), p);
