@@ -928,7 +928,11 @@ void PressureSolver::Impl::back_substitute(SolveWork<T>& w, const T* lx, const T
   const auto s0 = static_cast<std::size_t>(split);
   for (std::size_t k = s0; k < n; ++k) y[k] -= w.acc[0][k - s0] + w.acc[1][k - s0];
   if (dense_root) {
-    root_solve(w, lx, idiag, threads > 1, p);
+    // The root runs on one thread. On two, its column blocks need 4 barriers each (44 per solve
+    // on the paper layer), and under the passive wait policy that the program sets (app/main.cpp)
+    // every barrier puts a thread to sleep and wakes it: 2.9 -> 1.6 s of solves in a two-level
+    // inject of the paper layer on two threads (load 2.7, 2026-12-24; docs/benchmarks.md).
+    root_solve(w, lx, idiag, false, p);
   } else {
     forward_supernodes(*L, lx, idiag, top_begin, ns, static_cast<int>(n), y, static_cast<T*>(nullptr), w.gather.data());
     backward_supernodes(*L, lx, idiag, top_begin, ns, y, w.gather.data(), w.dots.data(), pore_perm.data(), p);
@@ -1060,40 +1064,18 @@ void PressureSolver::Impl::make_single_copy() {
 
 namespace {
 
-/// The phases of a job on a team of two threads, or on one: phase(f) runs f(half) for this
-/// thread's half then waits for the other, or runs f(0) then f(1). The code between phases runs on
-/// both threads alike (the same arithmetic on the same sums), so it takes the same branches.
+/// The phases of the vector work of the mixed solve: phase(f) runs f(0) then f(1) over two fixed
+/// halves of the unknowns. They run on the calling thread: on two threads each phase would end in a
+/// barrier, and under the passive wait policy (app/main.cpp) a barrier puts a thread to sleep and
+/// wakes it; measured (bench pfv deposit_5000 --redraw 0.01, two threads, load 2.4-2.7): solve
+/// 0.99-1.15 ms with the phases on two threads, 0.86-0.99 ms on one.
 struct Phases {
-  bool team = false;
-  int me = 0;
   template <typename F>
   void operator()(F&& f) const {
-    if (team) {
-      f(me);
-#pragma omp barrier
-    } else {
-      f(0);
-      f(1);
-    }
+    f(0);
+    f(1);
   }
 };
-
-/// body(phases) on two threads when `parallel` and the runtime grants them, else on one.
-template <typename Body>
-void two_way_phases(bool parallel, Body&& body) {
-  if (parallel) {
-#pragma omp parallel num_threads(2)
-    {
-      if (omp_get_num_threads() == 2) {
-        body(Phases{true, omp_get_thread_num()});
-      } else {
-        body(Phases{});
-      }
-    }
-  } else {
-    body(Phases{});
-  }
-}
 
 }  // namespace
 
@@ -1102,16 +1084,14 @@ void two_way_phases(bool parallel, Body&& body) {
 // solution). Stops when the recursive double residual ||b - A x||_2 <= solve_tol ||b||_2; b = 0
 // gives x = 0 at once. The preconditioner is applied in rounded arithmetic, so beta is the
 // flexible (Polak-Ribiere) one, z_k+1 . (r_k+1 - r_k) / z_k . r_k. Every loop runs over two fixed
-// halves of the unknowns and every sum adds the halves' partial sums in a fixed order: the result
-// does not depend on the thread count. With two threads, the work before the first
-// preconditioning and the work between two are each one parallel region (phases separated by
-// barriers), each partial sum in its own slot, written once per region.
+// halves of the unknowns and every sum adds the halves' partial sums in a fixed order, on the
+// calling thread (Phases); the back-substitution's two halves of the elimination tree run on two
+// threads when allowed, with the same arithmetic: the result does not depend on the thread count.
 void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const std::vector<double>& rate,
                                        std::vector<double>& p) {
   constexpr int kMaxIterations = 50;
   const std::size_t n = pore_of.size();
   const int* pp = pore_perm.data();
-  const bool two = threads > 1;
   double* b = cg_b.data();
   double* x = cg_x.data();
   double* r = cg_r.data();
@@ -1140,11 +1120,11 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     const auto [lo, hi] = range(h);
     for (std::size_t k = lo; k < hi; ++k) p[static_cast<std::size_t>(pp[k])] = x[k];
   };
-  // shared results, written by thread 0 (or the one thread) after the last phase of a region
+  // results of the phases read after them
   bool zero = false, done = false, broke = false;
   double rr_out = 0.0, rz_prev = 0.0, alpha_prev = 0.0, dq_out = 0.0, bnorm2 = 0.0, target2 = 0.0;
   iterations = 0;
-  two_way_phases(two, [&](const Phases& ph) {
+  [&](const Phases& ph) {
     ph([&](int h) {
       const auto [lo, hi] = range(h);
       bool nz = false;
@@ -1162,7 +1142,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     const double t2 = t * t;
     double rr = bb;
     if (bb == 0.0) {
-      if (ph.me == 0) zero = true;
+      zero = true;
       return;
     }
     if (nonzero[0] || nonzero[1]) {
@@ -1185,13 +1165,13 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     const bool met = rr <= t2;
     if (met) ph(scatter);
     else ph([&](int h) { to_float(h, rr); });
-    if (ph.me == 0) {
+    {
       done = met;
       rr_out = rr;
       bnorm2 = bb;
       target2 = t2;
     }
-  });
+  }(Phases{});
   if (zero) {
     std::fill(p.begin(), p.end(), 0.0);
     return;
@@ -1207,7 +1187,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     back_substitute(wf, lx_f.data(), inv_diag_f.data(), static_cast<double*>(nullptr));
     const double up = std::ldexp(1.0, std::ilogb(std::sqrt(rr_out)) + 2 * factor_exp);
     const bool first = iterations == 0;
-    two_way_phases(two, [&](const Phases& ph) {
+    [&](const Phases& ph) {
       ph([&](int h) {
         const auto [lo, hi] = range(h);
         for (std::size_t k = lo; k < hi; ++k) z[k] = static_cast<double>(y[k]) * up;
@@ -1231,7 +1211,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
       });
       const double dq = sum(s_dq);
       if (!(dq > 0.0)) {
-        if (ph.me == 0) {
+        {
           broke = true;
           dq_out = dq;
         }
@@ -1250,13 +1230,13 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
       const bool met = rr <= target2;
       if (met) ph(scatter);
       else if (std::isfinite(rr)) ph([&](int h) { to_float(h, rr); });
-      if (ph.me == 0) {
+      {
         done = met;
         rr_out = rr;
         rz_prev = rz;
         alpha_prev = alpha;
       }
-    });
+    }(Phases{});
     if (broke)
       throw std::runtime_error("pfv: the mixed-precision pressure solve broke down (d . A d = " +
                                std::to_string(dq_out) + "); use fluid.factor_precision = \"double\"");
