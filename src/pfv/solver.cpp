@@ -1081,8 +1081,9 @@ struct Phases {
 
 // Conjugate gradient on P A P^T x = b in double, preconditioned by the float factor
 // (M = L_f L_f^T, applied by the float back-substitution), from x0 = the pressures in p (the last
-// solution). Stops when the recursive double residual ||b - A x||_2 <= solve_tol ||b||_2; b = 0
-// gives x = 0 at once. The preconditioner is applied in rounded arithmetic, so beta is the
+// solution). Stops when the recursive double residual r = b - A x has ||r||_2 <= solve_tol ||b||_2
+// and |sum_i r_i| (the global mass balance) <= solve_tol max(|sum Q|, |sum dV/dt|, 1e-4 ||b||_2);
+// b = 0 gives x = 0 at once. The preconditioner is applied in rounded arithmetic, so beta is the
 // flexible (Polak-Ribiere) one, z_k+1 . (r_k+1 - r_k) / z_k . r_k. Every loop runs over two fixed
 // halves of the unknowns and every sum adds the halves' partial sums in a fixed order, on the
 // calling thread (Phases); the back-substitution's two halves of the elimination tree run on two
@@ -1103,7 +1104,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   const int* rc = fr_col.data();
   const double* rv = fr_val.data();
   using Pair = std::array<double, 2>;
-  Pair s_bb{}, s_rr{}, s_rz{}, s_zq{}, s_dq{};
+  Pair s_bb{}, s_rr{}, s_rz{}, s_zq{}, s_dq{}, s_src{}, s_rate{}, s_r{};
   std::array<bool, 2> nonzero{};
   auto range = [n](int h) {
     return std::pair<std::size_t, std::size_t>{h == 0 ? 0 : n / 2, h == 0 ? n / 2 : n};
@@ -1123,6 +1124,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   // results of the phases read after them
   bool zero = false, done = false, broke = false;
   double rr_out = 0.0, rz_prev = 0.0, alpha_prev = 0.0, dq_out = 0.0, bnorm2 = 0.0, target2 = 0.0;
+  double mass_target = 0.0;  // bound of |sum_i r_i| (see below)
   iterations = 0;
   [&](const Phases& ph) {
     ph([&](int h) {
@@ -1135,11 +1137,19 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
         nz = nz || x[k] != 0.0;
       }
       s_bb[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return b[k] * b[k]; });
+      s_src[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return source[static_cast<std::size_t>(pp[k])]; });
+      s_rate[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return rate[static_cast<std::size_t>(pp[k])]; });
       nonzero[static_cast<std::size_t>(h)] = nz;
     });
     const double bb = sum(s_bb);
     const double t = solve_tol * std::sqrt(bb);
     const double t2 = t * t;
+    // The global mass balance: sum_i r_i = injected - outflow - sum dV/dt (the interior fluxes
+    // cancel), which the 2-norm rule does not bound when the volume rates, large pore by pore,
+    // nearly cancel in the sum (walled box, tol 1e-5: 8e-3 of the injected flux). So also
+    // |sum_i r_i| <= tol max(|sum Q_i|, |sum dV_i/dt|, 1e-4 ||b||_2), the last a floor that the
+    // double CG always reaches.
+    const double mt = solve_tol * std::max({std::abs(sum(s_src)), std::abs(sum(s_rate)), 1e-4 * std::sqrt(bb)});
     double rr = bb;
     if (bb == 0.0) {
       zero = true;
@@ -1154,15 +1164,17 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
           r[k] = b[k] - s;
         }
         s_rr[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
+        s_r[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k]; });
       });
       rr = sum(s_rr);
     } else {
       ph([&](int h) {
         const auto [lo, hi] = range(h);
         std::copy(b + lo, b + hi, r + lo);
+        s_r[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k]; });
       });
     }
-    const bool met = rr <= t2;
+    const bool met = rr <= t2 && std::abs(sum(s_r)) <= mt;
     if (met) ph(scatter);
     else ph([&](int h) { to_float(h, rr); });
     {
@@ -1170,6 +1182,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
       rr_out = rr;
       bnorm2 = bb;
       target2 = t2;
+      mass_target = mt;
     }
   }(Phases{});
   if (zero) {
@@ -1225,9 +1238,10 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
           r[k] -= alpha * q[k];
         }
         s_rr[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
+        s_r[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k]; });
       });
       const double rr = sum(s_rr);
-      const bool met = rr <= target2;
+      const bool met = rr <= target2 && std::abs(sum(s_r)) <= mass_target;
       if (met) ph(scatter);
       else if (std::isfinite(rr)) ph([&](int h) { to_float(h, rr); });
       {

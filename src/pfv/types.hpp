@@ -86,7 +86,8 @@ struct FlowParams {
   /// round-off; it changes only the fill and the time. Default 0.05: see docs/pfv.md.
   double ordering_reuse = 0.05;
   FactorPrecision factor_precision = FactorPrecision::single;
-  /// FactorPrecision::single: relative residual ||b - A p||_2 / ||b||_2 at which the solve stops.
+  /// FactorPrecision::single: a solve stops when ||b - A p||_2 <= tol ||b||_2 and the global mass
+  /// balance |sum_i (b - A p)_i| <= tol max(|sum Q_i|, |sum dV_i/dt|, 1e-4 ||b||_2).
   double solve_tolerance = 1e-6;
   double pcg_tolerance = 1e-10;  ///< relative residual of the PCG option
   int pcg_max_iterations = 20000;

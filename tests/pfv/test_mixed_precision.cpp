@@ -1,6 +1,6 @@
 // The mixed-precision pressure solve (fluid.factor_precision = "single"): a float copy of the
 // CHOLMOD factor preconditions a conjugate gradient in double, warm-started from the last
-// pressure, stopped at ||b - A p||_2 <= solve_tolerance ||b||_2. Checked against the double
+// pressure, stopped at ||b - A p||_2 <= solve_tolerance ||b||_2 (and the global mass balance). Checked against the double
 // factor's direct solve on the paper packing (studies/data/deposit_5000.csv, 30,552 pores) and on
 // a lattice with conductances over six decades.
 #include <fmt/format.h>
@@ -26,7 +26,7 @@ const std::string kPacking = FLUIDIZE_SOURCE_DIR "/studies/data/deposit_5000.csv
 
 /// (A p)_i = sum over the throats of pore i of g (p_i - p_j), for every pore (the p = 0 pores'
 /// entries are not equations: callers skip them).
-std::vector<double> apply(const PoreNetwork& net, const std::vector<double>& p) {
+std::vector<double> matvec(const PoreNetwork& net, const std::vector<double>& p) {
   std::vector<double> out(p.size(), 0.0);
   for (std::size_t t = 0; t < net.throat_pores.size(); ++t) {
     const auto i = static_cast<std::size_t>(net.throat_pores[t][0]);
@@ -44,6 +44,15 @@ double norm2(const std::vector<double>& v) {
   return std::sqrt(s);
 }
 
+/// ||A p||_2 over the free pores: the norm of the right-hand side p solves
+double rhs_norm(const PoreNetwork& net, const std::vector<double>& p) {
+  const auto b = matvec(net, p);
+  double s = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i)
+    if (net.pore_kind[i] != 2) s += b[i] * b[i];
+  return std::sqrt(s);
+}
+
 /// ||a - b||_2 / ||b||_2
 double rel_diff(const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0.0, n = 0.0;
@@ -57,7 +66,7 @@ double rel_diff(const std::vector<double>& a, const std::vector<double>& b) {
 /// Relative residual ||A p - b|| / ||b|| over the free pores, with b = A p_ref (p_ref the double
 /// factor's direct solution, whose own relative residual is round-off, ~1e-15).
 double rel_residual(const PoreNetwork& net, const std::vector<double>& p, const std::vector<double>& p_ref) {
-  const auto ap = apply(net, p), b = apply(net, p_ref);
+  const auto ap = matvec(net, p), b = matvec(net, p_ref);
   double r = 0.0, n = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (net.pore_kind[i] == 2) continue;
@@ -105,10 +114,14 @@ TEST(MixedPrecision, ColdAndWarmSolvesMatchTheDoubleFactor) {
     Rng rng(11);
     // the error of an iterate is bounded by its residual times the condition number, but the
     // residual left is in the pores whose pressure it hardly moves: measured on this packing, a
-    // relative difference <= 3e-11 at tol = 1e-6 and <= 3.3e-13 at 1e-10
+    // relative difference <= 3.3e-10 at tol = 1e-6 (solve 4: one iteration, residual 8.6e-7) and
+    // <= 3.3e-13 at 1e-10
     const double bound = 1e-8;
-    for (int solve = 0; solve < 4; ++solve) {
-      if (solve > 0) c.perturb(1e-2, rng);
+    // solve 0 from x0 = 0 (after a remesh), 1-3 after 1 % changes of the velocities, 4 after a
+    // change as large as the velocities (the right-hand side moves by a large fraction of its
+    // norm: one iteration then leaves the largest residual of the sequence, 8.6e-7 at 1e-6)
+    for (int solve = 0; solve < 5; ++solve) {
+      if (solve > 0) c.perturb(solve < 4 ? 1e-2 : 1.0, rng);
       for (FlowSolver* f : {&ref, &mixed}) {
         f->set_velocities(c.v);
         f->solve();
@@ -125,7 +138,13 @@ TEST(MixedPrecision, ColdAndWarmSolvesMatchTheDoubleFactor) {
       // the stopping rule holds for the true residual (the CG's recursive one, to round-off)
       EXPECT_LE(res, tol * (1.0 + 1e-3)) << "||b - A p|| / ||b|| <= tol = " << tol << ", solve " << solve;
       EXPECT_GE(it, 1) << "a changed right-hand side takes at least one iteration";
-      if (solve > 0) {
+      // the global mass balance: sum of the residual = injected - outflow - sum dV/dt
+      const MassBalance mb = mixed.global_balance();
+      const double imbalance = std::abs(mb.injected - mb.outflow_top - mb.volume_rate);
+      const double scale = std::max({std::abs(mb.injected), std::abs(mb.volume_rate), 1e-4 * rhs_norm(mixed.network(), pr)});
+      EXPECT_LE(imbalance, tol * scale * (1.0 + 1e-3))
+          << "|injected - outflow - sum dV/dt| <= tol max(|injected|, |sum dV/dt|, 1e-4 ||b||), solve " << solve;
+      if (solve > 0 && solve < 4) {
         // what makes it pay: from the last pressure, velocities changed by 1 % take one or two
         // passes of the float factor (measured: 1 at the default tolerance, 2 at 1e-10)
         EXPECT_LE(it, tol >= 1e-7 ? 1 : 2) << "warm start after a 1 % change of the velocities, tol " << tol;
