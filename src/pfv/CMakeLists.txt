@@ -9,11 +9,17 @@ find_path(FLUIDIZE_CHOLMOD_INCLUDE cholmod.h PATHS /usr/include/suitesparse REQU
 # METIS (Debian libmetis-dev) orders the pore graph for CHOLMOD (solver.cpp)
 find_library(FLUIDIZE_METIS_LIB metis REQUIRED)
 find_path(FLUIDIZE_METIS_INCLUDE metis.h REQUIRED)
+# BLAS/LAPACK (Debian's OpenBLAS behind libblas.so.3/liblapack.so.3, as CHOLMOD's) for the
+# supernodal numeric factorization (factor.cpp)
+find_library(FLUIDIZE_BLAS_LIB blas REQUIRED)
+find_library(FLUIDIZE_LAPACK_LIB lapack REQUIRED)
 
 add_library(fluidize_pfv
   flow.cpp
   params.cpp
   geometry.cpp
+  factor.cpp
+  ordering.cpp
   solver.cpp
   tessellation.cpp
   triangulation.cpp
@@ -22,7 +28,7 @@ target_include_directories(fluidize_pfv PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
 target_include_directories(fluidize_pfv SYSTEM PRIVATE ${FLUIDIZE_CHOLMOD_INCLUDE} ${FLUIDIZE_METIS_INCLUDE})
 target_link_libraries(fluidize_pfv
   PUBLIC fluidize_core
-  PRIVATE fluidize_analytic CGAL::CGAL ${FLUIDIZE_CHOLMOD_LIB} ${FLUIDIZE_METIS_LIB} OpenMP::OpenMP_CXX fluidize_warnings)
+  PRIVATE fluidize_analytic CGAL::CGAL ${FLUIDIZE_CHOLMOD_LIB} ${FLUIDIZE_METIS_LIB} ${FLUIDIZE_LAPACK_LIB} ${FLUIDIZE_BLAS_LIB} OpenMP::OpenMP_CXX fluidize_warnings)
 # CGAL headers trip the project's strict warnings; keep them quiet in that one file.
 set_source_files_properties(triangulation.cpp PROPERTIES COMPILE_OPTIONS
   "-Wno-conversion;-Wno-old-style-cast;-Wno-shadow;-Wno-cast-align;-Wno-pedantic")

@@ -297,7 +297,9 @@ FlowMesh FlowSolver::build(std::span<const Vec3> centers, std::span<const double
   const double c2 = cpu_now();
   if (m.has_restored) st.solver.restore_ordering(m.restored.permutation, m.restored.fresh_fill);
   params.threads = m.params.threads;  // the factor's solves run on the solver's threads
-  st.solver.setup(st.geo, params, m.meshed && !m.has_restored ? &m.solver : nullptr);
+  // the numeric factorization on the build's threads (a background build: one; the factor is the
+  // same for any count)
+  st.solver.setup(st.geo, params, m.meshed && !m.has_restored ? &m.solver : nullptr, geometry_threads);
   tm.factorize_s = seconds_since(t2);
   tm.factorize_cpu_s = cpu_now() - c2;
   tm.analyse_cpu_s = st.solver.analyse_cpu_s();

@@ -124,8 +124,8 @@ class FlowSolver {
   /// bit for bit. What build() makes is a function of its arguments, of params() (the ghost band
   /// as widened so far) and of the current mesh's factor ordering (FlowParams::ordering_reuse),
   /// or of a restore_ordering() not yet committed. `geometry_threads` > 0 caps the OpenMP
-  /// threads of the geometry (the result does not depend on it); the factor keeps params().threads
-  /// for its solves.
+  /// threads of the geometry and of the numeric factorization (the result does not depend on
+  /// it); the factor keeps params().threads for its solves.
   /// Thread safety: build() only reads this object's parameters and the current factor's
   /// ordering memory, so it may run on another thread while this thread calls set_velocities(),
   /// solve(), compute_forces(), set_injection() and the const accessors; not concurrently with

@@ -5,50 +5,25 @@
 
 #include <cholmod.h>
 #include <dlfcn.h>
-#include <metis.h>
-#include <pthread.h>
 
-#include <csignal>
 #include <omp.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdlib>
 #include <ctime>
+#include <string>
 #include <utility>
 #include <stdexcept>
 #include <unordered_map>
 
+#include "pfv/factor.hpp"
+#include "pfv/ordering.hpp"
 #include "pfv/two_way.hpp"
 
 namespace fluidize::pfv::detail {
-
-namespace {
-
-/// Blocks SIGINT and SIGTERM in the calling thread and keeps their dispositions; restores both.
-struct SignalsHeld {
-  sigset_t old_mask{};
-  struct sigaction old_int {}, old_term {};
-  SignalsHeld() {
-    sigset_t s;
-    sigemptyset(&s);
-    sigaddset(&s, SIGINT);
-    sigaddset(&s, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &s, &old_mask);
-    sigaction(SIGINT, nullptr, &old_int);
-    sigaction(SIGTERM, nullptr, &old_term);
-  }
-  ~SignalsHeld() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-    pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
-  }
-  SignalsHeld(const SignalsHeld&) = delete;
-  SignalsHeld& operator=(const SignalsHeld&) = delete;
-};
-
-}  // namespace
 
 namespace {
 
@@ -216,7 +191,8 @@ double PressureSolver::factor_nnz() const {
   return static_cast<double>(impl_->L->is_super ? impl_->L->xsize : impl_->L->nzmax);
 }
 
-void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const PressureSolver* previous) {
+void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const PressureSolver* previous,
+                           int factor_threads) {
   Impl& m = *impl_;
   const Impl* prev = previous && previous != this ? previous->impl_.get() : nullptr;
   if (prev) m.fresh_fill = prev->fresh_fill;  // carried over while the ordering is reused
@@ -416,34 +392,24 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     // CHOLMOD_METIS so that its refinement passes can be set: 1 pass instead of METIS's default
     // 10 cuts the ordering time by about a quarter with the same fill on the paper packing
     // (2.34 M vs 2.36 M entries of L; docs/pfv.md). METIS is deterministic for a fixed seed.
-    std::vector<idx_t> ptr(nu + 1, 0), adj;
-    adj.reserve(m.col.size());
+    Graph g;
+    g.ptr.assign(nu + 1, 0);
+    g.adj.reserve(m.col.size());
     for (std::size_t i = 0; i < nu; ++i) {
       for (int q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q)
-        if (m.col[static_cast<std::size_t>(q)] != static_cast<int>(i)) adj.push_back(m.col[static_cast<std::size_t>(q)]);
-      ptr[i + 1] = static_cast<idx_t>(adj.size());
+        if (m.col[static_cast<std::size_t>(q)] != static_cast<int>(i)) g.adj.push_back(m.col[static_cast<std::size_t>(q)]);
+      g.ptr[i + 1] = static_cast<int>(g.adj.size());
     }
-    static_assert(sizeof(idx_t) == sizeof(int), "CHOLMOD's int permutation takes METIS's idx_t");
-    idx_t options[METIS_NOPTIONS];
-    METIS_SetDefaultOptions(options);
-    options[METIS_OPTION_NITER] = 1;
-    idx_t nv = static_cast<idx_t>(nu);
-    std::vector<idx_t> perm(nu), iperm(nu);
-    int status = METIS_OK;
-    {
-      // GKlib (inside METIS) installs its own SIGTERM handler and longjmps out of whatever the
-      // thread is doing when it fires (a run deadlocked in free()); SIGINT and SIGTERM wait
-      // until METIS returns, and the program's own handlers are put back after it.
-      const SignalsHeld held;
-      status = METIS_NodeND(&nv, ptr.data(), adj.data(), nullptr, options, perm.data(), iperm.data());
-    }
-    if (status != METIS_OK) {
+    std::vector<int> perm;
+    try {
+      perm = metis_order(g, 1);
+    } catch (...) {
       cholmod_free_sparse(&A, &m.cc);
-      throw std::runtime_error("pfv: METIS ordering failed");
+      throw;
     }
     m.cc.nmethods = 1;
     m.cc.method[0].ordering = CHOLMOD_GIVEN;
-    m.L = cholmod_analyze_p(A, perm.data(), nullptr, 0, &m.cc);
+    m.L = cholmod_analyze_p(A, const_cast<int*>(perm.data()), nullptr, 0, &m.cc);
   }
   m.analyse_cpu_s = static_cast<double>(std::clock()) / CLOCKS_PER_SEC - c0;
   m.stats.fresh_cpu_s = static_cast<double>(std::clock()) / CLOCKS_PER_SEC - c_order;
@@ -458,10 +424,36 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
       throw std::runtime_error("checkpoint: CHOLMOD changed the kept ordering");
     }
   }
-  cholmod_factorize(A, m.L, &m.cc);
-  cholmod_free_sparse(&A, &m.cc);
-  if (m.cc.status != CHOLMOD_OK)
-    throw std::runtime_error("pfv: CHOLMOD factorization failed (matrix not positive definite)");
+  // FLUIDIZE_CHOLMOD_FACTORIZE=1 (benchmarks only: A/B against CHOLMOD's numeric factorization)
+  static const bool cholmod_numeric = [] {
+    const char* e = std::getenv("FLUIDIZE_CHOLMOD_FACTORIZE");
+    return e && std::string(e) == "1";
+  }();
+  if (!cholmod_numeric && m.L->is_super) {
+    // our supernodal numeric factorization on CHOLMOD's symbolic factor (factor.cpp): the two
+    // subtree groups of the elimination tree on two threads, the same factor for 1 and 2
+    cholmod_free_sparse(&A, &m.cc);
+    if (!cholmod_change_factor(CHOLMOD_REAL, true, true, true, true, m.L, &m.cc) || !m.L->x)
+      throw std::runtime_error("pfv: CHOLMOD could not allocate the factor");
+    SupernodalPattern pat;
+    pat.n = static_cast<int>(nu);
+    pat.nsuper = static_cast<int>(m.L->nsuper);
+    pat.super = static_cast<const int*>(m.L->super);
+    pat.pi = static_cast<const int*>(m.L->pi);
+    pat.px = static_cast<const int*>(m.L->px);
+    pat.s_rows = static_cast<const int*>(m.L->s);
+    pat.perm = static_cast<const int*>(m.L->Perm);
+    const SymmetricCsr csr{m.row_ptr.data(), m.col.data(), m.val.data()};
+    const int bad = factorize_supernodal(pat, csr, split_tree(pat), factor_threads > 0 ? factor_threads : m.threads,
+                                         static_cast<double*>(m.L->x));
+    if (bad >= 0) throw std::runtime_error("pfv: factorization failed (matrix not positive definite)");
+    m.L->minor = nu;
+  } else {
+    cholmod_factorize(A, m.L, &m.cc);
+    cholmod_free_sparse(&A, &m.cc);
+    if (m.cc.status != CHOLMOD_OK)
+      throw std::runtime_error("pfv: CHOLMOD factorization failed (matrix not positive definite)");
+  }
   {
     const auto* perm = static_cast<const int*>(m.L->Perm);
     m.pore_perm.resize(nu);

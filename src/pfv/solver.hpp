@@ -33,7 +33,10 @@ class PressureSolver {
   /// the factor of the last mesh, whose ordering FlowParams::ordering_reuse maps onto this one
   /// (only read, so it may be solving on another thread meanwhile); nullptr for none. Each
   /// solver has its own cholmod_common: two solvers may be set up or solved on two threads.
-  void setup(const Geometry& geo, const FlowParams& params, const PressureSolver* previous);
+  /// `factor_threads`: threads of the numeric factorization (1 or 2; 0: FlowParams::threads);
+  /// the factor is the same for any count.
+  void setup(const Geometry& geo, const FlowParams& params, const PressureSolver* previous,
+             int factor_threads = 0);
   /// p (size = pores) from the sources and volume rates per pore; p = 0 in top pores.
   void solve(const std::vector<double>& source, const std::vector<double>& rate,
              std::vector<double>& p);

@@ -1,0 +1,186 @@
+// The remesh's numeric factorization (src/pfv/factor.cpp): our supernodal LL^T on CHOLMOD's
+// symbolic factor against cholmod_factorize on the same symbolic factor, and its two-thread
+// split of the elimination tree against one thread.
+#include <gtest/gtest.h>
+
+#include <cholmod.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "core/rng.hpp"
+#include "pfv/factor.hpp"
+#include "pfv/ordering.hpp"
+
+namespace fluidize::pfv::detail {
+namespace {
+
+/// The pore-like test matrix: a 7-point nx*ny*nz grid graph with conductances spread over six
+/// decades (log-uniform), held at p = 0 through the top layer (the diagonal keeps those
+/// conductances), as full symmetric CSR rows in grid order.
+struct GridMatrix {
+  int n = 0;
+  std::vector<int> row_ptr, col;
+  std::vector<double> val;
+  Graph graph;
+};
+
+GridMatrix grid_matrix(int nx, int ny, int nz, std::uint64_t seed) {
+  GridMatrix g;
+  g.n = nx * ny * nz;
+  auto id = [&](int i, int j, int k) { return (k * ny + j) * nx + i; };
+  Rng rng(seed);
+  std::vector<std::vector<std::pair<int, double>>> rows(static_cast<std::size_t>(g.n));
+  std::vector<double> diag(static_cast<std::size_t>(g.n), 0.0);
+  auto cond = [&] { return std::pow(10.0, rng.uniform(-6.0, 0.0)); };
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const int a = id(i, j, k);
+        const int nb[3] = {i + 1 < nx ? id(i + 1, j, k) : -1, j + 1 < ny ? id(i, j + 1, k) : -1,
+                           k + 1 < nz ? id(i, j, k + 1) : -1};
+        for (int b : nb) {
+          if (b < 0) continue;
+          const double c = cond();
+          rows[static_cast<std::size_t>(a)].emplace_back(b, -c);
+          rows[static_cast<std::size_t>(b)].emplace_back(a, -c);
+          diag[static_cast<std::size_t>(a)] += c;
+          diag[static_cast<std::size_t>(b)] += c;
+        }
+        if (j == ny - 1) diag[static_cast<std::size_t>(a)] += cond();  // throat to a p = 0 pore
+      }
+  g.row_ptr.push_back(0);
+  g.graph.ptr.push_back(0);
+  for (int a = 0; a < g.n; ++a) {
+    g.col.push_back(a);
+    g.val.push_back(diag[static_cast<std::size_t>(a)]);
+    for (const auto& [b, v] : rows[static_cast<std::size_t>(a)]) {
+      g.col.push_back(b);
+      g.val.push_back(v);
+      g.graph.adj.push_back(b);
+    }
+    g.row_ptr.push_back(static_cast<int>(g.col.size()));
+    g.graph.ptr.push_back(static_cast<int>(g.graph.adj.size()));
+  }
+  return g;
+}
+
+/// The upper triangle of the CSR rows as a CHOLMOD CSC matrix (column j: rows i <= j).
+cholmod_sparse* upper(const GridMatrix& g, cholmod_common* cc) {
+  std::size_t nnz = 0;
+  for (int j = 0; j < g.n; ++j)
+    for (int q = g.row_ptr[static_cast<std::size_t>(j)]; q < g.row_ptr[static_cast<std::size_t>(j) + 1]; ++q)
+      if (g.col[static_cast<std::size_t>(q)] <= j) ++nnz;
+  cholmod_sparse* A = cholmod_allocate_sparse(static_cast<std::size_t>(g.n), static_cast<std::size_t>(g.n), nnz, 1, 1, 1,
+                                              CHOLMOD_REAL, cc);
+  auto* Ap = static_cast<int*>(A->p);
+  auto* Ai = static_cast<int*>(A->i);
+  auto* Ax = static_cast<double*>(A->x);
+  int pos = 0;
+  for (int j = 0; j < g.n; ++j) {
+    Ap[j] = pos;
+    std::vector<std::pair<int, double>> e;
+    for (int q = g.row_ptr[static_cast<std::size_t>(j)]; q < g.row_ptr[static_cast<std::size_t>(j) + 1]; ++q)
+      if (g.col[static_cast<std::size_t>(q)] <= j) e.emplace_back(g.col[static_cast<std::size_t>(q)], g.val[static_cast<std::size_t>(q)]);
+    std::sort(e.begin(), e.end());
+    for (const auto& [i, v] : e) {
+      Ai[pos] = i;
+      Ax[pos] = v;
+      ++pos;
+    }
+  }
+  Ap[g.n] = pos;
+  return A;
+}
+
+SupernodalPattern pattern_of(const cholmod_factor* L) {
+  SupernodalPattern p;
+  p.n = static_cast<int>(L->n);
+  p.nsuper = static_cast<int>(L->nsuper);
+  p.super = static_cast<const int*>(L->super);
+  p.pi = static_cast<const int*>(L->pi);
+  p.px = static_cast<const int*>(L->px);
+  p.s_rows = static_cast<const int*>(L->s);
+  p.perm = static_cast<const int*>(L->Perm);
+  return p;
+}
+
+struct Cholmod {
+  cholmod_common cc{};
+  Cholmod() {
+    cholmod_start(&cc);
+    cc.supernodal = CHOLMOD_SUPERNODAL;
+    cc.nmethods = 1;
+    cc.method[0].ordering = CHOLMOD_GIVEN;
+  }
+  ~Cholmod() { cholmod_finish(&cc); }
+  Cholmod(const Cholmod&) = delete;
+  Cholmod& operator=(const Cholmod&) = delete;
+};
+
+TEST(PfvFactor, SupernodalFactorEqualsCholmodsAndIsTheSameOnTwoThreads) {
+  const GridMatrix g = grid_matrix(20, 18, 16, 7);  // 5760 unknowns
+  Cholmod ch;
+  cholmod_sparse* A = upper(g, &ch.cc);
+  std::vector<int> order = metis_order(g.graph);
+  cholmod_factor* ref = cholmod_analyze_p(A, order.data(), nullptr, 0, &ch.cc);
+  ASSERT_NE(ref, nullptr);
+  ASSERT_TRUE(ref->is_super) << "CHOLMOD's analysis must be supernodal";
+  ASSERT_TRUE(cholmod_factorize(A, ref, &ch.cc));
+  ASSERT_EQ(ch.cc.status, CHOLMOD_OK);
+  const SupernodalPattern p = pattern_of(ref);
+  const TreeSplit split = split_tree(p);
+  ASSERT_FALSE(split.group[0].empty());
+  ASSERT_FALSE(split.group[1].empty()) << "the test matrix must split into two subtree groups";
+  ASSERT_FALSE(split.top.empty());
+  const SymmetricCsr csr{g.row_ptr.data(), g.col.data(), g.val.data()};
+  const auto size = static_cast<std::size_t>(p.px[p.nsuper]);
+  std::vector<double> one(size, -1.0), two(size, -2.0);
+  ASSERT_EQ(factorize_supernodal(p, csr, split, 1, one.data()), -1);
+  ASSERT_EQ(factorize_supernodal(p, csr, split, 2, two.data()), -1);
+  EXPECT_EQ(std::memcmp(one.data(), two.data(), size * sizeof(double)), 0)
+      << "the factor on two threads must equal the one-thread factor bit for bit";
+  const auto* x = static_cast<const double*>(ref->x);
+  double err = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < size; ++k) {
+    err = std::max(err, std::abs(one[k] - x[k]));
+    scale = std::max(scale, std::abs(x[k]));
+  }
+  {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", err / scale);
+    RecordProperty("relative_difference", buf);
+  }
+  EXPECT_LE(err, 1e-12 * scale) << "max |L_ours - L_cholmod| <= 1e-12 max |L_cholmod| over all "
+                                << size << " stored entries (same symbolic factor)";
+  cholmod_free_factor(&ref, &ch.cc);
+  cholmod_free_sparse(&A, &ch.cc);
+}
+
+TEST(PfvFactor, NotPositiveDefiniteNamesTheColumn) {
+  GridMatrix g = grid_matrix(8, 8, 8, 3);
+  Cholmod ch;
+  cholmod_sparse* A = upper(g, &ch.cc);
+  std::vector<int> order = metis_order(g.graph);
+  cholmod_factor* L = cholmod_analyze_p(A, order.data(), nullptr, 0, &ch.cc);
+  ASSERT_NE(L, nullptr);
+  // a negative diagonal entry at the unknown eliminated last: its pivot fails, none before
+  const int last = static_cast<const int*>(L->Perm)[L->n - 1];
+  g.val[static_cast<std::size_t>(g.row_ptr[static_cast<std::size_t>(last)])] = -1.0;
+  const SupernodalPattern p = pattern_of(L);
+  std::vector<double> x(static_cast<std::size_t>(p.px[p.nsuper]));
+  const SymmetricCsr csr{g.row_ptr.data(), g.col.data(), g.val.data()};
+  for (int threads : {1, 2}) {
+    const int bad = factorize_supernodal(p, csr, split_tree(p), threads, x.data());
+    EXPECT_GE(bad, 0) << "a matrix with a negative diagonal entry is not positive definite";
+    EXPECT_LT(bad, p.n);
+  }
+  cholmod_free_factor(&L, &ch.cc);
+  cholmod_free_sparse(&A, &ch.cc);
+}
+
+}  // namespace
+}  // namespace fluidize::pfv::detail
