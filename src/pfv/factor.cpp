@@ -106,11 +106,12 @@ int factorize_supernodal(const SupernodalPattern& p, const SymmetricCsr& a, cons
   std::vector<std::vector<int>> pending[3];
   for (auto& v : pending) v.resize(us(ns));
   std::vector<int> next(us(ns), 0);  // each supernode's first row not yet used in an update
-  int max_c = 0, max_rows = 0;
+  // an update block has at most (rows below a descendant's columns) x (columns of its target)
+  int max_below = 0, max_cols = 0;
   for (int s = 0; s < ns; ++s) {
-    const int below = p.pi[s + 1] - p.pi[s] - (p.super[s + 1] - p.super[s]);
-    max_c = std::max(max_c, below);
-    max_rows = std::max(max_rows, p.pi[s + 1] - p.pi[s]);
+    const int ncol = p.super[s + 1] - p.super[s];
+    max_below = std::max(max_below, p.pi[s + 1] - p.pi[s] - ncol);
+    max_cols = std::max(max_cols, ncol);
   }
   std::atomic<int> failed{-1};
   std::vector<int> map[2];
@@ -182,7 +183,7 @@ int factorize_supernodal(const SupernodalPattern& p, const SymmetricCsr& a, cons
   const bool two = threads >= 2 && !split.group[1].empty();
   for (int w = 0; w < 2; ++w) {
     map[w].assign(us(n), 0);
-    cbuf[w].assign(static_cast<Size>(max_c) * static_cast<Size>(max_rows) + 1, 0.0);
+    cbuf[w].assign(static_cast<Size>(max_below) * static_cast<Size>(max_cols) + 1, 0.0);
   }
   two_way(two, [&](int g) {
     for (int s : split.group[g])
