@@ -409,7 +409,7 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     }
     m.cc.nmethods = 1;
     m.cc.method[0].ordering = CHOLMOD_GIVEN;
-    m.L = cholmod_analyze_p(A, const_cast<int*>(perm.data()), nullptr, 0, &m.cc);
+    m.L = cholmod_analyze_p(A, perm.data(), nullptr, 0, &m.cc);
   }
   m.analyse_cpu_s = static_cast<double>(std::clock()) / CLOCKS_PER_SEC - c0;
   m.stats.fresh_cpu_s = static_cast<double>(std::clock()) / CLOCKS_PER_SEC - c_order;
