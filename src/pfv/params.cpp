@@ -16,7 +16,7 @@ const ParamTable<FlowParams>& fluid_table() {
                   "double conjugate gradient warm-started from the last pressure")
           .real("solve_tolerance", &FlowParams::solve_tolerance, "-", closed(1e-14, 1e-4),
                 "factor_precision = single: a solve stops at the relative residual norm(b - A p) / norm(b) <= this "
-                "and the global mass balance within this fraction of the injected flux or volume rate")
+                "and the global mass balance within this fraction (at most 1e-6) of the injected flux or volume rate")
           .real("pcg_tolerance", &FlowParams::pcg_tolerance, "-", open(0, 1), "pcg: relative residual")
           .real("ghost_band", &FlowParams::ghost_band, "D", closed(1, kGhostBandMax),
                 "periodic ghost band of the pore model per side, in max diameters (widened at a remesh "

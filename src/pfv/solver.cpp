@@ -1074,7 +1074,8 @@ struct Phases {
 // Conjugate gradient on P A P^T x = b in double, preconditioned by the float factor
 // (M = L_f L_f^T, applied by the float back-substitution), from x0 = the pressures in p (the last
 // solution). Stops when the recursive double residual r = b - A x has ||r||_2 <= solve_tol ||b||_2
-// and |sum_i r_i| (the global mass balance) <= solve_tol max(|sum Q|, |sum dV/dt|, 1e-4 ||b||_2);
+// and |sum_i r_i| (the global mass balance) <= min(solve_tol, 1e-6) max(|sum Q|, |sum dV/dt|,
+// 1e-4 ||b||_2);
 // b = 0 gives x = 0 at once. The preconditioner is applied in rounded arithmetic, so beta is the
 // flexible (Polak-Ribiere) one, z_k+1 . (r_k+1 - r_k) / z_k . r_k. Every loop runs over two fixed
 // halves of the unknowns and every sum adds the halves' partial sums in a fixed order, on the
@@ -1083,6 +1084,9 @@ struct Phases {
 void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const std::vector<double>& rate,
                                        std::vector<double>& p) {
   constexpr int kMaxIterations = 50;
+  // the mass balance at most this fraction off, whatever solve_tol: the coupled loop's checks
+  // (tests/coupling) allow 1e-6
+  constexpr double kMassTolerance = 1e-6;
   const std::size_t n = pore_of.size();
   const int* pp = pore_perm.data();
   double* b = cg_b.data();
@@ -1139,9 +1143,10 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     // The global mass balance: sum_i r_i = injected - outflow - sum dV/dt (the interior fluxes
     // cancel), which the 2-norm rule does not bound when the volume rates, large pore by pore,
     // nearly cancel in the sum (walled box, tol 1e-5: 8e-3 of the injected flux). So also
-    // |sum_i r_i| <= tol max(|sum Q_i|, |sum dV_i/dt|, 1e-4 ||b||_2), the last a floor that the
-    // double CG always reaches.
-    const double mt = solve_tol * std::max({std::abs(sum(s_src)), std::abs(sum(s_rate)), 1e-4 * std::sqrt(bb)});
+    // |sum_i r_i| <= min(tol, 1e-6) max(|sum Q_i|, |sum dV_i/dt|, 1e-4 ||b||_2), the last a floor
+    // that the double CG always reaches.
+    const double mt = std::min(solve_tol, kMassTolerance) *
+                      std::max({std::abs(sum(s_src)), std::abs(sum(s_rate)), 1e-4 * std::sqrt(bb)});
     double rr = bb;
     if (bb == 0.0) {
       zero = true;

@@ -87,8 +87,8 @@ struct FlowParams {
   double ordering_reuse = 0.05;
   FactorPrecision factor_precision = FactorPrecision::single;
   /// FactorPrecision::single: a solve stops when ||b - A p||_2 <= tol ||b||_2 and the global mass
-  /// balance |sum_i (b - A p)_i| <= tol max(|sum Q_i|, |sum dV_i/dt|, 1e-4 ||b||_2).
-  double solve_tolerance = 1e-6;
+  /// balance |sum_i (b - A p)_i| <= min(tol, 1e-6) max(|sum Q_i|, |sum dV_i/dt|, 1e-4 ||b||_2).
+  double solve_tolerance = 1e-5;
   double pcg_tolerance = 1e-10;  ///< relative residual of the PCG option
   int pcg_max_iterations = 20000;
   /// OpenMP threads of the geometry loops and of the back-substitution (which uses at most 2:

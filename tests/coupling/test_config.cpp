@@ -151,7 +151,7 @@ TEST(InjectConfig, StudyScenariosMergeToTheirFormerValues) {
       {"remesh.background_lag", 0},
       // issue 14's mixed-precision solve came after the table (below: its default is not what the
       // former runs used); the tolerance is unused by the double solve they made
-      {"fluid.solve_tolerance", 1e-6}};
+      {"fluid.solve_tolerance", 1e-5}};
   int files = 0, composed = 0;
   for (const auto& [name, diff] : ref["scenarios"].items()) {
     const io::Scenario sc(dir / name, inject_schema());

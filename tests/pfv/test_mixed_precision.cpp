@@ -114,12 +114,12 @@ TEST(MixedPrecision, ColdAndWarmSolvesMatchTheDoubleFactor) {
     Rng rng(11);
     // the error of an iterate is bounded by its residual times the condition number, but the
     // residual left is in the pores whose pressure it hardly moves: measured on this packing, a
-    // relative difference <= 3.3e-10 at tol = 1e-6 (solve 4: one iteration, residual 8.6e-7) and
+    // relative difference <= 3.3e-10 at tol = 1e-5 (solve 4: one iteration, residual 8.6e-7) and
     // <= 3.3e-13 at 1e-10
     const double bound = 1e-8;
     // solve 0 from x0 = 0 (after a remesh), 1-3 after 1 % changes of the velocities, 4 after a
     // change as large as the velocities (the right-hand side moves by a large fraction of its
-    // norm: one iteration then leaves the largest residual of the sequence, 8.6e-7 at 1e-6)
+    // norm: one iteration then leaves the largest residual of the sequence, 8.6e-7 at 1e-5)
     for (int solve = 0; solve < 5; ++solve) {
       if (solve > 0) c.perturb(solve < 4 ? 1e-2 : 1.0, rng);
       for (FlowSolver* f : {&ref, &mixed}) {
@@ -142,8 +142,9 @@ TEST(MixedPrecision, ColdAndWarmSolvesMatchTheDoubleFactor) {
       const MassBalance mb = mixed.global_balance();
       const double imbalance = std::abs(mb.injected - mb.outflow_top - mb.volume_rate);
       const double scale = std::max({std::abs(mb.injected), std::abs(mb.volume_rate), 1e-4 * rhs_norm(mixed.network(), pr)});
-      EXPECT_LE(imbalance, tol * scale * (1.0 + 1e-3))
-          << "|injected - outflow - sum dV/dt| <= tol max(|injected|, |sum dV/dt|, 1e-4 ||b||), solve " << solve;
+      EXPECT_LE(imbalance, std::min(tol, 1e-6) * scale * (1.0 + 1e-3))
+          << "|injected - outflow - sum dV/dt| <= min(tol, 1e-6) max(|injected|, |sum dV/dt|, 1e-4 ||b||), solve "
+          << solve;
       if (solve > 0 && solve < 4) {
         // what makes it pay: from the last pressure, velocities changed by 1 % take one or two
         // passes of the float factor (measured: 1 at the default tolerance, 2 at 1e-10)
