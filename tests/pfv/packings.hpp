@@ -8,6 +8,7 @@
 
 #include "core/packing.hpp"
 #include "core/rng.hpp"
+#include "pfv/geometry.hpp"
 
 namespace fluidize::pfv::testing {
 
@@ -61,6 +62,45 @@ inline Packing fcc_walled_packing(int nx, int ny, int nz, double d, double dilat
     p.period_z = (nz - 0.5) * a + 2 * gap;
   }
   return p;
+}
+
+/// A pore graph without spheres: an n x n x n lattice, 6 neighbours, periodic in x and z, the top
+/// layer (j = n - 1) held at p = 0, conductances 10^U(-6, 0) drawn from `rng` (six decades: METIS
+/// then gives supernodes of every width and the matrix is badly conditioned).
+inline detail::Geometry high_contrast_lattice(int n, Rng& rng) {
+  detail::Geometry g;
+  auto id = [n](int i, int j, int k) { return (i * n + j) * n + k; };
+  g.vertex.assign(static_cast<std::size_t>(n * n * n), {0, 0, 0, 0});
+  g.kind.assign(g.vertex.size(), detail::PoreKind::interior);
+  g.center.assign(g.vertex.size(), Vec3{});
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const auto c = static_cast<std::size_t>(id(i, j, k));
+        g.center[c] = Vec3{double(i), double(j), double(k)};
+        if (j == n - 1) g.kind[c] = detail::PoreKind::top;
+        const int nb[3] = {id((i + 1) % n, j, k), j + 1 < n ? id(i, j + 1, k) : -1, id(i, j, (k + 1) % n)};
+        for (int m : nb) {
+          if (m < 0) continue;
+          g.throat_pore.push_back({static_cast<int>(c), m});
+          g.conductance.push_back(std::pow(10.0, rng.uniform(-6.0, 0.0)));
+        }
+      }
+  return g;
+}
+
+/// Net outflow of every pore, sum over its throats of g (p_pore - p_other): continuity says it
+/// equals source - rate in every free pore.
+inline std::vector<double> throat_outflow(const detail::Geometry& g, const std::vector<double>& p) {
+  std::vector<double> out(g.pores(), 0.0);
+  for (std::size_t t = 0; t < g.throats(); ++t) {
+    const auto a = static_cast<std::size_t>(g.throat_pore[t][0]);
+    const auto b = static_cast<std::size_t>(g.throat_pore[t][1]);
+    const double q = g.conductance[t] * (p[a] - p[b]);
+    out[a] += q;
+    out[b] -= q;
+  }
+  return out;
 }
 
 }  // namespace fluidize::pfv::testing

@@ -18,6 +18,7 @@
 #include "pfv/flow.hpp"
 #include "pfv/geometry.hpp"
 #include "pfv/solver.hpp"
+#include "tests/pfv/packings.hpp"
 
 namespace fluidize::pfv {
 namespace {
@@ -199,26 +200,8 @@ TEST(MixedPrecision, ZeroRightHandSideGivesZeroAtOnce) {
 TEST(MixedPrecision, HighContrastLatticeConvergesToTheTolerance) {
   // the 24^3 lattice of test_pfv.cpp (conductances 10^U(-6, 0)): the float factor of a badly
   // conditioned matrix still preconditions well; the residual of A p = b against the matrix
-  constexpr int n = 24;
-  detail::Geometry g;
-  auto id = [](int i, int j, int k) { return (i * n + j) * n + k; };
   Rng rng(5);
-  g.vertex.assign(static_cast<std::size_t>(n * n * n), {0, 0, 0, 0});
-  g.kind.assign(g.vertex.size(), detail::PoreKind::interior);
-  g.center.assign(g.vertex.size(), Vec3{});
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        const auto c = static_cast<std::size_t>(id(i, j, k));
-        g.center[c] = Vec3{double(i), double(j), double(k)};
-        if (j == n - 1) g.kind[c] = detail::PoreKind::top;
-        const int nb[3] = {id((i + 1) % n, j, k), j + 1 < n ? id(i, j + 1, k) : -1, id(i, j, (k + 1) % n)};
-        for (int m : nb) {
-          if (m < 0) continue;
-          g.throat_pore.push_back({static_cast<int>(c), m});
-          g.conductance.push_back(std::pow(10.0, rng.uniform(-6.0, 0.0)));
-        }
-      }
+  const detail::Geometry g = testing::high_contrast_lattice(24, rng);
   const double tol = 1e-10;
   detail::PressureSolver solver;
   solver.setup(g, params(FactorPrecision::single, 2, tol), nullptr);
@@ -228,14 +211,7 @@ TEST(MixedPrecision, HighContrastLatticeConvergesToTheTolerance) {
     if (solve > 0)
       for (auto& r : rate) r += 1e-3 * rng.uniform(-1.0, 1.0);
     solver.solve(source, rate, p);
-    std::vector<double> out(g.pores(), 0.0);
-    for (std::size_t t = 0; t < g.throats(); ++t) {
-      const auto a = static_cast<std::size_t>(g.throat_pore[t][0]);
-      const auto b = static_cast<std::size_t>(g.throat_pore[t][1]);
-      const double q = g.conductance[t] * (p[a] - p[b]);
-      out[a] += q;
-      out[b] -= q;
-    }
+    const std::vector<double> out = testing::throat_outflow(g, p);
     double r2 = 0.0, b2 = 0.0;
     for (std::size_t c = 0; c < g.pores(); ++c) {
       if (g.kind[c] == detail::PoreKind::top) continue;

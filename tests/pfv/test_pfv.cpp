@@ -271,26 +271,8 @@ TEST(PfvSolve, SupernodalBackSubstitutionSolvesAHighContrastLattice) {
   // A 24^3 lattice pore graph (6 neighbours, periodic in x and z, top layer at p = 0) with
   // conductances spread over six decades: METIS gives supernodes of every width, so every
   // branch of the blocked kernel runs. Residual of A p = b against the matrix itself.
-  constexpr int n = 24;
-  detail::Geometry g;
-  auto id = [](int i, int j, int k) { return (i * n + j) * n + k; };
   Rng rng(5);
-  g.vertex.assign(static_cast<std::size_t>(n * n * n), {0, 0, 0, 0});
-  g.kind.assign(g.vertex.size(), detail::PoreKind::interior);
-  g.center.assign(g.vertex.size(), Vec3{});
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        const auto c = static_cast<std::size_t>(id(i, j, k));
-        g.center[c] = Vec3{double(i), double(j), double(k)};
-        if (j == n - 1) g.kind[c] = detail::PoreKind::top;
-        const int nb[3] = {id((i + 1) % n, j, k), j + 1 < n ? id(i, j + 1, k) : -1, id(i, j, (k + 1) % n)};
-        for (int m : nb) {
-          if (m < 0) continue;
-          g.throat_pore.push_back({static_cast<int>(c), m});
-          g.conductance.push_back(std::pow(10.0, rng.uniform(-6.0, 0.0)));
-        }
-      }
+  const detail::Geometry g = testing::high_contrast_lattice(24, rng);
   detail::PressureSolver solver;
   FlowParams one;
   one.threads = 1;
@@ -300,14 +282,7 @@ TEST(PfvSolve, SupernodalBackSubstitutionSolvesAHighContrastLattice) {
   for (auto& r : rate) r = rng.uniform(-1.0, 1.0);
   solver.solve(source, rate, p);
   // residual of every free pore: sum_j g (p_i - p_j) + rate_i = source_i
-  std::vector<double> out(g.pores(), 0.0);
-  for (std::size_t t = 0; t < g.throats(); ++t) {
-    const auto a = static_cast<std::size_t>(g.throat_pore[t][0]);
-    const auto b = static_cast<std::size_t>(g.throat_pore[t][1]);
-    const double q = g.conductance[t] * (p[a] - p[b]);
-    out[a] += q;
-    out[b] -= q;
-  }
+  const std::vector<double> out = testing::throat_outflow(g, p);
   double worst = 0.0;
   for (std::size_t c = 0; c < g.pores(); ++c)
     if (g.kind[c] != detail::PoreKind::top) worst = std::max(worst, std::abs(out[c] + rate[c] - source[c]));
