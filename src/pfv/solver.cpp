@@ -1028,10 +1028,13 @@ void PressureSolver::Impl::make_single_copy() {
   const std::size_t n = pore_of.size();
   const double amax = *std::max_element(diag.begin(), diag.end());
   factor_exp = -std::ilogb(std::sqrt(amax));
+  // times 2^e, not std::ldexp per entry: the same correctly rounded result, but a multiply the
+  // compiler vectorizes instead of a libm call (ldexp was 6 % of a remesh's CPU by perf)
+  const double up = std::ldexp(1.0, factor_exp), down = std::ldexp(1.0, -factor_exp);
   lx_f.resize(nx);
-  for (std::size_t k = 0; k < nx; ++k) lx_f[k] = to_float(std::ldexp(lx[k], factor_exp));
+  for (std::size_t k = 0; k < nx; ++k) lx_f[k] = to_float(lx[k] * up);
   inv_diag_f.resize(n);
-  for (std::size_t k = 0; k < n; ++k) inv_diag_f[k] = to_float(std::ldexp(inv_diag[k], -factor_exp));
+  for (std::size_t k = 0; k < n; ++k) inv_diag_f[k] = to_float(inv_diag[k] * down);
   inv_diag = {};
   if (!cholmod_change_factor(CHOLMOD_PATTERN, 1, 1, 1, 1, L, &cc) || !L->is_super || L->xsize != nx)
     throw std::runtime_error("pfv: could not free the double factor values");
