@@ -12,7 +12,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <string>
 #include <cstddef>
 #include <cstdlib>
 #include <ctime>
@@ -153,7 +152,7 @@ struct PressureSolver::Impl {
   template <typename T>
   void back_substitute(SolveWork<T>& w, const T* lx, const T* idiag, double* p);
   template <typename T>
-  void root_solve(SolveWork<T>& w, const T* lx, const T* idiag, bool two, double* p);
+  void root_solve(SolveWork<T>& w, const T* lx, const T* idiag, double* p);
   void make_single_copy();
   void mixed_solve(const std::vector<double>& source, const std::vector<double>& rate, std::vector<double>& p);
   double analyse_cpu_s = 0, flops = 0;
@@ -740,8 +739,8 @@ template <typename T>
 }
 
 // The dense root (the top separator when it is one supernode with no rows below it): its lower
-// triangle, column-major with leading dimension `ld`, in column blocks so that two threads can
-// share the rows below each block. `y` and `dk` start at the root's first unknown.
+// triangle, column-major with leading dimension `ld`, in column blocks, the rows below each block
+// in two halves. `y` and `dk` start at the root's first unknown.
 
 /// Forward, diagonal block [j0, j1) (the rows below it get the same updates, in the same order,
 /// from root_update_rows).
@@ -885,7 +884,7 @@ void PressureSolver::Impl::schedule() {
   if (covered != top_begin) throw std::logic_error("pfv: subtrees do not tile the elimination tree");
   split = top_begin < ns ? super[top_begin] : static_cast<int>(n);
   // A top chain that is one supernode without rows below (the root separator; 692 columns on
-  // the paper packing) is solved by column blocks on two threads (root_solve).
+  // the paper packing) is solved by column blocks (root_solve).
   dense_root = top_begin + 1 == ns && pi[ns] - pi[ns - 1] == super[ns] - super[ns - 1] &&
                super[ns] - super[ns - 1] >= 128;
   std::size_t max_rows = 0;
@@ -920,11 +919,7 @@ void PressureSolver::Impl::back_substitute(SolveWork<T>& w, const T* lx, const T
   const auto s0 = static_cast<std::size_t>(split);
   for (std::size_t k = s0; k < n; ++k) y[k] -= w.acc[0][k - s0] + w.acc[1][k - s0];
   if (dense_root) {
-    // The root runs on one thread. On two, its column blocks need 4 barriers each (44 per solve
-    // on the paper layer), and under the passive wait policy that the program sets (app/main.cpp)
-    // every barrier puts a thread to sleep and wakes it: 2.9 -> 1.6 s of solves in a two-level
-    // inject of the paper layer on two threads (load 2.7, 2026-12-24; docs/benchmarks.md).
-    root_solve(w, lx, idiag, false, p);
+    root_solve(w, lx, idiag, p);  // on this thread (see root_solve)
   } else {
     forward_supernodes(*L, lx, idiag, top_begin, ns, static_cast<int>(n), y, static_cast<T*>(nullptr), w.gather.data());
     backward_supernodes(*L, lx, idiag, top_begin, ns, y, w.gather.data(), w.dots.data(), pore_perm.data(), p);
@@ -932,13 +927,15 @@ void PressureSolver::Impl::back_substitute(SolveWork<T>& w, const T* lx, const T
   two_way(two, [&](int g) { backward_group(static_cast<std::size_t>(g)); });
 }
 
-// The dense root, forward then backward, in column blocks of 64. Forward per block: its diagonal
-// triangle (one thread), then the rows below it in two halves. Backward per block, from the last:
-// the dot products of its columns with the rows below in the same two halves, then its diagonal
-// triangle (one thread). One thread runs the same halves one after the other, so the arithmetic
-// does not depend on the thread count.
+// The dense root, forward then backward, in column blocks of 64, on the calling thread. Forward
+// per block: its diagonal triangle, then the rows below it in two fixed halves. Backward per
+// block, from the last: the dot products of its columns with the rows below in the same two
+// halves (two partial sums), then its diagonal triangle. It once ran the halves on two threads,
+// with 4 barriers per block; under the passive wait policy (app/main.cpp) those barriers cost
+// more than the second thread saved (2.9 -> 1.6 s of solves in a two-level paper run), so only
+// the one-thread path is left, with the same halves and so the same arithmetic.
 template <typename T>
-void PressureSolver::Impl::root_solve(SolveWork<T>& w, const T* lx, const T* idiag, bool two, double* p) {
+void PressureSolver::Impl::root_solve(SolveWork<T>& w, const T* lx, const T* idiag, double* p) {
   constexpr int kBlock = 64;
   const auto ns = static_cast<std::size_t>(L->nsuper);
   const int nt = static_cast<int>(pore_of.size()) - split;
@@ -947,47 +944,19 @@ void PressureSolver::Impl::root_solve(SolveWork<T>& w, const T* lx, const T* idi
   T* yr = w.y.data() + split;
   T* sa = w.root_part[0].data();
   T* sb = w.root_part[1].data();
-  auto rows_of = [&](int j1, int h, int& lo, int& hi) {
+  for (int j0 = 0; j0 < nt; j0 += kBlock) {
+    const int j1 = std::min(nt, j0 + kBlock);
     const int mid = j1 + (nt - j1) / 2;
-    lo = h == 0 ? j1 : mid;
-    hi = h == 0 ? mid : nt;
-  };
-  auto run = [&](int me, int nth) {
-    auto both = [&](auto&& half) {  // this thread's half, or both halves in order
-      if (nth == 2) half(me);
-      else {
-        half(0);
-        half(1);
-      }
-    };
-    for (int j0 = 0; j0 < nt; j0 += kBlock) {
-      const int j1 = std::min(nt, j0 + kBlock);
-      if (me == 0) root_diag_forward(blk, nt, dk, yr, j0, j1);
-#pragma omp barrier
-      both([&](int h) {
-        int lo = 0, hi = 0;
-        rows_of(j1, h, lo, hi);
-        root_update_rows(blk, nt, yr, j0, j1, lo, hi);
-      });
-#pragma omp barrier
-    }
-    for (int j0 = (nt - 1) / kBlock * kBlock; j0 >= 0; j0 -= kBlock) {
-      const int j1 = std::min(nt, j0 + kBlock);
-      both([&](int h) {
-        int lo = 0, hi = 0;
-        rows_of(j1, h, lo, hi);
-        root_partial_dots(blk, nt, yr, j0, j1, lo, hi, h == 0 ? sa : sb);
-      });
-#pragma omp barrier
-      if (me == 0) root_diag_backward(blk, nt, dk, yr, j0, j1, sa, sb);
-#pragma omp barrier
-    }
-  };
-  if (two) {
-#pragma omp parallel num_threads(2)
-    run(omp_get_thread_num(), omp_get_num_threads());
-  } else {
-    run(0, 1);
+    root_diag_forward(blk, nt, dk, yr, j0, j1);
+    root_update_rows(blk, nt, yr, j0, j1, j1, mid);
+    root_update_rows(blk, nt, yr, j0, j1, mid, nt);
+  }
+  for (int j0 = (nt - 1) / kBlock * kBlock; j0 >= 0; j0 -= kBlock) {
+    const int j1 = std::min(nt, j0 + kBlock);
+    const int mid = j1 + (nt - j1) / 2;
+    root_partial_dots(blk, nt, yr, j0, j1, j1, mid, sa);
+    root_partial_dots(blk, nt, yr, j0, j1, mid, nt, sb);
+    root_diag_backward(blk, nt, dk, yr, j0, j1, sa, sb);
   }
   if (p != nullptr)
     for (int k = 0; k < nt; ++k) p[pore_perm[static_cast<std::size_t>(split + k)]] = yr[k];
