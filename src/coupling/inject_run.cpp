@@ -435,7 +435,7 @@ Calibration calibrate(const pfv::FlowParams& fp, const pfv::FlowBox& box, const 
 
 nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const InjectConfig& c,
                             const pfv::PermeabilityResult& perm, const PfvFlow& flow,
-                            const InjectOptions& opt) {
+                            const DemGranular& granular, const InjectOptions& opt) {
   const auto& sum = res.summary;
   const auto& t = sum.timings;
   double peak = 0.0, peak_q = 0.0;
@@ -495,6 +495,13 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
     j["remesh_cpu_split_s"] = {{"triangulate", r.triangulate_cpu_s}, {"geometry", r.geometry_cpu_s},
                                {"factorize", r.factorize_cpu_s}, {"of_which_ordering_analyse", r.analyse_cpu_s}};
     j["remesh_orderings_reused"] = r.orderings_reused;
+  }
+  {
+    // the DEM's own split of its steps (dem::StepTimings; the wall time of a run resumed from a
+    // checkpoint covers the resumed part only, the rebuild count the whole run)
+    const dem::StepTimings& d = granular.system().timings();
+    j["dem_split_s"] = {{"neighbour", d.neighbour_s}, {"contacts", d.contacts_s},
+                        {"integration", d.integration_s}, {"rebuilds", d.rebuilds}};
   }
   j["step_ms"] = t.steps ? 1e3 * t.total_s / static_cast<double>(t.steps) : 0.0;
   if (!opt.scenario.is_null()) j["scenario"] = opt.scenario;
@@ -645,7 +652,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
   }
 
   // --- summary --------------------------------------------------------------------------------
-  res.json = summary_json(res, layer, c, st.permeability, flow, opt);
+  res.json = summary_json(res, layer, c, st.permeability, flow, granular, opt);
   if (c.measure.fields) {
     res.json["cavity_onset_q_star"] = measures.cavity_onset_q();
     res.json["chimney_q_star"] = measures.chimney_q();

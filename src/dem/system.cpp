@@ -5,14 +5,17 @@
 //     exceeds skin/2 (checked exactly every step in the integration loop);
 //   * the contact history (tangential force, last normal, normal force, overlap) lives in the
 //     list entry and is carried to the new list on a rebuild;
-//   * OpenMP: each thread handles a contiguous range of list owners (balanced by entries) and
-//     accumulates into its own force/torque buffer, the integration sums the buffers: no atomics;
+//   * OpenMP: the pair loop's owners are cut into chunks of about equal list entries, shared by
+//     pairs of threads from both ends (split_owners); each contact's force is written to its own
+//     slot and each particle sums its slots in a fixed order in the integration: no atomics, and
+//     the result does not depend on the thread count or on which thread computed what;
 //   * nothing is allocated in step() apart from a (rare) list rebuild growing its vectors.
 #include "dem/system.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -118,6 +121,7 @@ struct System::Impl {
 
   // Cell list scratch.
   std::vector<std::uint32_t> cell_of, cell_start, cell_list;
+  std::vector<PosRad> cpos;  // xr in cell_list order
   std::vector<std::vector<std::uint32_t>> tl_j;  // per-thread list buffers of a rebuild
 
   double dt = 0.0, time = 0.0;
@@ -206,7 +210,7 @@ struct System::Impl {
 
     T = c.threads;
     nstart.assign(n + 1, 0);
-    owner_split.assign(static_cast<std::size_t>(T) + 1, 0);
+    split_owners();
     dt = c.dt_factor * critical_dt();
   }
 
@@ -265,15 +269,55 @@ struct System::Impl {
       fill.assign(cell_start.begin(), cell_start.end() - 1);
       for (std::size_t i = 0; i < n; ++i) cell_list[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
     }
-    // Offsets per axis: periodic with >= 3 cells {-1,0,1}; 2 cells {0,1}; 1 cell {0}.
-    auto offsets = [](bool periodic, int nc, int* o) -> int {
-      if (periodic && nc == 1) { o[0] = 0; return 1; }
-      if (periodic && nc == 2) { o[0] = 0; o[1] = 1; return 2; }
-      o[0] = -1; o[1] = 0; o[2] = 1;
+    // The cell-ordered copy of the centres and radii: the scan below reads each neighbour cell's
+    // spheres as one contiguous run (no gather through cell_list).
+    for (std::size_t p = 0; p < n; ++p) xr[p] = {x[p].x, x[p].y, x[p].z, r[p]};
+    cpos.resize(n);
+    for (std::size_t q = 0; q < n; ++q) cpos[q] = xr[cell_list[q]];
+    // The neighbour cells of a sphere's cell, as runs of consecutive cell indices: along x (the
+    // fastest index) the three cells cx-1, cx, cx+1 are one run unless the period wraps, then two.
+    // Periodic with >= 3 cells: {-1,0,1}; with 2 cells: both once; with 1 cell: that one. Walled:
+    // the cells inside the box. Each cell of the 3x3x3 block is visited once.
+    struct Run {
+      int lo, hi;  // cells [lo, hi] of a row
+    };
+    auto x_runs = [&](int cx, Run* out) -> int {
+      if (!px) {
+        out[0] = {std::max(cx - 1, 0), std::min(cx + 1, ncx - 1)};
+        return 1;
+      }
+      if (ncx <= 2) {
+        out[0] = {0, ncx - 1};
+        return 1;
+      }
+      if (cx == 0) {
+        out[0] = {0, 1};
+        out[1] = {ncx - 1, ncx - 1};
+        return 2;
+      }
+      if (cx == ncx - 1) {
+        out[0] = {0, 0};
+        out[1] = {ncx - 2, ncx - 1};
+        return 2;
+      }
+      out[0] = {cx - 1, cx + 1};
+      return 1;
+    };
+    auto z_cells = [&](int cz, int* out) -> int {
+      if (!pz) {
+        int k = 0;
+        for (int zz = std::max(cz - 1, 0); zz <= std::min(cz + 1, ncz - 1); ++zz) out[k++] = zz;
+        return k;
+      }
+      if (ncz <= 2) {
+        for (int zz = 0; zz < ncz; ++zz) out[zz] = zz;
+        return ncz;
+      }
+      out[0] = cz == 0 ? ncz - 1 : cz - 1;
+      out[1] = cz;
+      out[2] = cz == ncz - 1 ? 0 : cz + 1;
       return 3;
     };
-    int ox[3], oy[3], oz[3];
-    const int nox = offsets(px, ncx, ox), noy = offsets(false, ncy, oy), noz = offsets(pz, ncz, oz);
 
     // Keep the old list and history for the transfer.
     std::swap(old_start, nstart);
@@ -281,9 +325,9 @@ struct System::Impl {
     std::swap(old_hist, hist);
     nstart.resize(n + 1);
     const bool first = old_j.empty() && old_hist.empty() && tim.rebuilds == 0;
-    for (std::size_t p = 0; p < n; ++p) xr[p] = {x[p].x, x[p].y, x[p].z, r[p]};
     // Each thread scans a contiguous range of owners into its own buffer; the buffers are then
-    // concatenated in owner order.
+    // concatenated in owner order. Each owner's partners j > i are sorted: the list does not
+    // depend on the scan order or the thread count.
     tl_j.resize(static_cast<std::size_t>(T));
 #pragma omp parallel num_threads(T) if (T > 1)
     {
@@ -292,41 +336,49 @@ struct System::Impl {
       const std::size_t i1 = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(T);
       std::vector<std::uint32_t>& lj = tl_j[static_cast<std::size_t>(t)];
       lj.clear();
-      const PosRad* P = xr.data();
+      const PosRad* __restrict C = cpos.data();
+      const std::uint32_t* __restrict CL = cell_list.data();
+      const std::uint32_t* __restrict CS = cell_start.data();
+      // Branch-free scan: every candidate is written at the end of the buffer, which advances
+      // past it only when it is kept (j > i within the cut-off); the two tests are unpredictable.
+      std::size_t cnt = 0;
+      const bool PX = px, PZ = pz;  // locals: the stores below may alias members
+      const double Lx = lx, Lz = lz, Hx = hlx, Hz = hlz, skin = skin_abs;
       for (std::size_t i = i0; i < i1; ++i) {
-        const std::size_t before = lj.size();
-        const PosRad pi = P[i];
+        const std::size_t before = cnt;
+        const PosRad pi = xr[i];
         const double ri = pi.r;
+        const auto ii = static_cast<std::uint32_t>(i);
         int cx, cy, cz;
         cell_coord(x[i], cx, cy, cz);
-        for (int a = 0; a < noy; ++a) {
-          const int yy = cy + oy[a];
-          if (yy < 0 || yy >= ncy) continue;
-          for (int b = 0; b < noz; ++b) {
-            int zz = cz + oz[b];
-            if (pz) zz = (zz + ncz) % ncz;
-            else if (zz < 0 || zz >= ncz) continue;
-            for (int c = 0; c < nox; ++c) {
-              int xx = cx + ox[c];
-              if (px) xx = (xx + ncx) % ncx;
-              else if (xx < 0 || xx >= ncx) continue;
-              const std::size_t cell = (static_cast<std::size_t>(yy) * ncz + zz) * ncx + xx;
-              for (std::uint32_t q = cell_start[cell]; q < cell_start[cell + 1]; ++q) {
-                const std::uint32_t j = cell_list[q];
-                if (j <= i) continue;
-                const PosRad pj = P[j];
+        Run xs[2];
+        const int nxr = x_runs(cx, xs);
+        int zs[3];
+        const int nzc = z_cells(cz, zs);
+        for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, ncy - 1); ++yy) {
+          for (int b = 0; b < nzc; ++b) {
+            const std::size_t row = (static_cast<std::size_t>(yy) * ncz + zs[b]) * ncx;
+            for (int a = 0; a < nxr; ++a) {
+              const std::uint32_t q0 = CS[row + xs[a].lo], q1 = CS[row + xs[a].hi + 1];
+              if (lj.size() < cnt + (q1 - q0)) lj.resize(std::max(2 * lj.size(), cnt + (q1 - q0) + 256));
+              std::uint32_t* __restrict out = lj.data();
+              for (std::uint32_t q = q0; q < q1; ++q) {
+                const std::uint32_t j = CL[q];
+                const PosRad pj = C[q];
                 Vec3 d{pj.x - pi.x, pj.y - pi.y, pj.z - pi.z};
-                if (px) d.x = wrap_delta(d.x, lx, hlx);
-                if (pz) d.z = wrap_delta(d.z, lz, hlz);
-                const double cut = ri + pj.r + skin_abs;
-                if (norm2(d) < cut * cut) lj.push_back(j);
+                if (PX) d.x = wrap_delta(d.x, Lx, Hx);
+                if (PZ) d.z = wrap_delta(d.z, Lz, Hz);
+                const double cut = ri + pj.r + skin;
+                out[cnt] = j;
+                cnt += static_cast<std::size_t>((j > ii) & (norm2(d) < cut * cut));
               }
             }
           }
         }
-        std::sort(lj.begin() + static_cast<std::ptrdiff_t>(before), lj.end());
-        nstart[i + 1] = static_cast<std::uint32_t>(lj.size() - before);  // count, summed below
+        std::sort(lj.begin() + static_cast<std::ptrdiff_t>(before), lj.begin() + static_cast<std::ptrdiff_t>(cnt));
+        nstart[i + 1] = static_cast<std::uint32_t>(cnt - before);  // count, summed below
       }
+      lj.resize(cnt);
     }
     nstart[0] = 0;
     for (std::size_t i = 0; i < n; ++i) nstart[i + 1] += nstart[i];
@@ -379,23 +431,56 @@ struct System::Impl {
     ++tim.rebuilds;
   }
 
-  /// Thread ranges of the pair loop, balanced by work (entries + a share for the particle
-  /// itself). They decide only who computes what, never the result (see own_sum/part above).
+  /// The pair loop's owners are cut into chunks of about equal work (entries + a share for the
+  /// particle itself). The threads are paired; each pair shares a segment of chunks (the
+  /// segments of equal work), one thread taking its chunks from the front, the other from the
+  /// back, until they meet: the work of an entry in contact is several times that of one out of
+  /// contact, and where the contacts are (a fluidized zone has few) is not known when the list is
+  /// built, so the meeting point follows the load while each thread keeps (nearly) the same
+  /// owners, and their contact histories in its cache, from step to step. The chunks decide only
+  /// who computes what, never the result (see own_sum/part above).
+  static constexpr int kChunksPerThread = 16;
+  struct alignas(64) Claim {
+    std::atomic<int> taken{0};
+  };
+  std::vector<std::uint32_t> seg_start;  ///< chunks of segment g: [seg_start[g], seg_start[g+1])
+  std::unique_ptr<Claim[]> claims;       ///< chunks taken in each segment this step
   void split_owners() {
-    owner_split.assign(static_cast<std::size_t>(T) + 1, 0);
+    const int nseg = (T + 1) / 2;
+    const int nc = T == 1 ? 1 : kChunksPerThread * T;
+    owner_split.assign(static_cast<std::size_t>(nc) + 1, 0);
     const double total = static_cast<double>(nj.size() + 2 * n);
     std::size_t i = 0;
-    for (int t = 1; t < T; ++t) {
-      const double target = total * t / T;
+    for (int c = 1; c < nc; ++c) {
+      const double target = total * c / nc;
       while (i < n && static_cast<double>(nstart[i] + 2 * i) < target) ++i;
-      owner_split[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(i);
+      owner_split[static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(i);
     }
-    owner_split[static_cast<std::size_t>(T)] = static_cast<std::uint32_t>(n);
+    owner_split[static_cast<std::size_t>(nc)] = static_cast<std::uint32_t>(n);
+    // a segment per pair of threads (an odd last thread has one alone), in proportion to its threads
+    seg_start.assign(static_cast<std::size_t>(nseg) + 1, 0);
+    for (int g = 0; g <= nseg; ++g)
+      seg_start[static_cast<std::size_t>(g)] = static_cast<std::uint32_t>(std::min(2 * g, T) * nc / T);
+    if (!claims) claims = std::make_unique<Claim[]>(static_cast<std::size_t>(nseg));
+  }
+  /// The pair loop of thread t: its segment's chunks from the front (even t) or the back (odd t),
+  /// all of them for a thread alone in its segment (one thread, or an odd last one).
+  template <bool PX, bool PZ, bool VISC>
+  [[gnu::always_inline]] inline void pair_share(int t) {
+    const auto g = static_cast<std::size_t>(t / 2);
+    const int c0 = static_cast<int>(seg_start[g]), c1 = static_cast<int>(seg_start[g + 1]);
+    const bool alone = t + 1 == T && T % 2 == 1;
+    std::atomic<int>& taken = claims[g].taken;
+    for (int k = 0;; ++k) {
+      // a claim is a count: the front has taken f chunks and the back b, f + b <= c1 - c0
+      if (alone ? c0 + k >= c1 : taken.fetch_add(1, std::memory_order_relaxed) >= c1 - c0) break;
+      pair_forces<PX, PZ, VISC>(t % 2 == 0 ? c0 + k : c1 - 1 - k);
+    }
   }
 
   // ---------------------------------------------------------------------------------------
   template <bool PX, bool PZ, bool VISC>
-  [[gnu::always_inline]] inline void pair_forces(int t) {
+  [[gnu::always_inline]] inline void pair_forces(int chunk) {
     EntryForce* __restrict OWN = own_sum.data();
     EntryForce* __restrict PART = part.data();
     const std::uint32_t* __restrict RP = rev_pos.data();
@@ -408,8 +493,8 @@ struct System::Impl {
     const double E2 = e2;
     const ContactLaw law{0.5 * dt, ks_ratio * dt, tanphi, beta2};
     const double Lx = lx, Lz = lz, Hx = hlx, Hz = hlz;
-    const std::uint32_t i0 = owner_split[static_cast<std::size_t>(t)];
-    const std::uint32_t i1 = owner_split[static_cast<std::size_t>(t) + 1];
+    const std::uint32_t i0 = owner_split[static_cast<std::size_t>(chunk)];
+    const std::uint32_t i1 = owner_split[static_cast<std::size_t>(chunk) + 1];
     for (std::uint32_t i = i0; i < i1; ++i) {
       const PosRad pi = P[i];
       const Vec3 vi = V[i], wi = W[i];
@@ -551,20 +636,22 @@ struct System::Impl {
     return disp2;
   }
 
-  // Compiled twice (baseline x86-64 and x86-64-v3 with AVX2/FMA), chosen at load time.
+  // Compiled twice (baseline x86-64 and x86-64-v3 with AVX2/FMA), chosen at load time. The
+  // pair and wall loops stay in this one function: the v3 clone contracts multiply-adds into
+  // FMAs where the compiler sees fit, so the shape of the code decides the last bits.
   FLUIDIZE_DEM_CLONES void forces(int t) {
     const bool visc = beta2 > 0.0;
     if (visc) {
-      if (px && pz) pair_forces<true, true, true>(t);
-      else if (px) pair_forces<true, false, true>(t);
-      else if (pz) pair_forces<false, true, true>(t);
-      else pair_forces<false, false, true>(t);
+      if (px && pz) pair_share<true, true, true>(t);
+      else if (px) pair_share<true, false, true>(t);
+      else if (pz) pair_share<false, true, true>(t);
+      else pair_share<false, false, true>(t);
       wall_forces<true>(t);
     } else {
-      if (px && pz) pair_forces<true, true, false>(t);
-      else if (px) pair_forces<true, false, false>(t);
-      else if (pz) pair_forces<false, true, false>(t);
-      else pair_forces<false, false, false>(t);
+      if (px && pz) pair_share<true, true, false>(t);
+      else if (px) pair_share<true, false, false>(t);
+      else if (pz) pair_share<false, true, false>(t);
+      else pair_share<false, false, false>(t);
       wall_forces<false>(t);
     }
   }
@@ -580,6 +667,7 @@ struct System::Impl {
       tc = Clock::now();
       vmax2 = integrate(0);
     } else {
+      for (int g = 0; g < (T + 1) / 2; ++g) claims[static_cast<std::size_t>(g)].taken.store(0, std::memory_order_relaxed);
 #pragma omp parallel num_threads(T) reduction(max : vmax2)
       {
         const int t = omp_get_thread_num();

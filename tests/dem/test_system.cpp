@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "core/binary.hpp"
 #include "core/constants.hpp"
@@ -113,9 +114,53 @@ TEST(DemInvariants, MomentumConservedWithoutWallsAndGravity) {
   EXPECT_NEAR(norm(p1 - p0), 0.0, 1e-12 * scale) << "total momentum sum m v is conserved (Newton's third law)";
 }
 
+TEST(DemNeighbours, VerletListHoldsEveryPairWithinTheCutoffOnce) {
+  // The list of a rebuild holds each pair (i, j) with |x_i - x_j| < r_i + r_j + skin (minimum
+  // image on a periodic axis) exactly once: its length equals the brute-force O(N^2) count, for
+  // boxes of 2, 3 and many cells across, periodic and walled, so the cell scan (runs of cells,
+  // wrap at the period) neither misses a neighbour cell nor visits one twice.
+  // cut-off 2 r_max + skin ~ 0.013 m: 2, 3 and 15 cells along x, 3 and 2 along z
+  for (const auto& [period, period_z] : {std::pair{0.035, 0.045}, std::pair{0.045, 0.035}, std::pair{0.2, 0.045}}) {
+    for (const bool walled : {false, true}) {
+      DepositParams dp;
+      dp.count = 300;
+      dp.diameter = 0.01;
+      dp.period_x = period;
+      dp.period_z = period_z;
+      dp.cloud_fraction = 0.3;
+      dp.system.boundaries.periodic_x = !walled;
+      const Packing p = random_cloud(dp);
+      SystemConfig c;
+      c.skin = 0.3;
+      c.boundaries.periodic_x = !walled;
+      System s(p, c);
+      const auto x = s.positions();
+      const auto r = s.radii();
+      double rmean = 0.0;
+      for (const double ri : r) rmean += ri / static_cast<double>(r.size());
+      const double skin = c.skin * 2.0 * rmean;
+      std::size_t pairs = 0;
+      for (std::size_t i = 0; i < s.size(); ++i)
+        for (std::size_t j = i + 1; j < s.size(); ++j) {
+          Vec3 d = x[j] - x[i];
+          if (!walled) d.x -= s.period_x() * std::round(d.x / s.period_x());
+          d.z -= s.period_z() * std::round(d.z / s.period_z());
+          const double cut = r[i] + r[j] + skin;
+          pairs += norm2(d) < cut * cut ? 1 : 0;
+        }
+      s.step();  // the first step builds the list on these positions
+      EXPECT_GT(pairs, s.size()) << "the test needs a dense cloud";
+      EXPECT_EQ(s.neighbour_entries(), pairs)
+          << "list entries = pairs with |d| < ri + rj + skin, period_x = " << period << " m, period_z = " << period_z
+          << " m, walled x: " << walled;
+    }
+  }
+}
+
 TEST(DemInvariants, ParallelStepMatchesSerial) {
   // Every particle sums its contact forces in one fixed order (partner contacts, own contacts,
-  // walls), whatever the thread ranges: 1, 2 and 3 threads give the same trajectory bit for bit,
+  // walls), whatever thread computed them (the pair loop's chunks are shared by pairs of threads
+  // from both ends, an odd last thread alone): 1, 2, 3 and 4 threads give the same trajectory bit for bit,
   // periodic and walled, through contacts forming, sliding and Verlet rebuilds.
   for (const bool walled : {false, true}) {
     DepositParams dp;
@@ -132,7 +177,7 @@ TEST(DemInvariants, ParallelStepMatchesSerial) {
     System a(p, c);
     a.run(3000);  // the cloud falls and first contacts form
     EXPECT_GT(a.pair_contact_count(), 0u) << "the test needs contacts";
-    for (const int threads : {2, 3}) {
+    for (const int threads : {2, 3, 4}) {
       c.threads = threads;
       System b(p, c);
       b.run(3000);
