@@ -42,6 +42,7 @@ void register_bench_measure(CLI::App& bench, Action& action) {
     std::string packing, volumes;
     int repeat = 3;
     double ghost_band = 2.5;
+    int threads = 1;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
@@ -52,6 +53,9 @@ void register_bench_measure(CLI::App& bench, Action& action) {
   cmd->add_option("--repeat", o->repeat, "repeats timed")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--ghost-band", o->ghost_band, "ghost band of the power cells [max diameters]")
       ->check(in_range(1.0, 10.0))->capture_default_str();
+  cmd->add_option("--threads", o->threads, "threads of the coarse-grained maps (the same maps for any count)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   cmd->add_option("--volumes", o->volumes, "write x,y,z,radius,volume per sphere to this CSV");
   cmd->add_flag("--json", o->json, "print a JSON summary on stdout");
   cmd->callback([o, &action] {
@@ -108,6 +112,7 @@ void register_bench_measure(CLI::App& bench, Action& action) {
       double tri = inf, cells = inf, lw = inf, one_map = inf, level_cells = inf, level_maps = inf;
       pfv::PowerCells pc;
       measure::MeasureParams mp;
+      mp.threads = o->threads;
       mp.ghost_band = o->ghost_band;
       for (int r = 0; r < o->repeat; ++r) {
         pc = pfv::power_cells(p.centers, p.radii, {p.period_x, p.period_z, 0.0, p.periodic_x, p.periodic_z},
@@ -142,6 +147,7 @@ void register_bench_measure(CLI::App& bench, Action& action) {
       j["contacts"] = s.contacts();
       j["pores"] = s.pores();
       j["repeat"] = o->repeat;
+      j["threads"] = o->threads;
       j["triangulate_s"] = tri;
       j["cells_s"] = cells;
       j["power_cells_s"] = tri + cells;

@@ -208,6 +208,7 @@ InjectConfig read_inject_config(const ParamSource& s) {
   measure_table().read(s, c.measure);
   measure::measure_table().read(s, c.reading);
   c.reading.ghost_band = c.flow.ghost_band;
+  c.reading.threads = c.run.threads;
   output_table().read(s, c.output);
   return c;
 }

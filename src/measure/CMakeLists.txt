@@ -9,4 +9,4 @@ add_library(fluidize_measure
   particles.cpp
   reading.cpp
 )
-target_link_libraries(fluidize_measure PUBLIC fluidize_core fluidize_analytic fluidize_io fluidize_pfv PRIVATE fluidize_warnings)
+target_link_libraries(fluidize_measure PUBLIC fluidize_core fluidize_analytic fluidize_io fluidize_pfv PRIVATE OpenMP::OpenMP_CXX fluidize_warnings)

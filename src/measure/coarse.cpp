@@ -56,8 +56,8 @@ GridSpec make_grid(double period_x, double depth, double y_top, double spacing, 
   return g;
 }
 
-CoarseGrainer::CoarseGrainer(const GridSpec& grid, double width, std::span<const Vec3> points)
-    : grid_(grid) {
+CoarseGrainer::CoarseGrainer(const GridSpec& grid, double width, std::span<const Vec3> points, int threads)
+    : grid_(grid), threads_(threads < 1 ? 1 : threads) {
   if (!(width > 0)) throw std::invalid_argument("CoarseGrainer: kernel width must be > 0");
   if (grid.nx < 1 || grid.ny < 1 || !(grid.hx > 0) || !(grid.hy > 0) || !(grid.depth > 0) || !(grid.y_top > 0))
     throw std::invalid_argument("CoarseGrainer: bad grid");
@@ -71,100 +71,138 @@ CoarseGrainer::CoarseGrainer(const GridSpec& grid, double width, std::span<const
   const double cut = kCutoff * width;
   const double l = grid.period_x;
   const double s = 1.0 / (std::sqrt(2.0) * width);
-  wx_.reserve(n * static_cast<std::size_t>(std::min(grid.nx, static_cast<int>(2 * cut / grid.hx) + 2)));
-  wy_.reserve(n * static_cast<std::size_t>(std::min(grid.ny, static_cast<int>(2 * cut / grid.hy) + 2)));
-  std::vector<double> ex, ey;  // erf at the cell edges of one point
-  for (std::size_t p = 0; p < n; ++p) {
-    const double x = grid.periodic_x ? points[p].x - l * std::floor(points[p].x / l) : std::clamp(points[p].x, 0.0, l);
-    const double y = std::clamp(points[p].y, 0.0, grid.y_top);
-    if (!grid.periodic_x) {  // walls at 0 and l: the kernel reflected at both, like y below
-      const double xa = std::max(0.0, x - cut), xb = std::min(l, x + cut);
-      const int ia = std::clamp(static_cast<int>(std::floor(xa / grid.hx)), 0, grid.nx - 1);
-      const int ib = std::clamp(static_cast<int>(std::floor(xb / grid.hx)), 0, grid.nx - 1);
-      const bool lo_w = x < cut, hi_w = l - x < cut;
-      ex.resize(static_cast<std::size_t>(ib - ia + 2));
-      for (int k = 0; k <= ib - ia + 1; ++k) {
-        const double e = std::clamp((ia + k) * grid.hx, xa, xb);
-        double v = std::erf((e - x) * s);
-        if (lo_w) v += std::erf((e + x) * s);
-        if (hi_w) v += std::erf((e - (2.0 * l - x)) * s);
-        ex[static_cast<std::size_t>(k)] = v;
-      }
-      start_[p] = wx_.size();
-      double total = 0.0;
-      for (int k = 0; k <= ib - ia; ++k) {
-        const double m = ex[static_cast<std::size_t>(k) + 1] - ex[static_cast<std::size_t>(k)];
-        wx_.push_back(m);
-        total += m;
-      }
-      for (std::size_t q = start_[p]; q < wx_.size(); ++q) wx_[q] = total > 0 ? wx_[q] / total : 0.0;
-      i0_[p] = ia;
-      ni_[p] = ib - ia + 1;
-    }
-    // x: cells overlapping [x - cut, x + cut] (unwrapped indices ia..ib), the Gaussian mass of
-    // each from erf at its edges; a kernel wider than the period folds onto the nx columns
-    const int ia = static_cast<int>(std::floor((x - cut) / grid.hx));
-    const int ib = static_cast<int>(std::floor((x + cut) / grid.hx));
+  // A point's footprint: x and y in the domain, the columns ia..ib (unwrapped when periodic) and
+  // the rows ja..jb its kernel overlaps (x: [x - cut, x + cut], clipped at the walls of a walled
+  // box; y: [max(0, y - cut), min(y_top, y + cut)]).
+  struct Footprint {
+    double x, y;
+    int ia, ib, ja, jb;
+  };
+  auto footprint = [&](std::size_t p) {
+    Footprint f{};
+    f.x = grid.periodic_x ? points[p].x - l * std::floor(points[p].x / l) : std::clamp(points[p].x, 0.0, l);
+    f.y = std::clamp(points[p].y, 0.0, grid.y_top);
     if (grid.periodic_x) {
-      const int span_cells = std::min(ib - ia + 1, grid.nx);
-      ex.resize(static_cast<std::size_t>(ib - ia + 2));
-      for (int k = 0; k <= ib - ia + 1; ++k)
-        ex[static_cast<std::size_t>(k)] = std::erf((std::clamp((ia + k) * grid.hx, x - cut, x + cut) - x) * s);
-      start_[p] = wx_.size();
-      wx_.resize(wx_.size() + static_cast<std::size_t>(span_cells), 0.0);
+      f.ia = static_cast<int>(std::floor((f.x - cut) / grid.hx));
+      f.ib = static_cast<int>(std::floor((f.x + cut) / grid.hx));
+    } else {
+      f.ia = std::clamp(static_cast<int>(std::floor(std::max(0.0, f.x - cut) / grid.hx)), 0, grid.nx - 1);
+      f.ib = std::clamp(static_cast<int>(std::floor(std::min(l, f.x + cut) / grid.hx)), 0, grid.nx - 1);
+    }
+    const double ya = std::max(0.0, f.y - cut), yb = std::min(grid.y_top, f.y + cut);
+    f.ja = std::clamp(static_cast<int>(std::floor(ya / grid.hy)), 0, grid.ny - 1);
+    f.jb = std::clamp(static_cast<int>(std::floor(yb / grid.hy)), 0, grid.ny - 1);
+    return f;
+  };
+  // pass 1: the counts and offsets of every point's weights (serial, cheap)
+  std::size_t nwx = 0, nwy = 0;
+  for (std::size_t p = 0; p < n; ++p) {
+    const Footprint f = footprint(p);
+    const int cols = grid.periodic_x ? std::min(f.ib - f.ia + 1, grid.nx) : f.ib - f.ia + 1;
+    start_[p] = nwx;
+    ystart_[p] = nwy;
+    ni_[p] = cols;
+    nj_[p] = f.jb - f.ja + 1;
+    i0_[p] = grid.periodic_x ? ((f.ia % grid.nx) + grid.nx) % grid.nx : f.ia;
+    j0_[p] = f.ja;
+    nwx += static_cast<std::size_t>(cols);
+    nwy += static_cast<std::size_t>(nj_[p]);
+  }
+  wx_.assign(nwx, 0.0);
+  wy_.assign(nwy, 0.0);
+  // pass 2: the weights, the Gaussian mass of each cell from erf at its edges; each point writes
+  // only its own slots, so the threads share nothing
+  const long np = static_cast<long>(n);
+#pragma omp parallel num_threads(threads_) if (threads_ > 1 && n > 256)
+  {
+    std::vector<double> ex, ey;  // erf at the cell edges of one point
+#pragma omp for schedule(static)
+    for (long q = 0; q < np; ++q) {
+      const auto p = static_cast<std::size_t>(q);
+      const Footprint f = footprint(p);
+      const double x = f.x, y = f.y;
       double* wx = wx_.data() + start_[p];
+      const int ia = f.ia, ib = f.ib;
+      ex.resize(static_cast<std::size_t>(ib - ia + 2));
       double total = 0.0;
-      for (int k = 0; k <= ib - ia; ++k) {
-        const double m = ex[static_cast<std::size_t>(k) + 1] - ex[static_cast<std::size_t>(k)];
-        wx[k % span_cells] += m;
-        total += m;
+      if (!grid.periodic_x) {  // walls at 0 and l: the kernel reflected at both, like y below
+        const double xa = std::max(0.0, x - cut), xb = std::min(l, x + cut);
+        const bool lo_w = x < cut, hi_w = l - x < cut;
+        for (int k = 0; k <= ib - ia + 1; ++k) {
+          const double e = std::clamp((ia + k) * grid.hx, xa, xb);
+          double v = std::erf((e - x) * s);
+          if (lo_w) v += std::erf((e + x) * s);
+          if (hi_w) v += std::erf((e - (2.0 * l - x)) * s);
+          ex[static_cast<std::size_t>(k)] = v;
+        }
+        for (int k = 0; k <= ib - ia; ++k) {
+          const double m = ex[static_cast<std::size_t>(k) + 1] - ex[static_cast<std::size_t>(k)];
+          wx[k] = m;
+          total += m;
+        }
+        for (int k = 0; k < ni_[p]; ++k) wx[k] = total > 0 ? wx[k] / total : 0.0;
+      } else {
+        // a kernel wider than the period folds onto the nx columns
+        const int span_cells = ni_[p];
+        for (int k = 0; k <= ib - ia + 1; ++k)
+          ex[static_cast<std::size_t>(k)] = std::erf((std::clamp((ia + k) * grid.hx, x - cut, x + cut) - x) * s);
+        for (int k = 0; k <= ib - ia; ++k) {
+          const double m = ex[static_cast<std::size_t>(k) + 1] - ex[static_cast<std::size_t>(k)];
+          wx[k % span_cells] += m;
+          total += m;
+        }
+        for (int k = 0; k < span_cells; ++k) wx[k] /= total;
       }
-      for (int k = 0; k < span_cells; ++k) wx[k] /= total;
-      i0_[p] = ((ia % grid.nx) + grid.nx) % grid.nx;
-      ni_[p] = span_cells;
+      // y: the kernel's parts beyond the bottom wall and the top plane are reflected back into
+      // the domain (images at -y and at 2 y_top - y), then the weights are scaled to sum to one
+      // (the reflected images' own tails)
+      const double ya = std::max(0.0, y - cut), yb = std::min(grid.y_top, y + cut);
+      const int ja = f.ja, jb = f.jb;
+      const bool low = y < cut, high = grid.y_top - y < cut;
+      ey.resize(static_cast<std::size_t>(jb - ja + 2));
+      for (int k = 0; k <= jb - ja + 1; ++k) {
+        const double e = std::clamp((ja + k) * grid.hy, ya, yb);
+        double v = std::erf((e - y) * s);
+        if (low) v += std::erf((e + y) * s);
+        if (high) v += std::erf((e - (2.0 * grid.y_top - y)) * s);
+        ey[static_cast<std::size_t>(k)] = v;
+      }
+      double* wy = wy_.data() + ystart_[p];
+      double ytotal = 0.0;
+      for (int k = 0; k <= jb - ja; ++k) {
+        const double m = ey[static_cast<std::size_t>(k) + 1] - ey[static_cast<std::size_t>(k)];
+        wy[k] = m;
+        ytotal += m;
+      }
+      for (int k = 0; k < nj_[p]; ++k) wy[k] = ytotal > 0 ? wy[k] / ytotal : 0.0;
     }
-    // y: rows overlapping [max(0, y - cut), min(y_top, y + cut)]; the kernel's parts beyond the
-    // bottom wall and the top plane are reflected back into the domain (images at -y and at
-    // 2 y_top - y), then the weights are scaled to sum to one (the reflected images' own tails)
-    const double ya = std::max(0.0, y - cut), yb = std::min(grid.y_top, y + cut);
-    const int ja = std::clamp(static_cast<int>(std::floor(ya / grid.hy)), 0, grid.ny - 1);
-    const int jb = std::clamp(static_cast<int>(std::floor(yb / grid.hy)), 0, grid.ny - 1);
-    const bool low = y < cut, high = grid.y_top - y < cut;
-    ey.resize(static_cast<std::size_t>(jb - ja + 2));
-    for (int k = 0; k <= jb - ja + 1; ++k) {
-      const double e = std::clamp((ja + k) * grid.hy, ya, yb);
-      double v = std::erf((e - y) * s);
-      if (low) v += std::erf((e + y) * s);
-      if (high) v += std::erf((e - (2.0 * grid.y_top - y)) * s);
-      ey[static_cast<std::size_t>(k)] = v;
-    }
-    ystart_[p] = wy_.size();
-    double ytotal = 0.0;
-    for (int k = 0; k <= jb - ja; ++k) {
-      const double m = ey[static_cast<std::size_t>(k) + 1] - ey[static_cast<std::size_t>(k)];
-      wy_.push_back(m);
-      ytotal += m;
-    }
-    for (std::size_t q = ystart_[p]; q < wy_.size(); ++q) wy_[q] = ytotal > 0 ? wy_[q] / ytotal : 0.0;
-    j0_[p] = ja;
-    nj_[p] = jb - ja + 1;
   }
 }
 
 template <typename F>
-void CoarseGrainer::each_weight(F&& f) const {
+void CoarseGrainer::each_row(F&& f) const {
+  // Rows are split between the threads (thread t owns rows [lo_t, hi_t)); every cell is summed
+  // by one thread, over the points in index order, so the sums do not depend on the thread count.
   const int nx = grid_.nx;
-  for (std::size_t p = 0; p < start_.size(); ++p) {
-    const double* wx = wx_.data() + start_[p];
-    const double* wy = wy_.data() + ystart_[p];
-    for (int jj = 0; jj < nj_[p]; ++jj) {
-      const double wyj = wy[jj];
-      if (wyj == 0.0) continue;
-      const std::size_t row = static_cast<std::size_t>(j0_[p] + jj) * static_cast<std::size_t>(nx);
-      int i = i0_[p];
-      for (int ii = 0; ii < ni_[p]; ++ii) {
-        f(p, row + static_cast<std::size_t>(i), wx[ii] * wyj);
-        if (++i == nx) i = 0;
+  const int ny = grid_.ny;
+  const int parts = std::clamp(threads_, 1, std::max(1, ny));
+#pragma omp parallel for schedule(static, 1) num_threads(parts) if (parts > 1)
+  for (int t = 0; t < parts; ++t) {
+    const int lo = static_cast<int>(static_cast<long>(ny) * t / parts);
+    const int hi = static_cast<int>(static_cast<long>(ny) * (t + 1) / parts);
+    for (std::size_t p = 0; p < start_.size(); ++p) {
+      const double* wx = wx_.data() + start_[p];
+      const double* wy = wy_.data() + ystart_[p];
+      const int j0 = j0_[p];
+      const int ja = std::max(lo, j0), jb = std::min(hi, j0 + nj_[p]);
+      // the columns i0 .. i0 + ni - 1 wrap at nx: at most two contiguous runs
+      const int i0 = i0_[p], n1 = std::min(ni_[p], nx - i0), n2 = ni_[p] - n1;
+      for (int j = ja; j < jb; ++j) {
+        const double wyj = wy[j - j0];
+        if (wyj == 0.0) continue;
+        const std::size_t row = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx);
+        f(p, row + static_cast<std::size_t>(i0), wx, n1, wyj);
+        if (n2 > 0) f(p, row, wx + n1, n2, wyj);
       }
     }
   }
@@ -176,9 +214,15 @@ std::vector<double> CoarseGrainer::density(std::span<const double> values, int k
     throw std::invalid_argument("CoarseGrainer::density: values must hold k per point");
   std::vector<double> out(nc * static_cast<std::size_t>(k), 0.0);
   const auto uk = static_cast<std::size_t>(k);
-  each_weight([&](std::size_t p, std::size_t c, double w) {
+  double* const o = out.data();
+  // each cell gets w v with w = wx wy, the same products and order as one loop over the cells
+  each_row([&](std::size_t p, std::size_t c, const double* __restrict wx, int len, double wyj) {
     const double* v = values.data() + p * uk;
-    for (std::size_t f = 0; f < uk; ++f) out[f * nc + c] += w * v[f];
+    for (std::size_t f = 0; f < uk; ++f) {
+      double* __restrict of = o + f * nc + c;
+      const double vf = v[f];
+      for (int i = 0; i < len; ++i) of[i] += (wx[i] * wyj) * vf;
+    }
   });
   const double inv = 1.0 / (grid_.hx * grid_.hy * grid_.depth);
   for (double& x : out) x *= inv;
@@ -192,11 +236,18 @@ std::vector<double> CoarseGrainer::ratio(std::span<const double> weights, std::s
     throw std::invalid_argument("CoarseGrainer::ratio: one weight and k values per point");
   const auto uk = static_cast<std::size_t>(k);
   std::vector<double> num(nc * uk, 0.0), den(nc, 0.0);
-  each_weight([&](std::size_t p, std::size_t c, double w) {
-    const double aw = weights[p] * w;
-    den[c] += aw;
+  double* const nu = num.data();
+  double* const de = den.data();
+  each_row([&](std::size_t p, std::size_t c, const double* __restrict wx, int len, double wyj) {
+    const double a = weights[p];
+    double* __restrict d = de + c;
+    for (int i = 0; i < len; ++i) d[i] += a * (wx[i] * wyj);
     const double* v = values.data() + p * uk;
-    for (std::size_t f = 0; f < uk; ++f) num[f * nc + c] += aw * v[f];
+    for (std::size_t f = 0; f < uk; ++f) {
+      double* __restrict nf = nu + f * nc + c;
+      const double vf = v[f];
+      for (int i = 0; i < len; ++i) nf[i] += (a * (wx[i] * wyj)) * vf;
+    }
   });
   for (std::size_t c = 0; c < nc; ++c)
     for (std::size_t f = 0; f < uk; ++f) num[f * nc + c] = den[c] > 0.0 ? num[f * nc + c] / den[c] : empty;

@@ -57,8 +57,10 @@ std::vector<double> slab_weights(std::span<const Vec3> points, double z0, double
 class CoarseGrainer {
  public:
   /// `width` = w [m] > 0. Points may lie anywhere in x (wrapped) and in [0, y_top] in y
-  /// (clamped). Throws std::invalid_argument on a bad width or grid.
-  CoarseGrainer(const GridSpec& grid, double width, std::span<const Vec3> points);
+  /// (clamped). `threads` compute the weights here and apply them in density() and ratio()
+  /// (each thread owns its points here, a band of rows there: the same values for any count).
+  /// Throws std::invalid_argument on a bad width or grid.
+  CoarseGrainer(const GridSpec& grid, double width, std::span<const Vec3> points, int threads = 1);
 
   [[nodiscard]] const GridSpec& grid() const { return grid_; }
   [[nodiscard]] std::size_t points() const { return start_.size(); }
@@ -75,8 +77,9 @@ class CoarseGrainer {
 
  private:
   template <typename F>
-  void each_weight(F&& f) const;  // f(point, cell, w) for every non-zero weight
+  void each_row(F&& f) const;  // f(point, first cell, wx, count, wy) for each run of a row
   GridSpec grid_;
+  int threads_ = 1;
   // per point: first column (may wrap), count of columns, first row, count of rows, and the
   // offsets of its weights in wx_/wy_
   std::vector<std::int32_t> i0_, ni_, j0_, nj_;

@@ -104,7 +104,7 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
   const GridSpec& g = m.grid;
   const std::size_t nc = g.cells();
   const double w = p.kernel_width * D;
-  const CoarseGrainer cg(g, w, s.position);
+  const CoarseGrainer cg(g, w, s.position, p.threads);
   std::vector<double> vol(n), mass(n), por(n), vel_in(n * 3);
   const bool averaged = s.velocity_window_s > 0 && s.mean_velocity.size() == n && s.mean_speed.size() == n;
   for (std::size_t i = 0; i < n; ++i) {
@@ -129,7 +129,9 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
     mom[k * 4 + 3] = M.xy;
   }
   std::vector<double> dens(nc * 4, 0.0);
-  if (!bm.point.empty()) dens = CoarseGrainer(g, w, bm.point).density(mom, 4);
+  if (!bm.point.empty()) {
+    dens = CoarseGrainer(g, w, bm.point, p.threads).density(mom, 4);
+  }
   const std::vector<double> lag = cg.ratio(pf.cell_volume, por, 1, 1.0);
   const std::vector<double> vel = cg.ratio(mass, vel_in, 3, 0.0);
   auto slice = [&](const std::vector<double>& a, std::size_t f) {
@@ -210,7 +212,7 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
   }
   std::vector<double> pore_fields;
   if (np > 0) {
-    const CoarseGrainer cgp(g, w, s.pore_center);
+    const CoarseGrainer cgp(g, w, s.pore_center, p.threads);
     pore_fields = cgp.ratio(pw, pv, 2, 0.0);
   } else {
     pore_fields.assign(2 * nc, 0.0);

@@ -33,10 +33,12 @@ struct MeasureParams {
                                     ///< grain speed exceeds this [m/s] (a calibration, docs/measure.md)
   double ghost_band = 2.5;      ///< ghost band of the power cells [max diameters] (widened when
                                 ///< too narrow; inject passes fluid.ghost_band)
+  int threads = 1;              ///< threads of the coarse-grained maps (not a key: inject passes
+                                ///< run.threads; the maps are the same for any count)
 };
 
 /// The [measure] keys of these fields (core/params.hpp): key, unit, default, range, meaning.
-/// `ghost_band` is not a key (inject passes fluid.ghost_band). The inject scenario composes this
+/// `ghost_band` and `threads` are not keys (inject passes fluid.ghost_band and run.threads). The inject scenario composes this
 /// table beside coupling's own [measure] keys.
 const ParamTable<MeasureParams>& measure_table();
 /// Throws InputError("<where>: <key> = <value>: <rule>") when a field is outside its spec.

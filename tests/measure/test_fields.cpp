@@ -84,6 +84,73 @@ TEST(CoarseGrain, SolidFractionIntegratesToTheSolidVolume) {
   }
 }
 
+TEST(CoarseGrain, MapsAreTheSameOnOneTwoAndThreeThreadsAndMatchTheGaussianCellAverage) {
+  // Random points in a periodic and in a walled box (some within the cut-off of every wall, a
+  // kernel of 0.45 of the period folding onto itself): the threads split the points (weights) and
+  // the rows (sums), and every cell is summed over the points in index order, so the maps must be
+  // equal bit for bit. One interior point against the closed form: its cell average is
+  // (erf(b_x) - erf(a_x)) (erf(b_y) - erf(a_y)) / 4 / (hx hy s) with a, b = (edge - centre) / (sqrt 2 w),
+  // up to the 5 w cut-off's renormalisation (6e-7 of the mass).
+  std::uint64_t state = 12345;
+  auto uniform = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  const double l = 0.04, depth = 0.01, top = 0.05;
+  std::vector<Vec3> pts;
+  std::vector<double> v3, a, q2;
+  for (int k = 0; k < 3000; ++k) {
+    pts.push_back({l * uniform(), top * uniform(), depth * uniform()});
+    for (int f = 0; f < 3; ++f) v3.push_back(uniform() - 0.3);
+    a.push_back(0.5 + uniform());
+    q2.push_back(uniform());
+    q2.push_back(-uniform());
+  }
+  for (const bool periodic : {true, false})
+    for (const double w : {0.002, 0.0036}) {  // the second: 5 w = 0.45 l
+      const GridSpec g = make_grid(l, depth, top, 0.001, periodic);
+      const CoarseGrainer one(g, w, pts, 1);
+      const auto d1 = one.density(v3, 3);
+      std::vector<double> wd1;
+      const auto r1 = one.ratio(a, q2, 2, -7.0, &wd1);
+      for (const int t : {2, 3}) {
+        const CoarseGrainer many(g, w, pts, t);
+        std::vector<double> wdt;
+        const auto dt = many.density(v3, 3);
+        const auto rt = many.ratio(a, q2, 2, -7.0, &wdt);
+        ASSERT_EQ(dt.size(), d1.size());
+        for (std::size_t c = 0; c < d1.size(); ++c)
+          ASSERT_EQ(dt[c], d1[c]) << "density on " << t << " threads = on one thread, bit for bit (periodic " << periodic
+                                  << ", w " << w << ", entry " << c << ")";
+        for (std::size_t c = 0; c < r1.size(); ++c)
+          ASSERT_EQ(rt[c], r1[c]) << "ratio on " << t << " threads = on one thread, bit for bit, entry " << c;
+        for (std::size_t c = 0; c < wd1.size(); ++c)
+          ASSERT_EQ(wdt[c], wd1[c]) << "weight density on " << t << " threads = on one thread, entry " << c;
+      }
+      double sum = 0.0, expect = 0.0;
+      for (std::size_t c = 0; c < g.cells(); ++c) sum += d1[c] * g.hx * g.hy * g.depth;
+      for (std::size_t k = 0; k < pts.size(); ++k) expect += v3[3 * k];
+      EXPECT_NEAR(sum, expect, 1e-12 * 3000.0) << "sum of cell averages x cell volume = sum of the point values";
+    }
+  // the interior point
+  const GridSpec g = make_grid(l, depth, top, 0.001, true);
+  const double w = 0.002;
+  const Vec3 x0{0.0203, 0.0251, 0.004};
+  const auto m = CoarseGrainer(g, w, std::vector<Vec3>{x0}, 2).density(std::vector<double>{1.0});
+  const double sq = 1.0 / (std::sqrt(2.0) * w);
+  double worst = 0.0, peak = 0.0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const double ex = std::erf(((i + 1) * g.hx - x0.x) * sq) - std::erf((i * g.hx - x0.x) * sq);
+      const double ey = std::erf(((j + 1) * g.hy - x0.y) * sq) - std::erf((j * g.hy - x0.y) * sq);
+      const double ref = 0.25 * ex * ey / (g.hx * g.hy * g.depth);
+      worst = std::max(worst, std::abs(m[g.index(i, j)] - ref));
+      peak = std::max(peak, ref);
+    }
+  EXPECT_LT(worst, 2e-6 * peak) << "an interior point's map = the Gaussian's cell averages, "
+                                   "(erf(b_x)-erf(a_x))(erf(b_y)-erf(a_y))/4/(hx hy s), to the cut-off's 6e-7";
+}
+
 TEST(CoarseGrain, UniformLatticeAndUniformFieldAreReproduced) {
   // simple cubic lattice of spacing a, bottom row at a/2, top plane at ny a: the mirror images at
   // both walls continue the lattice, so the solid fraction is pi/6 in every cell (Poisson sum:
