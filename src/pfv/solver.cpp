@@ -18,7 +18,6 @@
 #include <string>
 #include <utility>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "pfv/factor.hpp"
 #include "pfv/ordering.hpp"
@@ -111,6 +110,55 @@ struct SolveWork {
   void clear() { *this = SolveWork{}; }
 };
 
+/// The pores of a factor named by their sorted vertices (sphere or plane ids), each with its
+/// place in that factor's order: bucketed by the largest vertex (a sphere id: every pore has one),
+/// each bucket in insertion order, so a repeated key finds its first entry. Two passes to build
+/// and a scan of about six entries per look-up, no allocation per pore (it replaced an
+/// std::unordered_map: 3-4 ms less per remesh at 30k pores, docs/benchmarks.md, issue 14).
+class PoreIndex {
+ public:
+  using Key = std::array<int, 4>;
+  [[nodiscard]] bool empty() const { return rank_.empty(); }
+  void clear() {
+    start_.clear();
+    rest_.clear();
+    rank_.clear();
+  }
+  /// keys[k] (sorted ascending) is the pore at place k.
+  void build(const std::vector<Key>& keys) {
+    int nv = 0;
+    for (const Key& k : keys) nv = std::max(nv, k[3] + 1);
+    start_.assign(static_cast<std::size_t>(nv) + 1, 0);
+    for (const Key& k : keys) {
+      if (k[3] < 0) throw std::logic_error("pfv: a pore without a sphere vertex");
+      ++start_[static_cast<std::size_t>(k[3]) + 1];
+    }
+    for (std::size_t v = 0; v + 1 < start_.size(); ++v) start_[v + 1] += start_[v];
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    rest_.resize(keys.size());
+    rank_.resize(keys.size());
+    for (std::size_t r = 0; r < keys.size(); ++r) {
+      const Key& k = keys[r];
+      const auto f = static_cast<std::size_t>(fill[static_cast<std::size_t>(k[3])]++);
+      rest_[f] = {k[0], k[1], k[2]};
+      rank_[f] = static_cast<int>(r);
+    }
+  }
+  /// The place of the pore with sorted vertices `k`, or -1.
+  [[nodiscard]] int find(const Key& k) const {
+    if (k[3] < 0 || static_cast<std::size_t>(k[3]) + 1 >= start_.size()) return -1;
+    const std::array<int, 3> head{k[0], k[1], k[2]};
+    for (int q = start_[static_cast<std::size_t>(k[3])]; q < start_[static_cast<std::size_t>(k[3]) + 1]; ++q)
+      if (rest_[static_cast<std::size_t>(q)] == head) return rank_[static_cast<std::size_t>(q)];
+    return -1;
+  }
+
+ private:
+  std::vector<int> start_;
+  std::vector<std::array<int, 3>> rest_;
+  std::vector<int> rank_;
+};
+
 struct PressureSolver::Impl {
   cholmod_common cc{};
   cholmod_factor* L = nullptr;
@@ -159,14 +207,7 @@ struct PressureSolver::Impl {
   // Ordering kept across remeshes (FlowParams::ordering_reuse): each pore of the last factor,
   // named by its sorted vertices, with its place in that factor's order; the fill per unknown
   // of the last fresh ordering; what the last setup did.
-  struct KeyHash {
-    std::size_t operator()(const std::array<int, 4>& k) const noexcept {
-      std::size_t h = 1469598103934665603ULL;
-      for (int v : k) h = (h ^ static_cast<std::size_t>(static_cast<unsigned>(v))) * 1099511628211ULL;
-      return h;
-    }
-  };
-  std::unordered_map<std::array<int, 4>, int, KeyHash> last_rank;
+  PoreIndex last_rank;
   std::vector<int> last_parent;  // elimination-tree parent of each column of the last factor (-1: root)
   double fresh_fill = 0.0;  // L entries per unknown of the last fresh ordering
   std::vector<int> restored_perm;  // restore_ordering(): the permutation the next setup takes
@@ -299,16 +340,17 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
   auto* Ax = static_cast<double*>(A->x);
   // column j of the upper triangle holds rows i <= j: take row j's entries with col <= j
   std::size_t pos = 0;
+  std::vector<std::pair<int, double>> row;
   for (std::size_t j = 0; j < nu; ++j) {
     Ap[j] = static_cast<int>(pos);
     // entries of row j with column <= j, sorted
-    std::vector<std::pair<int, double>> e;
+    row.clear();
     for (int q = m.row_ptr[j]; q < m.row_ptr[j + 1]; ++q) {
       const auto uq = static_cast<std::size_t>(q);
-      if (m.col[uq] <= static_cast<int>(j)) e.emplace_back(m.col[uq], m.val[uq]);
+      if (m.col[uq] <= static_cast<int>(j)) row.emplace_back(m.col[uq], m.val[uq]);
     }
-    std::sort(e.begin(), e.end());
-    for (auto& [i, v] : e) {
+    std::sort(row.begin(), row.end());
+    for (auto& [i, v] : row) {
       if (pos > 0 && static_cast<std::size_t>(Ap[j]) < pos && Ai[pos - 1] == i) {
         Ax[pos - 1] += v;  // duplicate throat between the same pair of pores
         continue;
@@ -350,43 +392,47 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     // links no two subtrees early. In a postordered tree the subtree of v is the range
     // [first(v), v], so the common ancestor of ranks lo < hi is the first ancestor of lo that is
     // >= hi. A new pore with no persisting neighbour goes last.
-    constexpr double kUnplaced = -1.0;
-    std::vector<double> rank(nu, kUnplaced);
+    // Each unknown's slot in the new order: 2 r + 1 for a pore kept at place r, 2 v for a new
+    // pore just before the common ancestor v, 2 n_last for a new pore placed last; ties in
+    // unknown order (a stable counting sort over the slots).
+    const auto n_last = static_cast<int>(prev->last_parent.size());
+    constexpr int kUnplaced = -1;
+    std::vector<int> rank(nu, kUnplaced);
     std::size_t kept = 0;
     for (std::size_t i = 0; i < nu; ++i) {
-      const auto it = prev->last_rank.find(key_of(i));
-      if (it != prev->last_rank.end()) {
-        rank[i] = it->second;
+      const int r = prev->last_rank.find(key_of(i));
+      if (r >= 0) {
+        rank[i] = r;
         ++kept;
       }
     }
     m.stats.kept = kept;
-    std::vector<double> placed(rank);
+    std::vector<int> slot(nu);
     for (std::size_t i = 0; i < nu; ++i) {
-      if (rank[i] != kUnplaced) continue;
+      if (rank[i] != kUnplaced) {
+        slot[i] = 2 * rank[i] + 1;
+        continue;
+      }
       int lo = -1, hi = -1;
       for (int q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q) {
-        const double rj = rank[static_cast<std::size_t>(m.col[static_cast<std::size_t>(q)])];
-        if (rj == kUnplaced) continue;
-        const int r = static_cast<int>(rj);
+        const int r = rank[static_cast<std::size_t>(m.col[static_cast<std::size_t>(q)])];
+        if (r == kUnplaced) continue;
         lo = lo < 0 ? r : std::min(lo, r);
         hi = std::max(hi, r);
       }
       if (lo < 0) {
-        placed[i] = 1e18;
+        slot[i] = 2 * n_last;
         continue;
       }
       int v = lo;
       while (v >= 0 && v < hi) v = prev->last_parent[static_cast<std::size_t>(v)];
-      placed[i] = v < 0 ? 1e18 : v - 0.5;  // a forest: no common ancestor, last
+      slot[i] = v < 0 ? 2 * n_last : 2 * v;  // a forest: no common ancestor, last
     }
-    rank.swap(placed);
+    std::vector<int> first(static_cast<std::size_t>(2 * n_last) + 2, 0);
+    for (int sl : slot) ++first[static_cast<std::size_t>(sl) + 1];
+    for (std::size_t k = 0; k + 1 < first.size(); ++k) first[k + 1] += first[k];
     std::vector<int> order(nu);
-    for (std::size_t i = 0; i < nu; ++i) order[i] = static_cast<int>(i);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
-      const double ra = rank[static_cast<std::size_t>(a)], rb = rank[static_cast<std::size_t>(b)];
-      return ra < rb || (ra == rb && a < b);
-    });
+    for (std::size_t i = 0; i < nu; ++i) order[static_cast<std::size_t>(first[static_cast<std::size_t>(slot[i])]++)] = static_cast<int>(i);
     m.cc.nmethods = 1;
     m.cc.method[0].ordering = CHOLMOD_GIVEN;
     m.L = cholmod_analyze_p(A, order.data(), nullptr, 0, &m.cc);
@@ -497,8 +543,9 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     m.last_rank.clear();
     m.last_parent.clear();
     if (params.ordering_reuse > 0.0 && m.L->is_super) {
-      m.last_rank.reserve(nu);
-      for (std::size_t k = 0; k < nu; ++k) m.last_rank.emplace(key_of(static_cast<std::size_t>(perm[k])), static_cast<int>(k));
+      std::vector<PoreIndex::Key> keys(nu);
+      for (std::size_t k = 0; k < nu; ++k) keys[k] = key_of(static_cast<std::size_t>(perm[k]));
+      m.last_rank.build(keys);
       // column parents: the next column inside a supernode; after its last column, the first
       // row below the supernode's diagonal block
       const auto* su = static_cast<const int*>(m.L->super);
