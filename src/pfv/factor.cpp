@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <limits>
 #include <cstring>
 #include <stdexcept>
 
@@ -89,7 +91,7 @@ TreeSplit split_tree(const SupernodalPattern& p) {
 }
 
 int factorize_supernodal(const SupernodalPattern& p, const SymmetricCsr& a, const TreeSplit& split, int threads,
-                         double* x) {
+                         double* x, const FloatCopy* copy) {
   const int n = p.n, ns = p.nsuper;
   const std::vector<int> cs = column_super(p);
   std::vector<int> iperm(us(n));
@@ -122,6 +124,22 @@ int factorize_supernodal(const SupernodalPattern& p, const SymmetricCsr& a, cons
     next[us(s)] = from;
     const int t = cs[us(p.s_rows[from])];
     pending[linker][us(t)].push_back(s);
+  };
+
+  // s is final: its float copy (FloatCopy), the same arithmetic on either thread
+  auto to_float = [&](int s, const double* ls, int nsrow, int nscol) {
+    const double up = copy->scale, down = 1.0 / copy->scale;
+    const double tiny = static_cast<double>(std::numeric_limits<float>::min());
+    const auto len = static_cast<std::size_t>(nsrow) * static_cast<std::size_t>(nscol);
+    float* xf = copy->x + p.px[s];
+    for (std::size_t k = 0; k < len; ++k) {
+      const double v = ls[k] * up;
+      xf[k] = std::abs(v) < tiny ? 0.0F : static_cast<float>(v);
+    }
+    for (int j = 0; j < nscol; ++j) {
+      const double v = (1.0 / ls[static_cast<std::size_t>(j) * static_cast<std::size_t>(nsrow + 1)]) * down;
+      copy->inv_diag[p.super[s] + j] = std::abs(v) < tiny ? 0.0F : static_cast<float>(v);
+    }
   };
 
   auto process = [&](int s, int w, int linker) {
@@ -177,6 +195,7 @@ int factorize_supernodal(const SupernodalPattern& p, const SymmetricCsr& a, cons
       dtrsm_("R", "L", "T", "N", &m, &nscol, &one, ls, &nsrow, ls + nscol, &nsrow);
       link(s, psi + nscol, linker);
     }
+    if (copy) to_float(s, ls, nsrow, nscol);
     return true;
   };
 

@@ -12,6 +12,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <cstddef>
 #include <cstdlib>
 #include <ctime>
@@ -85,6 +87,67 @@ void single_threaded_blas() {
   }();
   (void)done;
 }
+
+/// factor_exp of the float copy: 2^e brings the largest sqrt(A_kk), a bound of every |L_ij|,
+/// near 1.
+int single_exponent(const std::vector<double>& diag) {
+  const double amax = *std::max_element(diag.begin(), diag.end());
+  return -std::ilogb(std::sqrt(amax));
+}
+
+/// The double values of a single-precision factorization are scratch: rounded to the float copy
+/// as they are made, then dropped. One spare buffer is kept process-wide for the next remesh,
+/// because a fresh one is first touched page by page: at 30k pores 27 MB, ~6.6k page faults,
+/// measured 4-9 ms of a remesh's CPU (docs/benchmarks.md, issue 14). Buffers above kKeepBytes
+/// (a layer of about 45k spheres, the fill growing like N^4/3) are freed as before, so a large
+/// run does not hold its double factor between remeshes. The peak is unchanged: the spare is at
+/// most the double factor that a remesh allocates anyway. A remesh that finds the spare in use
+/// (two at once) allocates its own. The contents never matter: the factorization zeroes each
+/// block before it writes it.
+class FactorScratch {
+ public:
+  static constexpr std::size_t kKeepBytes = std::size_t{512} << 20;
+  static FactorScratch take(std::size_t n) {
+    FactorScratch s;
+    {
+      const std::lock_guard<std::mutex> lock(mutex());
+      if (spare().size_ >= n) s = std::move(spare());
+    }
+    if (s.size_ < n) {
+      // a quarter spare, as the next mesh's factor is often a little larger; not value-initialized,
+      // so the pages never written (the spare part, most of the time) are never mapped
+      s = FactorScratch{};
+      s.size_ = n + n / 4;
+      s.p_ = std::unique_ptr<double[]>(new double[s.size_]);
+    }
+    return s;
+  }
+  static void give(FactorScratch s) {
+    if (!s.p_ || s.size_ * sizeof(double) > kKeepBytes) return;
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (s.size_ > spare().size_) spare() = std::move(s);
+  }
+  [[nodiscard]] double* data() const { return p_.get(); }
+  FactorScratch() = default;
+  FactorScratch(FactorScratch&& o) noexcept : p_(std::move(o.p_)), size_(std::exchange(o.size_, 0)) {}
+  FactorScratch& operator=(FactorScratch&& o) noexcept {
+    p_ = std::move(o.p_);
+    size_ = std::exchange(o.size_, 0);
+    return *this;
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static FactorScratch& spare() {
+    static FactorScratch s;
+    return s;
+  }
+  std::unique_ptr<double[]> p_;
+  std::size_t size_ = 0;
+};
 
 }  // namespace
 
@@ -515,8 +578,27 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     // our supernodal numeric factorization on CHOLMOD's symbolic factor (factor.cpp): the two
     // subtree groups of the elimination tree on two threads, the same factor for 1 and 2
     cholmod_free_sparse(&A, &m.cc);
-    if (!cholmod_change_factor(CHOLMOD_REAL, true, true, true, true, m.L, &m.cc) || !m.L->x)
-      throw std::runtime_error("pfv: CHOLMOD could not allocate the factor");
+    // Single precision: the float copy is made supernode by supernode as the factorization
+    // finishes each (factor.hpp, FloatCopy), and the double values are scratch from
+    // factor_scratch(): CHOLMOD's factor stays symbolic. Double: the values go into CHOLMOD's.
+    const bool fused = m.precision == FactorPrecision::single;
+    const std::size_t nx = m.L->xsize;
+    FactorScratch scratch;
+    FloatCopy copy;
+    double* x = nullptr;
+    if (fused) {
+      if (nx == 0) throw std::runtime_error("pfv: the symbolic factor has no size");
+      scratch = FactorScratch::take(nx);
+      x = scratch.data();
+      m.factor_exp = single_exponent(m.diag);
+      m.lx_f.resize(nx);
+      m.inv_diag_f.resize(nu);
+      copy = FloatCopy{m.lx_f.data(), m.inv_diag_f.data(), std::ldexp(1.0, m.factor_exp)};
+    } else {
+      if (!cholmod_change_factor(CHOLMOD_REAL, true, true, true, true, m.L, &m.cc) || !m.L->x)
+        throw std::runtime_error("pfv: CHOLMOD could not allocate the factor");
+      x = static_cast<double*>(m.L->x);
+    }
     SupernodalPattern pat;
     pat.n = static_cast<int>(nu);
     pat.nsuper = static_cast<int>(m.L->nsuper);
@@ -527,7 +609,8 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     pat.perm = static_cast<const int*>(m.L->Perm);
     const SymmetricCsr csr{m.row_ptr.data(), m.col.data(), m.val.data()};
     const int bad = factorize_supernodal(pat, csr, split_tree(pat), factor_threads > 0 ? factor_threads : m.threads,
-                                         static_cast<double*>(m.L->x));
+                                         x, fused ? &copy : nullptr);
+    FactorScratch::give(std::move(scratch));
     if (bad >= 0) throw std::runtime_error("pfv: factorization failed (matrix not positive definite)");
     m.L->minor = nu;
   } else {
@@ -562,7 +645,7 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
   if (!m.L->is_super)
     throw std::runtime_error("pfv: CHOLMOD returned a simplicial factor (supernodal expected)");
   const auto* pi = static_cast<const int*>(m.L->pi);
-  {
+  if (m.L->x) {  // the double factor (not the fused float copy): its reciprocal diagonal
     const auto* su = static_cast<const int*>(m.L->super);
     const auto* lpx = static_cast<const int*>(m.L->px);
     const auto* lx = static_cast<const double*>(m.L->x);
@@ -1035,25 +1118,29 @@ template <typename F>
 // permeability_factor; values below the smallest normal float flushed to 0, so that no subnormal
 // slows the kernels. Then the double values freed (CHOLMOD keeps the factor as a symbolic supernodal one: its pattern,
 // permutation and size stay), and the matrix permuted into the factor's order for the residuals.
+// Our factorization makes the float copy as it goes (setup, FloatCopy in factor.hpp) and never
+// fills CHOLMOD's values; CHOLMOD's numeric factorization (FLUIDIZE_CHOLMOD_FACTORIZE=1) leaves
+// them in L->x, rounded here the same way.
 void PressureSolver::Impl::make_single_copy() {
-  const std::size_t nx = L->xsize;
-  const auto* lx = static_cast<const double*>(L->x);
-  auto to_float = [](double v) {
-    return std::abs(v) < static_cast<double>(std::numeric_limits<float>::min()) ? 0.0F : static_cast<float>(v);
-  };
   const std::size_t n = pore_of.size();
-  const double amax = *std::max_element(diag.begin(), diag.end());
-  factor_exp = -std::ilogb(std::sqrt(amax));
-  // times 2^e, not std::ldexp per entry: the same correctly rounded result, but a multiply the
-  // compiler vectorizes instead of a libm call (ldexp was 6 % of a remesh's CPU by perf)
-  const double up = std::ldexp(1.0, factor_exp), down = std::ldexp(1.0, -factor_exp);
-  lx_f.resize(nx);
-  for (std::size_t k = 0; k < nx; ++k) lx_f[k] = to_float(lx[k] * up);
-  inv_diag_f.resize(n);
-  for (std::size_t k = 0; k < n; ++k) inv_diag_f[k] = to_float(inv_diag[k] * down);
+  if (L->x) {
+    const std::size_t nx = L->xsize;
+    const auto* lx = static_cast<const double*>(L->x);
+    auto to_float = [](double v) {
+      return std::abs(v) < static_cast<double>(std::numeric_limits<float>::min()) ? 0.0F : static_cast<float>(v);
+    };
+    factor_exp = single_exponent(diag);
+    // times 2^e, not std::ldexp per entry: the same correctly rounded result, but a multiply the
+    // compiler vectorizes instead of a libm call (ldexp was 6 % of a remesh's CPU by perf)
+    const double up = std::ldexp(1.0, factor_exp), down = std::ldexp(1.0, -factor_exp);
+    lx_f.resize(nx);
+    for (std::size_t k = 0; k < nx; ++k) lx_f[k] = to_float(lx[k] * up);
+    inv_diag_f.resize(n);
+    for (std::size_t k = 0; k < n; ++k) inv_diag_f[k] = to_float(inv_diag[k] * down);
+    if (!cholmod_change_factor(CHOLMOD_PATTERN, 1, 1, 1, 1, L, &cc) || !L->is_super || L->xsize != nx)
+      throw std::runtime_error("pfv: could not free the double factor values");
+  }
   inv_diag = {};
-  if (!cholmod_change_factor(CHOLMOD_PATTERN, 1, 1, 1, 1, L, &cc) || !L->is_super || L->xsize != nx)
-    throw std::runtime_error("pfv: could not free the double factor values");
   const auto* perm = static_cast<const int*>(L->Perm);
   std::vector<int> rank(n);
   for (std::size_t k = 0; k < n; ++k) rank[static_cast<std::size_t>(perm[k])] = static_cast<int>(k);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "core/rng.hpp"
@@ -157,6 +158,53 @@ TEST(PfvFactor, SupernodalFactorEqualsCholmodsAndIsTheSameOnTwoThreads) {
   EXPECT_LE(err, 1e-12 * scale) << "max |L_ours - L_cholmod| <= 1e-12 max |L_cholmod| over all "
                                 << size << " stored entries (same symbolic factor)";
   cholmod_free_factor(&ref, &ch.cc);
+  cholmod_free_sparse(&A, &ch.cc);
+}
+
+TEST(PfvFactor, FusedFloatCopyEqualsTheRoundedDoubleFactor) {
+  // The float copy made supernode by supernode during the factorization (FloatCopy) must be the
+  // double factor rounded entry by entry afterwards, float(2^e L_ij) and float(2^-e / L_kk) with
+  // |v| < FLT_MIN flushed to 0 (what the solver did before, make_single_copy), on 1 and 2
+  // threads; and the double values beside it the same as without the copy.
+  const GridMatrix g = grid_matrix(20, 18, 16, 11);
+  Cholmod ch;
+  cholmod_sparse* A = upper(g, &ch.cc);
+  std::vector<int> order = metis_order(g.graph);
+  cholmod_factor* L = cholmod_analyze_p(A, order.data(), nullptr, 0, &ch.cc);
+  ASSERT_NE(L, nullptr);
+  const SupernodalPattern p = pattern_of(L);
+  const TreeSplit split = split_tree(p);
+  const SymmetricCsr csr{g.row_ptr.data(), g.col.data(), g.val.data()};
+  const auto size = static_cast<std::size_t>(p.px[p.nsuper]);
+  const auto n = static_cast<std::size_t>(p.n);
+  std::vector<double> plain(size);
+  ASSERT_EQ(factorize_supernodal(p, csr, split, 1, plain.data()), -1);
+  const int e = 7;  // the scale 2^e (a power of two, as the solver's)
+  const double up = std::ldexp(1.0, e), down = std::ldexp(1.0, -e);
+  auto to_float = [](double v) {
+    return std::abs(v) < static_cast<double>(std::numeric_limits<float>::min()) ? 0.0F : static_cast<float>(v);
+  };
+  std::vector<float> want_x(size), want_d(n);
+  for (std::size_t k = 0; k < size; ++k) want_x[k] = to_float(plain[k] * up);
+  for (int s = 0; s < p.nsuper; ++s) {
+    const int nrow = p.pi[s + 1] - p.pi[s];
+    for (int j = 0; j < p.super[s + 1] - p.super[s]; ++j)
+      want_d[static_cast<std::size_t>(p.super[s] + j)] =
+          to_float((1.0 / plain[static_cast<std::size_t>(p.px[s]) + static_cast<std::size_t>(j) * static_cast<std::size_t>(nrow + 1)]) * down);
+  }
+  for (int threads : {1, 2}) {
+    std::vector<double> x(size, -3.0);
+    std::vector<float> xf(size, -4.0F), df(n, -5.0F);
+    const FloatCopy copy{xf.data(), df.data(), up};
+    ASSERT_EQ(factorize_supernodal(p, csr, split, threads, x.data(), &copy), -1);
+    EXPECT_EQ(std::memcmp(x.data(), plain.data(), size * sizeof(double)), 0)
+        << "threads " << threads << ": the double values with the float copy must equal those without, bit for bit";
+    EXPECT_EQ(std::memcmp(xf.data(), want_x.data(), size * sizeof(float)), 0)
+        << "threads " << threads << ": xf[k] must be float(2^e L[k]) (|v| < FLT_MIN -> 0) for all " << size << " entries";
+    EXPECT_EQ(std::memcmp(df.data(), want_d.data(), n * sizeof(float)), 0)
+        << "threads " << threads << ": inv_diag[k] must be float(2^-e / L_kk) for all " << n << " columns";
+  }
+  cholmod_free_factor(&L, &ch.cc);
   cholmod_free_sparse(&A, &ch.cc);
 }
 
