@@ -32,3 +32,6 @@ target_link_libraries(fluidize_pfv
 # CGAL headers trip the project's strict warnings; keep them quiet in that one file.
 set_source_files_properties(triangulation.cpp PROPERTIES COMPILE_OPTIONS
   "-Wno-conversion;-Wno-old-style-cast;-Wno-shadow;-Wno-cast-align;-Wno-pedantic")
+# geometry.cpp's batched arc tangents (atan2_batch) are selects that GCC only vectorizes when no
+# floating-point operation is assumed to trap; the flag changes no value.
+set_source_files_properties(geometry.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

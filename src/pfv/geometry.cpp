@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 #include <initializer_list>
 #include <tuple>
 #include <utility>
@@ -17,10 +18,60 @@
 
 namespace fluidize::pfv::detail {
 
-double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+namespace {
+
+/// atan2(y, x) without a branch, so that a loop of them vectorizes: the octant reduction to
+/// t = min(|y|, |x|) / max(|y|, |x|) in [0, 1], then Cephes' atan (S. Moshier): t > 0.66 is
+/// mapped to (t - 1) / (t + 1) about pi/4 (computed as (lo - hi) / (lo + hi)), and atan(u) = u + u z P(z) / Q(z), z = u^2, with
+/// his degree 4/5 rational coefficients; the octant undone, the sign of y given back. Within 2
+/// ulp of std::atan2 (test PfvFactor.Atan2BatchMatchesStd); a zero is taken as +0 (std::atan2
+/// gives pi for (0, -0); the geometry's y are norms and absolute values, >= +0). Selects, not
+/// branches, and geometry.cpp is built with -fno-trapping-math (src/pfv/CMakeLists.txt: no value
+/// changes), so that GCC vectorizes the batch loop.
+[[gnu::always_inline]] inline double atan2_poly(double y, double x) {
+  constexpr double kP0 = -8.750608600031904122785e-1, kP1 = -1.615753718733365076637e1,
+                   kP2 = -7.500855792314704667340e1, kP3 = -1.228866684490136173410e2,
+                   kP4 = -6.485021904942025371773e1;
+  constexpr double kQ0 = 2.485846490142306297962e1, kQ1 = 1.650270098316988542046e2,
+                   kQ2 = 4.328810604912902668951e2, kQ3 = 4.853903996359136964868e2,
+                   kQ4 = 1.945506571482613964425e2;
+  constexpr double kMoreBits = 6.123233995736765886130e-17;  // pi/2 - double(pi/2)
+  constexpr double kPi4 = 7.85398163397448309616e-1, kPi2 = 1.57079632679489661923, kPi = 3.14159265358979323846;
+  const double ay = std::abs(y), ax = std::abs(x);
+  const double hi = ay > ax ? ay : ax, lo = ay > ax ? ax : ay;
+  // u = t or (t - 1) / (t + 1) as one quotient, its denominator never 0 (both 0: u = 0)
+  const bool big = lo > 0.66 * hi;
+  const double nu = big ? lo - hi : lo, du = big ? lo + hi : hi;
+  const double u = nu / (du > 0.0 ? du : 1.0);
+  const double z = u * u;
+  const double pz = (((kP0 * z + kP1) * z + kP2) * z + kP3) * z + kP4;
+  const double qz = ((((z + kQ0) * z + kQ1) * z + kQ2) * z + kQ3) * z + kQ4;
+  double r = u * z * pz / qz + u;
+  r = big ? kPi4 + (r + 0.5 * kMoreBits) : r;
+  r = ay > ax ? (kPi2 - r) + kMoreBits : r;
+  r = x < 0.0 ? (kPi - r) + 2.0 * kMoreBits : r;
+  return y < 0.0 ? -r : r;
+}
+
+/// Numerator and denominator of the solid angle of a trihedron (Van Oosterom & Strackee):
+/// Omega = 2 atan2(num, den).
+[[gnu::always_inline]] inline void solid_angle_terms(const Vec3& a, const Vec3& b, const Vec3& c, double& num,
+                                                     double& den) {
   const double la = norm(a), lb = norm(b), lc = norm(c);
-  const double num = std::abs(dot(a, cross(b, c)));
-  const double den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+  num = std::abs(dot(a, cross(b, c)));
+  den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+}
+
+}  // namespace
+
+void atan2_batch(const double* y, const double* x, double* out, std::size_t n) {
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) out[i] = atan2_poly(y[i], x[i]);
+}
+
+double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  double num = 0.0, den = 0.0;
+  solid_angle_terms(a, b, c, num, den);
   return 2.0 * std::atan2(num, den);
 }
 
@@ -108,10 +159,6 @@ std::array<Plane, kPlanes> box_planes(double lx, double lz, double top) {
 
 namespace {
 
-double angle_between(const Vec3& a, const Vec3& b) {
-  return std::atan2(norm(cross(a, b)), dot(a, b));
-}
-
 // Area of a convex polygon in the (x, z) plane clipped by the half-plane n.(x, z) <= c.
 using P2 = std::array<double, 2>;
 std::vector<P2> clip(const std::vector<P2>& poly, double nx, double nz, double c) {
@@ -192,17 +239,21 @@ ThroatGeometry throat_geometry(std::span<const Vec3> pts, std::span<const double
   if (dot(s, normal_hint) < 0) s = -s;
   g.area_vector = s;
   g.area = norm(s);
-  double cross_sum = 0;
+  // every angle of the throat first (the polygon's corner angles, then the solid angles of the
+  // pyramids' sphere corners), then their arc tangents in one vectorized batch (atan2_batch),
+  // then the sums in the order of the terms
+  constexpr std::size_t kMaxAngles = 4 + 2 * 2 * 3;  // n <= 4: 4 corners, 2 apexes x 2 triangles x 3
+  std::array<double, kMaxAngles> ay{}, ax{}, ang{};
+  std::size_t na = 0;
   for (std::size_t k = 0; k < n; ++k) {
     if (!(rad[k] > 0)) continue;
-    const Vec3& prev = pts[(k + n - 1) % n];
-    const Vec3& next = pts[(k + 1) % n];
-    g.cross_section[k] = 0.5 * rad[k] * rad[k] * angle_between(prev - pts[k], next - pts[k]);
-    cross_sum += g.cross_section[k];
+    const Vec3 u = pts[(k + n - 1) % n] - pts[k], w = pts[(k + 1) % n] - pts[k];
+    ay[na] = norm(cross(u, w));
+    ax[na] = dot(u, w);
+    ++na;
   }
-  g.fluid_area = g.area - cross_sum;
-  // throat region: the two pyramids with the facet as base and the pore centres as apexes
-  double vol = 0, vsolid = 0, ssolid = 0;
+  const std::size_t ncorner = na;
+  double vol = 0;
   for (const Vec3& apex : {c1, c2}) {
     for (std::size_t i = 1; i + 1 < n; ++i) {
       const std::array<std::size_t, 3> t = {0, i, i + 1};
@@ -211,12 +262,35 @@ ThroatGeometry throat_geometry(std::span<const Vec3> pts, std::span<const double
         const std::size_t k = t[a];
         if (!(rad[k] > 0)) continue;
         const Vec3& p = pts[k];
-        const double om = solid_angle(pts[t[(a + 1) % 3]] - p, pts[t[(a + 2) % 3]] - p, apex - p);
+        solid_angle_terms(pts[t[(a + 1) % 3]] - p, pts[t[(a + 2) % 3]] - p, apex - p, ay[na], ax[na]);
+        ++na;
+      }
+    }
+  }
+  atan2_batch(ay.data(), ax.data(), ang.data(), na);
+  double cross_sum = 0;
+  std::size_t q = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!(rad[k] > 0)) continue;
+    g.cross_section[k] = 0.5 * rad[k] * rad[k] * ang[q++];
+    cross_sum += g.cross_section[k];
+  }
+  g.fluid_area = g.area - cross_sum;
+  // throat region: the two pyramids with the facet as base and the pore centres as apexes
+  double vsolid = 0, ssolid = 0;
+  for (int side = 0; side < 2; ++side) {
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+      const std::array<std::size_t, 3> t = {0, i, i + 1};
+      for (std::size_t a = 0; a < 3; ++a) {
+        const std::size_t k = t[a];
+        if (!(rad[k] > 0)) continue;
+        const double om = 2.0 * ang[q++];
         g.solid_surface[k] += om * rad[k] * rad[k];
         vsolid += om * rad[k] * rad[k] * rad[k] / 3.0;
       }
     }
   }
+  if (q != na || ncorner > na) throw std::logic_error("pfv: throat angle count");
   // wall surface: faces (q_a, q_b, apex) of the pyramids lying in a plane, i.e. a polygon edge
   // between two projection points on the same plane and an apex on it (a wall pore's centre)
   if (on_plane.size() == n && planes != nullptr) {
@@ -348,11 +422,14 @@ Geometry build_geometry(const Mesh& mesh, std::span<const Vec3> centers,
       gr[2] = (sgn / 6.0) * cross(d3, d1);
       gr[3] = (sgn / 6.0) * cross(d1, d2);
       gr[0] = -(gr[1] + gr[2] + gr[3]);
-      double solid = 0;
+      std::array<double, 4> sy{}, sx{}, om{};
       for (std::size_t k = 0; k < 4; ++k) {
         const std::size_t a = (k + 1) % 4, b = (k + 2) % 4, e = (k + 3) % 4;
-        solid += solid_angle(p[a] - p[k], p[b] - p[k], p[e] - p[k]) * r[k] * r[k] * r[k] / 3.0;
+        solid_angle_terms(p[a] - p[k], p[b] - p[k], p[e] - p[k], sy[k], sx[k]);
       }
+      atan2_batch(sy.data(), sx.data(), om.data(), 4);
+      double solid = 0;
+      for (std::size_t k = 0; k < 4; ++k) solid += 2.0 * om[k] * r[k] * r[k] * r[k] / 3.0;
       g.fluid_volume[c] = g.volume[c] - solid;
     } else if (nreal >= 1 && perpendicular(std::span<const int>(wid.data(), m), planes)) {
       // A pore against m perpendicular planes is the set of points reached from the simplex of

@@ -79,6 +79,10 @@ double aperture_area(std::span<const Vec3> poly, const Injection& inj, double lx
 /// (Van Oosterom & Strackee 1983).
 double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c);
 
+/// out[i] = atan2(y[i], x[i]) for i < n, a branch-free polynomial that vectorizes (within a few
+/// ulp of std::atan2; the geometry's angles go through it, docs/benchmarks.md, issue 14).
+void atan2_batch(const double* y, const double* x, double* out, std::size_t n);
+
 /// Weighted circumcentre (power centre) of four weighted points: equal power |x-p|^2 - w.
 /// Returns false if the points are coplanar.
 bool power_center(const std::array<Vec3, 4>& p, const std::array<double, 4>& w, Vec3& out);

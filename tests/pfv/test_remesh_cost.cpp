@@ -14,6 +14,7 @@
 
 #include "core/rng.hpp"
 #include "pfv/factor.hpp"
+#include "pfv/geometry.hpp"
 #include "pfv/ordering.hpp"
 
 namespace fluidize::pfv::detail {
@@ -206,6 +207,36 @@ TEST(PfvFactor, FusedFloatCopyEqualsTheRoundedDoubleFactor) {
   }
   cholmod_free_factor(&L, &ch.cc);
   cholmod_free_sparse(&A, &ch.cc);
+}
+
+TEST(PfvFactor, Atan2BatchMatchesStd) {
+  // The geometry's batched arc tangent (geometry.cpp, atan2_batch) against std::atan2: within
+  // 2 ulp of it over all four quadrants and magnitudes 1e-30..1e30 (|r - r_std| <= 2 ulp(r_std)),
+  // and exact at the axes.
+  Rng rng(5);
+  const std::size_t n = 200000;
+  std::vector<double> y(n), x(n), out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    y[i] = rng.uniform(-1.0, 1.0) * std::pow(10.0, i % 3 == 0 ? rng.uniform(-30.0, 30.0) : 0.0);
+    x[i] = rng.uniform(-1.0, 1.0) * std::pow(10.0, i % 5 == 0 ? rng.uniform(-30.0, 30.0) : 0.0);
+  }
+  atan2_batch(y.data(), x.data(), out.data(), n);
+  double worst = 0.0;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = std::atan2(y[i], x[i]);
+    const double ulp = std::nextafter(std::abs(r), INFINITY) - std::abs(r);
+    const double e = std::abs(out[i] - r) / ulp;
+    if (e > worst) { worst = e; at = i; }
+  }
+  EXPECT_LE(worst, 2.0) << "|atan2_batch - std::atan2| <= 2 ulp; worst at y = " << y[at] << ", x = " << x[at]
+                        << ": " << out[at] << " vs " << std::atan2(y[at], x[at]);
+  const double ys[] = {0.0, 0.0, 1.0, -1.0, 1.0, 1.0, 0.0};
+  const double xs[] = {1.0, -1.0, 0.0, 0.0, 1.0, -1.0, 0.0};
+  double axes[7];
+  atan2_batch(ys, xs, axes, 7);
+  for (int i = 0; i < 7; ++i)
+    EXPECT_EQ(axes[i], std::atan2(ys[i], xs[i])) << "atan2(" << ys[i] << ", " << xs[i] << ") must be exact (0, pi, +-pi/2, pi/4, 3pi/4, 0)";
 }
 
 TEST(PfvFactor, NotPositiveDefiniteNamesTheColumn) {
