@@ -149,6 +149,48 @@ class FactorScratch {
   std::size_t size_ = 0;
 };
 
+/// The float factor's vector, handed from a released factor to the next setup. A fresh
+/// std::vector<float> of the factor's size is zeroed (value-initialized) and first touched page
+/// by page before the factorization overwrites every entry: 5-6 ms of a remesh's CPU at 30k
+/// pores (13 MB; measured, docs/benchmarks.md, issue 14). The spare is kept at its full size,
+/// so that resize() down to the next factor's size initializes nothing. The memory peak is
+/// unchanged: a remesh releases the factor in use before it builds the next one
+/// (FlowSolver::remesh), and the spare is that factor's vector; above kKeepBytes it is freed as
+/// before. Never destroyed (a solver destroyed during static destruction may still give).
+class FloatFactorSpare {
+ public:
+  static constexpr std::size_t kKeepBytes = std::size_t{512} << 20;
+  static std::vector<float> take(std::size_t n) {
+    std::vector<float> v;
+    {
+      const std::lock_guard<std::mutex> lock(state().mutex);
+      if (state().spare.size() >= n) v.swap(state().spare);
+    }
+    if (v.size() < n) {
+      v = {};
+      v.reserve(n + n / 4);  // a quarter spare: the next factor is often a little larger
+    }
+    v.resize(n);
+    return v;
+  }
+  static void give(std::vector<float>&& v) {
+    if (v.capacity() == 0 || v.capacity() * sizeof(float) > kKeepBytes) return;
+    v.resize(v.capacity());  // zeroes the tail once; take() then only shrinks
+    const std::lock_guard<std::mutex> lock(state().mutex);
+    if (v.size() > state().spare.size()) state().spare.swap(v);
+  }
+
+ private:
+  struct State {
+    std::mutex mutex;
+    std::vector<float> spare;
+  };
+  static State& state() {
+    static State* s = new State;  // never destroyed
+    return *s;
+  }
+};
+
 }  // namespace
 
 /// The back-substitution's buffers in the value type T of the factor it reads: the right-hand side
@@ -292,6 +334,7 @@ struct PressureSolver::Impl {
   }
   void release() {
     if (L) cholmod_free_factor(&L, &cc);
+    FloatFactorSpare::give(std::move(lx_f));  // for the next setup (see FloatFactorSpare)
     lx_f = {};
     inv_diag_f = {};
   }
@@ -591,7 +634,7 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
       scratch = FactorScratch::take(nx);
       x = scratch.data();
       m.factor_exp = single_exponent(m.diag);
-      m.lx_f.resize(nx);
+      m.lx_f = FloatFactorSpare::take(nx);
       m.inv_diag_f.resize(nu);
       copy = FloatCopy{m.lx_f.data(), m.inv_diag_f.data(), std::ldexp(1.0, m.factor_exp)};
     } else {
