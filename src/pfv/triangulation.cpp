@@ -14,7 +14,6 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 #include <utility>
 
 #include "pfv/mesh.hpp"
@@ -47,13 +46,6 @@ using CellHandle = Rt::Cell_handle;
 // A cell is named by its four vertex tokens, normalised so that its lowest sphere vertex has no
 // shift; the normalised, sorted tokens are the same for every periodic copy of the cell.
 using Key = std::array<std::uint64_t, 4>;
-struct KeyHash {
-  std::size_t operator()(const Key& k) const noexcept {
-    std::uint64_t h = 1469598103934665603ull;
-    for (auto v : k) { h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2); }
-    return static_cast<std::size_t>(h);
-  }
-};
 
 std::uint64_t token(int id, int sx, int sz) {
   // walls map above every sphere id and never shift
@@ -83,6 +75,45 @@ bool cell_key(const CellHandle& c, Key& key, int& shx, int& shz) {
   shz = bz;
   return true;
 }
+
+/// The base cells by key: bucketed by the sphere of their lowest token (a cell's key is sorted
+/// and a sphere token is below every plane token), each bucket in insertion order, so a repeated
+/// key finds its first cell. It replaced an std::unordered_map (issue 14): no allocation per
+/// cell, and a scan of about six keys per look-up.
+class CellIndex {
+ public:
+  void build(const std::vector<Key>& keys, std::size_t spheres) {
+    start_.assign(spheres + 1, 0);
+    for (const Key& k : keys) ++start_[bucket(k) + 1];
+    for (std::size_t b = 0; b < spheres; ++b) start_[b + 1] += start_[b];
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    cell_.resize(keys.size());
+    key_.resize(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const auto f = static_cast<std::size_t>(fill[bucket(keys[i])]++);
+      cell_[f] = static_cast<int>(i);
+      key_[f] = keys[i];
+    }
+  }
+  /// The base cell with key `k`, or -1.
+  [[nodiscard]] int find(const Key& k) const {
+    const std::size_t b = static_cast<std::size_t>(k[0] >> 16);
+    if (b + 1 >= start_.size()) return -1;
+    for (int q = start_[b]; q < start_[b + 1]; ++q)
+      if (key_[static_cast<std::size_t>(q)] == k) return cell_[static_cast<std::size_t>(q)];
+    return -1;
+  }
+
+ private:
+  [[nodiscard]] std::size_t bucket(const Key& k) const {
+    const auto b = static_cast<std::size_t>(k[0] >> 16);
+    if (b + 1 >= start_.size()) throw std::logic_error("pfv: a base cell without a sphere token");
+    return b;
+  }
+  std::vector<int> start_;
+  std::vector<int> cell_;
+  std::vector<Key> key_;
+};
 
 }  // namespace
 
@@ -174,7 +205,7 @@ bool conflict_ball(const CellHandle& c, std::span<const Vec3> centers, std::span
 /// Pass 2 of build: the vertices of every base cell and its neighbours identified with base
 /// cells. Returns -1, or the first base cell with a neighbour on the hull or without a base copy.
 int identify(const Rt& rt, const std::vector<CellHandle>& handles,
-             const std::unordered_map<Key, int, KeyHash>& base, Mesh& mesh) {
+             const CellIndex& base, Mesh& mesh) {
   for (std::size_t i = 0; i < handles.size(); ++i) {
     const CellHandle& c = handles[i];
     for (int k = 0; k < 4; ++k) {
@@ -201,8 +232,7 @@ int identify(const Rt& rt, const std::vector<CellHandle>& handles,
         if (!cell_key(nb, key, shx, shz)) {
           nb->info().rep = -1;
         } else {
-          auto it = base.find(key);
-          nb->info().rep = it == base.end() ? -1 : it->second;
+          nb->info().rep = base.find(key);
           nb->info().sx = static_cast<std::int8_t>(shx);
           nb->info().sz = static_cast<std::int8_t>(shz);
         }
@@ -269,7 +299,7 @@ Mesh Triangulator::build(std::span<const Vec3> centers, std::span<const double> 
   }
   auto inside = [](double v, double l, double b) { return v >= -b && v < l + b; };
   Mesh mesh;
-  std::unordered_map<Key, int, KeyHash> base;
+  CellIndex base;
   std::vector<CellHandle> handles;
   std::vector<Key> keys;
   std::size_t inserted = 0;
@@ -358,9 +388,7 @@ Mesh Triangulator::build(std::span<const Vec3> centers, std::span<const double> 
     mesh.neighbor.resize(nc);
     mesh.nsx.resize(nc);
     mesh.nsz.resize(nc);
-    base.clear();
-    base.reserve(keys.size());
-    for (std::size_t i = 0; i < keys.size(); ++i) base.emplace(keys[i], static_cast<int>(i));
+    base.build(keys, n);
     const int bad = identify(rt, handles, base, mesh);
     if (bad < 0) break;
     Ball ball;
