@@ -152,8 +152,9 @@ class FactorScratch {
 /// The float factor's vector, handed from a released factor to the next setup. A fresh
 /// std::vector<float> of the factor's size is zeroed (value-initialized) and first touched page
 /// by page before the factorization overwrites every entry: 5-6 ms of a remesh's CPU at 30k
-/// pores (13 MB; measured, docs/benchmarks.md, issue 14). The spare is kept at its full size,
-/// so that resize() down to the next factor's size initializes nothing. The memory peak is
+/// pores (13 MB; measured, docs/benchmarks.md, issue 14). The spare keeps its size, so that
+/// resize() to the next factor's size initializes at most the few entries beyond it (and never
+/// touches the reserve beyond that). The memory peak is
 /// unchanged: a remesh releases the factor in use before it builds the next one
 /// (FlowSolver::remesh), and the spare is that factor's vector; above kKeepBytes it is freed as
 /// before. Never destroyed (a solver destroyed during static destruction may still give).
@@ -164,20 +165,19 @@ class FloatFactorSpare {
     std::vector<float> v;
     {
       const std::lock_guard<std::mutex> lock(state().mutex);
-      if (state().spare.size() >= n) v.swap(state().spare);
+      if (state().spare.capacity() >= n) v.swap(state().spare);
     }
-    if (v.size() < n) {
+    if (v.capacity() < n) {
       v = {};
       v.reserve(n + n / 4);  // a quarter spare: the next factor is often a little larger
     }
-    v.resize(n);
+    v.resize(n);  // initializes only the entries beyond the spare's last size
     return v;
   }
   static void give(std::vector<float>&& v) {
     if (v.capacity() == 0 || v.capacity() * sizeof(float) > kKeepBytes) return;
-    v.resize(v.capacity());  // zeroes the tail once; take() then only shrinks
     const std::lock_guard<std::mutex> lock(state().mutex);
-    if (v.size() > state().spare.size()) state().spare.swap(v);
+    if (v.capacity() > state().spare.capacity()) state().spare.swap(v);
   }
 
  private:
