@@ -13,7 +13,9 @@
 #include <vector>
 
 #include "core/rng.hpp"
+#include "tests/pfv/packings.hpp"
 #include "pfv/factor.hpp"
+#include "pfv/flow.hpp"
 #include "pfv/geometry.hpp"
 #include "pfv/ordering.hpp"
 
@@ -237,6 +239,41 @@ TEST(PfvFactor, Atan2BatchMatchesStd) {
   atan2_batch(ys, xs, axes, 7);
   for (int i = 0; i < 7; ++i)
     EXPECT_EQ(axes[i], std::atan2(ys[i], xs[i])) << "atan2(" << ys[i] << ", " << xs[i] << ") must be exact (0, pi, +-pi/2, pi/4, 3pi/4, 0)";
+}
+
+TEST(PfvFactor, ReusedFactorBuffersDoNotChangeTheSolution) {
+  // The single-precision setup factorizes into a spare double buffer and a float vector handed
+  // on from the last released factor (solver.cpp, FactorScratch and FloatFactorSpare), so their
+  // old contents must not matter: a solver remeshed three times (ordering afresh each time) and
+  // a new solver remeshed once on the last positions give the same pressures bit for bit.
+  const Packing p = testing::fcc_packing(6, 5, 3, 0.0166, 1.06, 0.01, 21);
+  FlowParams params;
+  params.ordering_reuse = 0.0;
+  params.factor_precision = FactorPrecision::single;
+  Rng rng(4);
+  std::vector<Vec3> c(p.centers.begin(), p.centers.end()), v(p.size(), Vec3{});
+  for (auto& x : v) x = Vec3{rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)};
+  const FlowBox box{p.period_x, p.period_z, 0.0};
+  auto run = [&](FlowSolver& f) {
+    f.remesh(c, p.radii, box);
+    f.set_injection({Aperture::band, 0.5 * p.period_x, 0.0, 0.2 * p.period_x, 1e-5});
+    f.set_velocities(v);
+    f.solve();
+    return f.network().pore_pressure;
+  };
+  FlowSolver a(params);
+  std::vector<double> pa;
+  for (int r = 0; r < 3; ++r) {
+    if (r > 0)
+      for (auto& x : c) x += Vec3{rng.uniform(-2e-2, 2e-2), rng.uniform(-2e-2, 2e-2), rng.uniform(-2e-2, 2e-2)} * 0.0166;
+    pa = run(a);
+  }
+  FlowSolver b(params);
+  const std::vector<double> pb = run(b);
+  ASSERT_EQ(pa.size(), pb.size()) << "the same mesh";
+  ASSERT_GT(pa.size(), 0u);
+  EXPECT_EQ(std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(double)), 0)
+      << "pressures after two earlier remeshes (reused buffers) must equal a fresh solver's bit for bit";
 }
 
 TEST(PfvFactor, NotPositiveDefiniteNamesTheColumn) {
