@@ -486,6 +486,7 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
   j["ghost_band"] = flow.ghost_band();
   j["ghost_widenings"] = flow.ghost_widenings();
   j["remeshes"] = t.remeshes;
+  j["remesh_start_s"] = t.remesh_start_s;  // the first remesh (in time_split_s.remesh too)
   j["remeshes_deferred"] = t.remeshes_deferred;
   j["solves"] = t.solves;
   j["time_split_s"] = {{"dem", t.dem_s}, {"remesh", t.remesh_s}, {"solve", t.solve_s},

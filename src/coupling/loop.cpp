@@ -220,6 +220,7 @@ void InjectionLoop::begin(LoopObserver& obs) {
   if (!restored_) {
     start_ = Clock::now();
     remesh();
+    t_.remesh_start_s = t_.remesh_s;
     since_solve_ = 0;
     p_inlet_ = 0.0;
     // Zero-flux settling before the first level (series level = -1).

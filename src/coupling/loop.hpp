@@ -63,6 +63,8 @@ struct Timings {
   double dem_s = 0.0, remesh_s = 0.0, solve_s = 0.0, forces_s = 0.0, other_s = 0.0, total_s = 0.0;
   long steps = 0, solves = 0, remeshes = 0;
   long remeshes_deferred = 0;  ///< count triggers that waited for remesh_min_displacement
+  double remesh_start_s = 0.0;  ///< the first remesh, at the start (in remesh_s too): its fresh
+                                ///< ordering has no earlier mesh to keep, unlike a level change's
 };
 
 struct ProgressInfo {
