@@ -92,8 +92,13 @@ struct FlowSolver::Impl : FlowMesh::State {
   std::vector<std::size_t> inlet_pores;   // pores with a share of the injection, ascending
   double free_source_sum = 0.0;           // sum of Q_i over the free pores (distribute_injection)
   double free_rate_sum = 0.0;             // sum of dV_i/dt over the free pores (set_velocities)
+  // what the next solve may take as unchanged since the last one (detail::SolveHints): the
+  // sources (false after distribute_injection) and the pressures (false after a commit or a
+  // restore_solution)
+  bool source_unchanged = false, pressure_unchanged = false;
 
   void distribute_injection() {
+    source_unchanged = false;
     source.assign(geo.pores(), 0.0);
     inlet_pores.clear();
     free_source_sum = 0.0;
@@ -347,6 +352,7 @@ void FlowSolver::commit(FlowMesh mesh) {
   m.rate.assign(m.geo.pores(), 0.0);
   m.free_rate_sum = 0.0;
   m.pressure.assign(m.geo.pores(), 0.0);
+  m.pressure_unchanged = false;
   m.force.assign(m.nspheres, Vec3{});
   m.torque.assign(m.nspheres, Vec3{});
   m.wall_force.fill(Vec3{});
@@ -404,7 +410,8 @@ const std::vector<double>& FlowSolver::solve() {
   if (!m.meshed) throw std::logic_error("pfv::solve before remesh");
   const auto t0 = Clock::now();
   const double c0 = cpu_now();
-  m.solver.solve(m.source, m.rate, m.pressure);
+  m.solver.solve(m.source, m.rate, m.pressure, {m.source_unchanged, m.pressure_unchanged});
+  m.source_unchanged = m.pressure_unchanged = true;
   m.timings.solve_s = seconds_since(t0);
   m.timings.solve_cpu_s = cpu_now() - c0;
   m.timings.solve_iterations = m.solver.last_iterations();
@@ -424,6 +431,7 @@ void FlowSolver::restore_solution(Solution s) {
     throw std::runtime_error("checkpoint: the pore model's solution does not fit the rebuilt mesh");
   m.rate = std::move(s.rate);
   m.pressure = std::move(s.pressure);
+  m.pressure_unchanged = false;
   m.force = std::move(s.force);
   m.torque = std::move(s.torque);
 }

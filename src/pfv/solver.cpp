@@ -154,7 +154,14 @@ struct PressureSolver::Impl {
   template <typename T>
   void root_solve(SolveWork<T>& w, const T* lx, const T* idiag, double* p);
   void make_single_copy();
-  void mixed_solve(const std::vector<double>& source, const std::vector<double>& rate, std::vector<double>& p);
+  void mixed_solve(const std::vector<double>& source, const std::vector<double>& rate, std::vector<double>& p,
+                   SolveHints hints);
+  // what the mixed solve keeps between calls (valid only after a solve that returned): the
+  // sources in the factor's order and their sums per half (source_kept), and cg_x = the last
+  // solution, of which p is the scatter (start_kept)
+  std::vector<double> src_f;
+  std::array<double, 2> src_sum{};
+  bool source_kept = false, start_kept = false;
   double analyse_cpu_s = 0, flops = 0;
   // Ordering kept across remeshes (FlowParams::ordering_reuse): each pore of the last factor,
   // named by its sorted vertices, with its place in that factor's order; the fill per unknown
@@ -892,6 +899,8 @@ void PressureSolver::Impl::schedule() {
   const std::size_t top_rows = n - static_cast<std::size_t>(split);
   wd.clear();
   wf.clear();
+  source_kept = start_kept = false;  // a new factor: the mixed solve keeps nothing of the last
+  src_f.clear();
   if (precision == FactorPrecision::single) wf.size(n, max_rows, top_rows, dense_root);
   else wd.size(n, max_rows, top_rows, dense_root);
 }
@@ -980,6 +989,33 @@ template <typename F>
   return (s0 + s1) + (s2 + s3);
 }
 
+/// sum4 of N quantities in one pass: f(k) returns the k-th term of each (and may write entry k
+/// of some array: it is called once per k, in increasing k). Each sum is the one sum4 gives.
+template <std::size_t N, typename F>
+[[gnu::always_inline]] inline std::array<double, N> sum4n(std::size_t lo, std::size_t hi, F&& f) {
+  std::array<double, N> s0{}, s1{}, s2{}, s3{};
+  std::size_t k = lo;
+  for (; k + 4 <= hi; k += 4) {
+    const auto v0 = f(k);
+    const auto v1 = f(k + 1);
+    const auto v2 = f(k + 2);
+    const auto v3 = f(k + 3);
+    for (std::size_t i = 0; i < N; ++i) {
+      s0[i] += v0[i];
+      s1[i] += v1[i];
+      s2[i] += v2[i];
+      s3[i] += v3[i];
+    }
+  }
+  for (; k < hi; ++k) {
+    const auto v = f(k);
+    for (std::size_t i = 0; i < N; ++i) s0[i] += v[i];
+  }
+  std::array<double, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = (s0[i] + s1[i]) + (s2[i] + s3[i]);
+  return out;
+}
+
 }  // namespace
 
 // The single-precision copy: the factor's values times a power of two s (exact) that brings the
@@ -1045,7 +1081,8 @@ struct Phases {
 
 // Conjugate gradient on P A P^T x = b in double, preconditioned by the float factor
 // (M = L_f L_f^T, applied by the float back-substitution), from x0 = the pressures in p (the last
-// solution). Stops when the recursive double residual r = b - A x has ||r||_2 <= solve_tol ||b||_2
+// solution; with hints.same_start, the solver's own copy of it in the factor's order, the same
+// values, so that p is not gathered again). Stops when the recursive double residual r = b - A x has ||r||_2 <= solve_tol ||b||_2
 // and |sum_i r_i| (the global mass balance) <= min(solve_tol, 1e-6) max(|sum Q|, |sum dV/dt|,
 // 1e-4 ||b||_2);
 // b = 0 gives x = 0 at once. The preconditioner is applied in rounded arithmetic, so beta is the
@@ -1054,7 +1091,7 @@ struct Phases {
 // calling thread (Phases); the back-substitution's two halves of the elimination tree run on two
 // threads when allowed, with the same arithmetic: the result does not depend on the thread count.
 void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const std::vector<double>& rate,
-                                       std::vector<double>& p) {
+                                       std::vector<double>& p, SolveHints hints) {
   constexpr int kMaxIterations = 50;
   // the mass balance at most this fraction off, whatever solve_tol: the coupled loop's checks
   // (tests/coupling) allow 1e-6
@@ -1072,8 +1109,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   const int* rc = fr_col.data();
   const double* rv = fr_val.data();
   using Pair = std::array<double, 2>;
-  Pair s_bb{}, s_rr{}, s_rz{}, s_zq{}, s_dq{}, s_src{}, s_rate{}, s_r{};
-  std::array<bool, 2> nonzero{};
+  Pair s_bb{}, s_rr{}, s_rz{}, s_zq{}, s_dq{}, s_rate{}, s_r{};
   auto range = [n](int h) {
     return std::pair<std::size_t, std::size_t>{h == 0 ? 0 : n / 2, h == 0 ? n / 2 : n};
   };
@@ -1094,20 +1130,49 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   double rr_out = 0.0, rz_prev = 0.0, alpha_prev = 0.0, dq_out = 0.0, bnorm2 = 0.0, target2 = 0.0;
   double mass_target = 0.0;  // bound of |sum_i r_i| (see below)
   iterations = 0;
+  const bool kept_start = hints.same_start && start_kept;
+  const bool kept_source = hints.same_source && source_kept;
+  start_kept = false;  // until this solve returns
+  source_kept = false;
   [&](const Phases& ph) {
+    // x0: the last solution as the solver left it (cg_x, of which p is the scatter: the same
+    // values), or gathered from p
+    if (!kept_start)
+      ph([&](int h) {
+        const auto [lo, hi] = range(h);
+        for (std::size_t k = lo; k < hi; ++k) x[k] = p[static_cast<std::size_t>(pp[k])];
+      });
+    // the sources in the factor's order and their sum per half, kept while the caller says they
+    // have not changed (they change with the injection only)
+    if (!kept_source) {
+      src_f.resize(n);
+      ph([&](int h) {
+        const auto [lo, hi] = range(h);
+        for (std::size_t k = lo; k < hi; ++k) src_f[k] = source[static_cast<std::size_t>(pp[k])];
+        src_sum[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return src_f[k]; });
+      });
+    }
+    // one pass: b = Q - dV/dt, r = b - A x0, and the sums of b^2, r^2, r and dV/dt, each in the
+    // four interleaved partial sums of sum4 (the same values as four separate sum4 passes). From
+    // x0 = 0 the product is exactly 0, so r = b, as if it were skipped.
+    const double* sf = src_f.data();
     ph([&](int h) {
       const auto [lo, hi] = range(h);
-      bool nz = false;
-      for (std::size_t k = lo; k < hi; ++k) {
-        const auto c = static_cast<std::size_t>(pp[k]);
-        b[k] = source[c] - rate[c];
-        x[k] = p[c];
-        nz = nz || x[k] != 0.0;
-      }
-      s_bb[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return b[k] * b[k]; });
-      s_src[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return source[static_cast<std::size_t>(pp[k])]; });
-      s_rate[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return rate[static_cast<std::size_t>(pp[k])]; });
-      nonzero[static_cast<std::size_t>(h)] = nz;
+      const auto s = sum4n<4>(lo, hi, [&](std::size_t k) {
+        const double rate_k = rate[static_cast<std::size_t>(pp[k])];
+        const double bk = sf[k] - rate_k;
+        double ax = 0.0;
+        for (int e = rp[k]; e < rp[k + 1]; ++e) ax += rv[e] * x[rc[e]];
+        const double rk = bk - ax;
+        b[k] = bk;
+        r[k] = rk;
+        return std::array<double, 4>{bk * bk, rk * rk, rk, rate_k};
+      });
+      const auto uh = static_cast<std::size_t>(h);
+      s_bb[uh] = s[0];
+      s_rr[uh] = s[1];
+      s_r[uh] = s[2];
+      s_rate[uh] = s[3];
     });
     const double bb = sum(s_bb);
     const double t = solve_tol * std::sqrt(bb);
@@ -1118,31 +1183,12 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     // |sum_i r_i| <= min(tol, 1e-6) max(|sum Q_i|, |sum dV_i/dt|, 1e-4 ||b||_2), the last a floor
     // that the double CG always reaches.
     const double mt = std::min(solve_tol, kMassTolerance) *
-                      std::max({std::abs(sum(s_src)), std::abs(sum(s_rate)), 1e-4 * std::sqrt(bb)});
-    double rr = bb;
+                      std::max({std::abs(sum(src_sum)), std::abs(sum(s_rate)), 1e-4 * std::sqrt(bb)});
     if (bb == 0.0) {
       zero = true;
       return;
     }
-    if (nonzero[0] || nonzero[1]) {
-      ph([&](int h) {
-        const auto [lo, hi] = range(h);
-        for (std::size_t k = lo; k < hi; ++k) {
-          double s = 0.0;
-          for (int e = rp[k]; e < rp[k + 1]; ++e) s += rv[e] * x[rc[e]];
-          r[k] = b[k] - s;
-        }
-        s_rr[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
-        s_r[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k]; });
-      });
-      rr = sum(s_rr);
-    } else {
-      ph([&](int h) {
-        const auto [lo, hi] = range(h);
-        std::copy(b + lo, b + hi, r + lo);
-        s_r[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k]; });
-      });
-    }
+    const double rr = sum(s_rr);
     const bool met = rr <= t2 && std::abs(sum(s_r)) <= mt;
     if (met) ph(scatter);
     else ph([&](int h) { to_float(h, rr); });
@@ -1156,6 +1202,8 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   }(Phases{});
   if (zero) {
     std::fill(p.begin(), p.end(), 0.0);
+    std::fill(cg_x.begin(), cg_x.end(), 0.0);
+    start_kept = source_kept = true;
     return;
   }
   while (!done) {
@@ -1170,18 +1218,31 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     const double up = std::ldexp(1.0, std::ilogb(std::sqrt(rr_out)) + 2 * factor_exp);
     const bool first = iterations == 0;
     [&](const Phases& ph) {
-      ph([&](int h) {
-        const auto [lo, hi] = range(h);
-        for (std::size_t k = lo; k < hi; ++k) z[k] = static_cast<double>(y[k]) * up;
-        s_rz[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * z[k]; });
-        s_zq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return z[k] * q[k]; });
-      });
+      if (first) {
+        // beta = 0: d = z + 0 d (as the general update computes it) in the same pass as z . r
+        ph([&](int h) {
+          const auto [lo, hi] = range(h);
+          s_rz[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) {
+            const double zk = static_cast<double>(y[k]) * up;
+            d[k] = zk + 0.0 * d[k];
+            return r[k] * zk;
+          });
+        });
+      } else {
+        ph([&](int h) {
+          const auto [lo, hi] = range(h);
+          for (std::size_t k = lo; k < hi; ++k) z[k] = static_cast<double>(y[k]) * up;
+          s_rz[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * z[k]; });
+          s_zq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return z[k] * q[k]; });
+        });
+      }
       const double rz = sum(s_rz);
       const double beta = first ? 0.0 : -alpha_prev * sum(s_zq) / rz_prev;
-      ph([&](int h) {
-        const auto [lo, hi] = range(h);
-        for (std::size_t k = lo; k < hi; ++k) d[k] = z[k] + beta * d[k];
-      });
+      if (!first)
+        ph([&](int h) {
+          const auto [lo, hi] = range(h);
+          for (std::size_t k = lo; k < hi; ++k) d[k] = z[k] + beta * d[k];
+        });
       ph([&](int h) {
         const auto [lo, hi] = range(h);
         for (std::size_t k = lo; k < hi; ++k) {
@@ -1226,17 +1287,21 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     ++iterations;
   }
   for (const int c : top_pores) p[static_cast<std::size_t>(c)] = 0.0;
+  start_kept = source_kept = true;
 }
 
 void PressureSolver::solve(const std::vector<double>& source, const std::vector<double>& rate,
-                           std::vector<double>& p) {
+                           std::vector<double>& p, SolveHints hints) {
   Impl& m = *impl_;
   const std::size_t nu = m.pore_of.size();
-  if (p.size() != m.unknown.size()) p.assign(m.unknown.size(), 0.0);
+  if (p.size() != m.unknown.size()) {
+    p.assign(m.unknown.size(), 0.0);
+    hints.same_start = false;
+  }
   if (m.kind == LinearSolver::cholmod) {
     if (m.L == nullptr) throw std::logic_error("pfv: pressure solve without a factor (released by a remesh that failed)");
     if (m.precision == FactorPrecision::single) {
-      m.mixed_solve(source, rate, p);
+      m.mixed_solve(source, rate, p, hints);
       return;
     }
     // right-hand side gathered straight into the factor's order, solved in place, scattered

@@ -22,6 +22,14 @@ struct OrderingStats {
   double fresh_cpu_s = 0.0;   ///< CPU time of the fresh ordering + analysis (0 when reused)
 };
 
+/// What the caller knows of a solve's inputs, so that the mixed solve can skip a pass:
+/// `same_source`: `source` equals that of the last solve of this solver; `same_start`: `p` is
+/// what the last solve of this solver returned, unchanged since. Both false is always right.
+struct SolveHints {
+  bool same_source = false;
+  bool same_start = false;
+};
+
 class PressureSolver {
  public:
   PressureSolver();
@@ -37,9 +45,10 @@ class PressureSolver {
   /// the factor is the same for any count.
   void setup(const Geometry& geo, const FlowParams& params, const PressureSolver* previous,
              int factor_threads = 0);
-  /// p (size = pores) from the sources and volume rates per pore; p = 0 in top pores.
+  /// p (size = pores) from the sources and volume rates per pore; p = 0 in top pores. The
+  /// iterative solves start from p. The result does not depend on `hints` (only the work does).
   void solve(const std::vector<double>& source, const std::vector<double>& rate,
-             std::vector<double>& p);
+             std::vector<double>& p, SolveHints hints = {});
   [[nodiscard]] std::size_t unknowns() const;
   [[nodiscard]] int last_iterations() const;  ///< PCG iterations of the last solve (0 for CHOLMOD)
   [[nodiscard]] double factor_nnz() const;    ///< nonzeros of the Cholesky factor

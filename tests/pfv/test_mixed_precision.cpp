@@ -226,6 +226,67 @@ TEST(MixedPrecision, HighContrastLatticeConvergesToTheTolerance) {
   }
 }
 
+TEST(MixedPrecision, KeptStartAndSourcesGiveTheSamePressuresAsGatheredOnes) {
+  // SolveHints let the solve keep its own copy of the last solution (instead of gathering p) and
+  // of the sources in the factor's order: the same values, so the same pressures bit for bit,
+  // whatever the hints say; a new source with same_source = false is taken
+  Rng rng(8);
+  const detail::Geometry g = testing::high_contrast_lattice(16, rng);
+  detail::PressureSolver kept, gathered;
+  kept.setup(g, params(FactorPrecision::single, 2, 1e-8), nullptr);
+  gathered.setup(g, params(FactorPrecision::single, 1, 1e-8), nullptr);
+  std::vector<double> source(g.pores(), 0.0), rate(g.pores()), pk(g.pores(), 0.0), pg(g.pores(), 0.0);
+  for (auto& r : rate) r = rng.uniform(-1.0, 1.0);
+  for (int solve = 0; solve < 5; ++solve) {
+    bool same_source = true;
+    if (solve > 0)
+      for (auto& r : rate) r += 1e-2 * rng.uniform(-1.0, 1.0);
+    if (solve == 2 || solve == 4) {  // an injection into the first pores
+      for (std::size_t c = 0; c < 10; ++c) source[c] += 0.5;
+      same_source = false;
+    }
+    kept.solve(source, rate, pk, {solve > 0 && same_source, solve > 0});
+    gathered.solve(source, rate, pg);
+    EXPECT_TRUE(pk == pg) << "solve " << solve << ": kept start and sources (2 threads) against gathered (1 thread), bit for bit";
+    EXPECT_EQ(kept.last_iterations(), gathered.last_iterations()) << "solve " << solve;
+  }
+}
+
+TEST(MixedPrecision, RestoredPressuresAndNewInjectionsAreTheStartOfTheNextSolve) {
+  // FlowSolver tells the solve what changed: after restore_solution the restored pressures are
+  // the start (not the solver's copy of its last solution), after set_injection the new sources.
+  // A solver that has solved twice and one just meshed, both given the same restored state and
+  // injection, must then solve to the same pressures bit for bit.
+  if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
+  Case c(9);
+  FlowSolver used(params(FactorPrecision::single, 2)), fresh(params(FactorPrecision::single, 2));
+  c.setup(used);
+  c.setup(fresh);
+  Rng rng(3);
+  for (int solve = 0; solve < 2; ++solve) {
+    c.perturb(0.05, rng);
+    used.set_velocities(c.v);
+    used.solve();
+  }
+  FlowSolver::Solution s = used.solution();
+  for (double& p : s.pressure) p *= 0.5;  // not the solver's last solution
+  used.restore_solution(s);
+  fresh.restore_solution(s);
+  c.perturb(0.05, rng);
+  for (FlowSolver* f : {&used, &fresh}) {
+    f->set_velocities(c.v);
+    f->solve();
+  }
+  EXPECT_TRUE(used.pressures() == fresh.pressures()) << "after restore_solution, bit for bit";
+  const Injection more{Aperture::band, 0.5 * c.packing.period_x, 0.0, 0.1 * c.packing.period_x, 2e-4};
+  for (FlowSolver* f : {&used, &fresh}) {
+    f->set_injection(more);
+    f->solve();
+  }
+  EXPECT_TRUE(used.pressures() == fresh.pressures()) << "after set_injection (flux 1e-4 -> 2e-4), bit for bit";
+  EXPECT_GT(used.inlet_pressure(), 0.0);
+}
+
 TEST(MixedPrecision, BadParametersAreInputErrors) {
   FlowParams fp;
   fp.factor_precision = FactorPrecision::single;
