@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <cstddef>
@@ -1064,17 +1066,62 @@ void PressureSolver::Impl::make_single_copy() {
 
 namespace {
 
-/// The phases of the vector work of the mixed solve: phase(f) runs f(0) then f(1) over two fixed
-/// halves of the unknowns. They run on the calling thread: on two threads each phase would end in a
-/// barrier, and under the passive wait policy (app/main.cpp) a barrier puts a thread to sleep and
-/// wakes it; measured (bench pfv deposit_5000 --redraw 0.01, two threads, load 2.4-2.7): solve
-/// 0.99-1.15 ms with the phases on two threads, 0.86-0.99 ms on one.
-struct Phases {
-  template <typename F>
-  void operator()(F&& f) const {
-    f(0);
-    f(1);
+/// Two threads meeting between the phases of the mixed solve: each waits until the other has
+/// arrived. The waiter spins for at most kSpin (the two halves of a phase end within a few
+/// microseconds of each other), then sleeps (std::atomic::wait, a futex): a spin no longer than
+/// that costs a loaded machine little, and the passive OpenMP barrier it replaces puts the waiter
+/// to sleep and wakes it at every phase (20-50 us each on this VM, docs/benchmarks.md).
+class TeamSync {
+ public:
+  void operator()() {
+    const unsigned g = gen_.load(std::memory_order_acquire);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == 1) {
+      arrived_.store(0, std::memory_order_relaxed);
+      gen_.store(g + 1, std::memory_order_release);
+      gen_.notify_one();
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0;; ++i) {
+      if (gen_.load(std::memory_order_acquire) != g) return;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+      if ((i & 63) == 63 && std::chrono::steady_clock::now() - t0 > kSpin) break;
+    }
+    while (gen_.load(std::memory_order_acquire) == g) gen_.wait(g, std::memory_order_acquire);
   }
+
+ private:
+  static constexpr std::chrono::microseconds kSpin{20};
+  std::atomic<unsigned> arrived_{0};
+  std::atomic<unsigned> gen_{0};
+};
+
+/// How the mixed solve's body runs: serially (one thread does both halves of every phase, and the
+/// master parts), or as thread `me` of a team of two (its half of every phase, then a meeting).
+/// The halves and the order of every sum are the same either way.
+struct Exec {
+  int me = -1;  ///< -1: serial; 0 or 1: this thread of the team
+  TeamSync* sync = nullptr;
+  /// f(h) for this thread's halves, then (team) wait for the other thread
+  template <typename F>
+  void phase(F&& f) const {
+    if (me < 0) {
+      f(0);
+      f(1);
+    } else {
+      f(me);
+      (*sync)();
+    }
+  }
+  /// f() on one thread (the master), then (team) the other waits for it
+  template <typename F>
+  void master(F&& f) const {
+    if (me <= 0) f();
+    if (me >= 0) (*sync)();
+  }
+  [[nodiscard]] bool is_master() const { return me <= 0; }
 };
 
 }  // namespace
@@ -1082,14 +1129,17 @@ struct Phases {
 // Conjugate gradient on P A P^T x = b in double, preconditioned by the float factor
 // (M = L_f L_f^T, applied by the float back-substitution), from x0 = the pressures in p (the last
 // solution; with hints.same_start, the solver's own copy of it in the factor's order, the same
-// values, so that p is not gathered again). Stops when the recursive double residual r = b - A x has ||r||_2 <= solve_tol ||b||_2
-// and |sum_i r_i| (the global mass balance) <= min(solve_tol, 1e-6) max(|sum Q|, |sum dV/dt|,
-// 1e-4 ||b||_2);
-// b = 0 gives x = 0 at once. The preconditioner is applied in rounded arithmetic, so beta is the
-// flexible (Polak-Ribiere) one, z_k+1 . (r_k+1 - r_k) / z_k . r_k. Every loop runs over two fixed
-// halves of the unknowns and every sum adds the halves' partial sums in a fixed order, on the
-// calling thread (Phases); the back-substitution's two halves of the elimination tree run on two
-// threads when allowed, with the same arithmetic: the result does not depend on the thread count.
+// values, so that p is not gathered again). Stops when the recursive double residual
+// r = b - A x has ||r||_2 <= solve_tol ||b||_2 and |sum_i r_i| (the global mass balance)
+// <= min(solve_tol, 1e-6) max(|sum Q|, |sum dV/dt|, 1e-4 ||b||_2); b = 0 gives x = 0 at once.
+// The preconditioner is applied in rounded arithmetic, so beta is the flexible (Polak-Ribiere)
+// one, z_k+1 . (r_k+1 - r_k) / z_k . r_k. Every loop runs over two fixed halves of the unknowns
+// and every sum adds the halves' partial sums in a fixed order. On two threads the whole solve is
+// one parallel region: each thread does its half of every vector phase and its group of the
+// elimination tree in the back-substitution, the master the dense root, and the two meet between
+// phases (TeamSync); both compute the same scalars from the same partial sums, so they take the
+// same decisions. On one thread the same halves run one after the other: the result does not
+// depend on the thread count.
 void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const std::vector<double>& rate,
                                        std::vector<double>& p, SolveHints hints) {
   constexpr int kMaxIterations = 50;
@@ -1097,6 +1147,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   // (tests/coupling) allow 1e-6
   constexpr double kMassTolerance = 1e-6;
   const std::size_t n = pore_of.size();
+  const auto ns = static_cast<std::size_t>(L->nsuper);
   const int* pp = pore_perm.data();
   double* b = cg_b.data();
   double* x = cg_x.data();
@@ -1105,10 +1156,13 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   double* d = cg_d.data();
   double* q = cg_q.data();
   float* y = wf.y.data();
+  const float* lx = lx_f.data();
+  const float* idiag = inv_diag_f.data();
   const int* rp = fr_ptr.data();
   const int* rc = fr_col.data();
   const double* rv = fr_val.data();
   using Pair = std::array<double, 2>;
+  // partial sums of the halves: written by the thread of that half, read after the meeting
   Pair s_bb{}, s_rr{}, s_rz{}, s_zq{}, s_dq{}, s_rate{}, s_r{};
   auto range = [n](int h) {
     return std::pair<std::size_t, std::size_t>{h == 0 ? 0 : n / 2, h == 0 ? n / 2 : n};
@@ -1125,39 +1179,64 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     const auto [lo, hi] = range(h);
     for (std::size_t k = lo; k < hi; ++k) p[static_cast<std::size_t>(pp[k])] = x[k];
   };
-  // results of the phases read after them
-  bool zero = false, done = false, broke = false;
-  double rr_out = 0.0, rz_prev = 0.0, alpha_prev = 0.0, dq_out = 0.0, bnorm2 = 0.0, target2 = 0.0;
-  double mass_target = 0.0;  // bound of |sum_i r_i| (see below)
-  iterations = 0;
+  // y := (L_f L_f^T)^-1 y: forward over the two groups (a thread each in a team), their updates
+  // of the top rows and the top chain on the master, backward over the groups
+  auto precondition = [&](const Exec& ex) {
+    ex.phase([&](int g) {
+      const auto ug = static_cast<std::size_t>(g);
+      std::fill(wf.acc[ug].begin(), wf.acc[ug].end(), 0.0F);
+      for (const auto& [lo, hi] : group[ug])
+        forward_supernodes(*L, lx, idiag, lo, hi, split, y, wf.acc[ug].data(), wf.work2[ug].data());
+    });
+    ex.master([&] {
+      const auto s0 = static_cast<std::size_t>(split);
+      for (std::size_t k = s0; k < n; ++k) y[k] -= wf.acc[0][k - s0] + wf.acc[1][k - s0];
+      if (dense_root) {
+        root_solve(wf, lx, idiag, static_cast<double*>(nullptr));
+      } else {
+        forward_supernodes(*L, lx, idiag, top_begin, ns, static_cast<int>(n), y, static_cast<float*>(nullptr),
+                           wf.gather.data());
+        backward_supernodes(*L, lx, idiag, top_begin, ns, y, wf.gather.data(), wf.dots.data(), pore_perm.data(),
+                            static_cast<double*>(nullptr));
+      }
+    });
+    ex.phase([&](int g) {
+      const auto ug = static_cast<std::size_t>(g);
+      for (auto it = group[ug].rbegin(); it != group[ug].rend(); ++it)
+        backward_supernodes(*L, lx, idiag, it->first, it->second, y, wf.work2[ug].data(), wf.dots2[ug].data(),
+                            pore_perm.data(), static_cast<double*>(nullptr));
+    });
+  };
   const bool kept_start = hints.same_start && start_kept;
   const bool kept_source = hints.same_source && source_kept;
   start_kept = false;  // until this solve returns
   source_kept = false;
-  [&](const Phases& ph) {
+  if (!kept_source) src_f.resize(n);
+  const double* sf = src_f.data();
+  // what the master reports (the other thread of a team reaches the same values)
+  enum class End { converged, zero, no_convergence, breakdown };
+  End end = End::converged;
+  double end_rr = 0.0, end_bb = 0.0, end_dq = 0.0;
+  int end_iterations = 0;
+  auto body = [&](const Exec& ex) {
     // x0: the last solution as the solver left it (cg_x, of which p is the scatter: the same
     // values), or gathered from p
     if (!kept_start)
-      ph([&](int h) {
+      ex.phase([&](int h) {
         const auto [lo, hi] = range(h);
         for (std::size_t k = lo; k < hi; ++k) x[k] = p[static_cast<std::size_t>(pp[k])];
       });
-    // the sources in the factor's order and their sum per half, kept while the caller says they
-    // have not changed (they change with the injection only)
-    if (!kept_source) {
-      src_f.resize(n);
-      ph([&](int h) {
-        const auto [lo, hi] = range(h);
-        for (std::size_t k = lo; k < hi; ++k) src_f[k] = source[static_cast<std::size_t>(pp[k])];
-        src_sum[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return src_f[k]; });
-      });
-    }
-    // one pass: b = Q - dV/dt, r = b - A x0, and the sums of b^2, r^2, r and dV/dt, each in the
-    // four interleaved partial sums of sum4 (the same values as four separate sum4 passes). From
-    // x0 = 0 the product is exactly 0, so r = b, as if it were skipped.
-    const double* sf = src_f.data();
-    ph([&](int h) {
+    // one pass: the sources in the factor's order and their sum per half unless kept (they change
+    // with the injection only), b = Q - dV/dt, r = b - A x0, and the sums of b^2, r^2, r and
+    // dV/dt, each in the four interleaved partial sums of sum4 (the same values as four separate
+    // sum4 passes). From x0 = 0 the product is exactly 0, so r = b, as if it were skipped.
+    ex.phase([&](int h) {
       const auto [lo, hi] = range(h);
+      const auto uh = static_cast<std::size_t>(h);
+      if (!kept_source) {
+        for (std::size_t k = lo; k < hi; ++k) src_f[k] = source[static_cast<std::size_t>(pp[k])];
+        src_sum[uh] = sum4(lo, hi, [&](std::size_t k) { return sf[k]; });
+      }
       const auto s = sum4n<4>(lo, hi, [&](std::size_t k) {
         const double rate_k = rate[static_cast<std::size_t>(pp[k])];
         const double bk = sf[k] - rate_k;
@@ -1168,59 +1247,48 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
         r[k] = rk;
         return std::array<double, 4>{bk * bk, rk * rk, rk, rate_k};
       });
-      const auto uh = static_cast<std::size_t>(h);
       s_bb[uh] = s[0];
       s_rr[uh] = s[1];
       s_r[uh] = s[2];
       s_rate[uh] = s[3];
     });
     const double bb = sum(s_bb);
+    if (bb == 0.0) {
+      if (ex.is_master()) end = End::zero;
+      return;
+    }
     const double t = solve_tol * std::sqrt(bb);
-    const double t2 = t * t;
+    const double target2 = t * t;
     // The global mass balance: sum_i r_i = injected - outflow - sum dV/dt (the interior fluxes
     // cancel), which the 2-norm rule does not bound when the volume rates, large pore by pore,
     // nearly cancel in the sum (walled box, tol 1e-5: 8e-3 of the injected flux). So also
     // |sum_i r_i| <= min(tol, 1e-6) max(|sum Q_i|, |sum dV_i/dt|, 1e-4 ||b||_2), the last a floor
     // that the double CG always reaches.
-    const double mt = std::min(solve_tol, kMassTolerance) *
-                      std::max({std::abs(sum(src_sum)), std::abs(sum(s_rate)), 1e-4 * std::sqrt(bb)});
-    if (bb == 0.0) {
-      zero = true;
-      return;
-    }
-    const double rr = sum(s_rr);
-    const bool met = rr <= t2 && std::abs(sum(s_r)) <= mt;
-    if (met) ph(scatter);
-    else ph([&](int h) { to_float(h, rr); });
-    {
-      done = met;
-      rr_out = rr;
-      bnorm2 = bb;
-      target2 = t2;
-      mass_target = mt;
-    }
-  }(Phases{});
-  if (zero) {
-    std::fill(p.begin(), p.end(), 0.0);
-    std::fill(cg_x.begin(), cg_x.end(), 0.0);
-    start_kept = source_kept = true;
-    return;
-  }
-  while (!done) {
-    if (iterations == kMaxIterations || !std::isfinite(rr_out))
-      throw std::runtime_error(
-          "pfv: the mixed-precision pressure solve did not converge (relative residual " +
-          std::to_string(std::sqrt(rr_out / bnorm2)) + " after " + std::to_string(iterations) +
-          " iterations, fluid.solve_tolerance " + std::to_string(solve_tol) +
-          "); use fluid.factor_precision = \"double\"");
-    // z = M^-1 r = 2^(2 factor_exp) (L_f L_f^T)^-1 r
-    back_substitute(wf, lx_f.data(), inv_diag_f.data(), static_cast<double*>(nullptr));
-    const double up = std::ldexp(1.0, std::ilogb(std::sqrt(rr_out)) + 2 * factor_exp);
-    const bool first = iterations == 0;
-    [&](const Phases& ph) {
+    const double mass_target = std::min(solve_tol, kMassTolerance) *
+                               std::max({std::abs(sum(src_sum)), std::abs(sum(s_rate)), 1e-4 * std::sqrt(bb)});
+    double rr = sum(s_rr);
+    bool done = rr <= target2 && std::abs(sum(s_r)) <= mass_target;
+    double rz_prev = 0.0, alpha_prev = 0.0;
+    int it = 0;
+    if (done) ex.phase(scatter);
+    else ex.phase([&](int h) { to_float(h, rr); });
+    while (!done) {
+      if (it == kMaxIterations || !std::isfinite(rr)) {
+        if (ex.is_master()) {
+          end = End::no_convergence;
+          end_rr = rr;
+          end_bb = bb;
+          end_iterations = it;
+        }
+        return;
+      }
+      // z = M^-1 r = 2^(2 factor_exp) (L_f L_f^T)^-1 r
+      precondition(ex);
+      const double up = std::ldexp(1.0, std::ilogb(std::sqrt(rr)) + 2 * factor_exp);
+      const bool first = it == 0;
       if (first) {
         // beta = 0: d = z + 0 d (as the general update computes it) in the same pass as z . r
-        ph([&](int h) {
+        ex.phase([&](int h) {
           const auto [lo, hi] = range(h);
           s_rz[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) {
             const double zk = static_cast<double>(y[k]) * up;
@@ -1229,7 +1297,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
           });
         });
       } else {
-        ph([&](int h) {
+        ex.phase([&](int h) {
           const auto [lo, hi] = range(h);
           for (std::size_t k = lo; k < hi; ++k) z[k] = static_cast<double>(y[k]) * up;
           s_rz[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * z[k]; });
@@ -1237,13 +1305,14 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
         });
       }
       const double rz = sum(s_rz);
-      const double beta = first ? 0.0 : -alpha_prev * sum(s_zq) / rz_prev;
-      if (!first)
-        ph([&](int h) {
+      if (!first) {
+        const double beta = -alpha_prev * sum(s_zq) / rz_prev;
+        ex.phase([&](int h) {
           const auto [lo, hi] = range(h);
           for (std::size_t k = lo; k < hi; ++k) d[k] = z[k] + beta * d[k];
         });
-      ph([&](int h) {
+      }
+      ex.phase([&](int h) {
         const auto [lo, hi] = range(h);
         for (std::size_t k = lo; k < hi; ++k) {
           double s = 0.0;
@@ -1254,14 +1323,14 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
       });
       const double dq = sum(s_dq);
       if (!(dq > 0.0)) {
-        {
-          broke = true;
-          dq_out = dq;
+        if (ex.is_master()) {
+          end = End::breakdown;
+          end_dq = dq;
         }
         return;
       }
       const double alpha = rz / dq;
-      ph([&](int h) {
+      ex.phase([&](int h) {
         const auto [lo, hi] = range(h);
         for (std::size_t k = lo; k < hi; ++k) {
           x[k] += alpha * d[k];
@@ -1270,23 +1339,46 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
         s_rr[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
         s_r[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k]; });
       });
-      const double rr = sum(s_rr);
-      const bool met = rr <= target2 && std::abs(sum(s_r)) <= mass_target;
-      if (met) ph(scatter);
-      else if (std::isfinite(rr)) ph([&](int h) { to_float(h, rr); });
-      {
-        done = met;
-        rr_out = rr;
-        rz_prev = rz;
-        alpha_prev = alpha;
-      }
-    }(Phases{});
-    if (broke)
-      throw std::runtime_error("pfv: the mixed-precision pressure solve broke down (d . A d = " +
-                               std::to_string(dq_out) + "); use fluid.factor_precision = \"double\"");
-    ++iterations;
+      rr = sum(s_rr);
+      done = rr <= target2 && std::abs(sum(s_r)) <= mass_target;
+      if (done) ex.phase(scatter);
+      else if (std::isfinite(rr)) ex.phase([&](int h) { to_float(h, rr); });
+      rz_prev = rz;
+      alpha_prev = alpha;
+      ++it;
+    }
+    if (ex.is_master()) end_iterations = it;
+  };
+  const bool team = threads > 1 && !group[0].empty() && !group[1].empty();
+  if (team) {
+    TeamSync sync;
+#pragma omp parallel num_threads(2)
+    {
+      if (omp_get_num_threads() == 2) body(Exec{omp_get_thread_num(), &sync});
+      else body(Exec{});
+    }
+  } else {
+    body(Exec{});
   }
-  for (const int c : top_pores) p[static_cast<std::size_t>(c)] = 0.0;
+  iterations = end_iterations;
+  switch (end) {
+    case End::zero:
+      std::fill(p.begin(), p.end(), 0.0);
+      std::fill(cg_x.begin(), cg_x.end(), 0.0);
+      break;
+    case End::no_convergence:
+      throw std::runtime_error(
+          "pfv: the mixed-precision pressure solve did not converge (relative residual " +
+          std::to_string(std::sqrt(end_rr / end_bb)) + " after " + std::to_string(end_iterations) +
+          " iterations, fluid.solve_tolerance " + std::to_string(solve_tol) +
+          "); use fluid.factor_precision = \"double\"");
+    case End::breakdown:
+      throw std::runtime_error("pfv: the mixed-precision pressure solve broke down (d . A d = " +
+                               std::to_string(end_dq) + "); use fluid.factor_precision = \"double\"");
+    case End::converged:
+      for (const int c : top_pores) p[static_cast<std::size_t>(c)] = 0.0;
+      break;
+  }
   start_kept = source_kept = true;
 }
 
