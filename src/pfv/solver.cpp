@@ -1175,10 +1175,6 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     const auto [lo, hi] = range(h);
     for (std::size_t k = lo; k < hi; ++k) y[k] = static_cast<float>(r[k] * down);
   };
-  auto scatter = [&](int h) {
-    const auto [lo, hi] = range(h);
-    for (std::size_t k = lo; k < hi; ++k) p[static_cast<std::size_t>(pp[k])] = x[k];
-  };
   // y := (L_f L_f^T)^-1 y: forward over the two groups (a thread each in a team), their updates
   // of the top rows and the top chain on the master, backward over the groups
   auto precondition = [&](const Exec& ex) {
@@ -1270,8 +1266,8 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     bool done = rr <= target2 && std::abs(sum(s_r)) <= mass_target;
     double rz_prev = 0.0, alpha_prev = 0.0;
     int it = 0;
-    if (done) ex.phase(scatter);
-    else ex.phase([&](int h) { to_float(h, rr); });
+    // converged at x0: p is already its scatter (p gathered or kept)
+    if (!done) ex.phase([&](int h) { to_float(h, rr); });
     while (!done) {
       if (it == kMaxIterations || !std::isfinite(rr)) {
         if (ex.is_master()) {
@@ -1287,14 +1283,20 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
       const double up = std::ldexp(1.0, std::ilogb(std::sqrt(rr)) + 2 * factor_exp);
       const bool first = it == 0;
       if (first) {
-        // beta = 0: d = z + 0 d (as the general update computes it) in the same pass as z . r
+        // beta = 0, so d = z = 2^e y: d, q = A d (each d_j formed again from y_j, the same
+        // value: y is not written in this pass), z . r and d . q in one pass
         ex.phase([&](int h) {
           const auto [lo, hi] = range(h);
-          s_rz[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) {
+          const auto s = sum4n<2>(lo, hi, [&](std::size_t k) {
             const double zk = static_cast<double>(y[k]) * up;
-            d[k] = zk + 0.0 * d[k];
-            return r[k] * zk;
+            double ad = 0.0;
+            for (int e = rp[k]; e < rp[k + 1]; ++e) ad += rv[e] * (static_cast<double>(y[rc[e]]) * up);
+            d[k] = zk;
+            q[k] = ad;
+            return std::array<double, 2>{r[k] * zk, zk * ad};
           });
+          s_rz[static_cast<std::size_t>(h)] = s[0];
+          s_dq[static_cast<std::size_t>(h)] = s[1];
         });
       } else {
         ex.phase([&](int h) {
@@ -1312,15 +1314,16 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
           for (std::size_t k = lo; k < hi; ++k) d[k] = z[k] + beta * d[k];
         });
       }
-      ex.phase([&](int h) {
-        const auto [lo, hi] = range(h);
-        for (std::size_t k = lo; k < hi; ++k) {
-          double s = 0.0;
-          for (int e = rp[k]; e < rp[k + 1]; ++e) s += rv[e] * d[rc[e]];
-          q[k] = s;
-        }
-        s_dq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return d[k] * q[k]; });
-      });
+      if (!first)
+        ex.phase([&](int h) {
+          const auto [lo, hi] = range(h);
+          for (std::size_t k = lo; k < hi; ++k) {
+            double s = 0.0;
+            for (int e = rp[k]; e < rp[k + 1]; ++e) s += rv[e] * d[rc[e]];
+            q[k] = s;
+          }
+          s_dq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return d[k] * q[k]; });
+        });
       const double dq = sum(s_dq);
       if (!(dq > 0.0)) {
         if (ex.is_master()) {
@@ -1330,19 +1333,24 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
         return;
       }
       const double alpha = rz / dq;
+      // x and r updated, and x handed to the pores in the same pass (the last iterate is the
+      // solution: an iterate that does not stop is overwritten by the next one)
       ex.phase([&](int h) {
         const auto [lo, hi] = range(h);
-        for (std::size_t k = lo; k < hi; ++k) {
-          x[k] += alpha * d[k];
-          r[k] -= alpha * q[k];
-        }
-        s_rr[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
-        s_r[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k]; });
+        const auto s = sum4n<2>(lo, hi, [&](std::size_t k) {
+          const double xk = x[k] + alpha * d[k];
+          const double rk = r[k] - alpha * q[k];
+          x[k] = xk;
+          r[k] = rk;
+          p[static_cast<std::size_t>(pp[k])] = xk;
+          return std::array<double, 2>{rk * rk, rk};
+        });
+        s_rr[static_cast<std::size_t>(h)] = s[0];
+        s_r[static_cast<std::size_t>(h)] = s[1];
       });
       rr = sum(s_rr);
       done = rr <= target2 && std::abs(sum(s_r)) <= mass_target;
-      if (done) ex.phase(scatter);
-      else if (std::isfinite(rr)) ex.phase([&](int h) { to_float(h, rr); });
+      if (!done && std::isfinite(rr)) ex.phase([&](int h) { to_float(h, rr); });
       rz_prev = rz;
       alpha_prev = alpha;
       ++it;
