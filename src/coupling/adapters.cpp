@@ -122,6 +122,8 @@ void PfvFlow::save_state(ByteWriter& w) const {
   w.put_vector(sol.pressure);
   w.put_vector(sol.force);
   w.put_vector(sol.torque);
+  w.put_vector(sol.product);  // the solve's carried A p (pfv/flow.hpp)
+  w.put(sol.product_drift);
   const auto ord = flow_.ordering_state();
   w.put_vector(ord.permutation);
   w.put(ord.fresh_fill);
@@ -136,6 +138,8 @@ void PfvFlow::load_state(ByteReader& r, std::span<const Vec3> positions_at_remes
   r.get_vector(sol.pressure);
   r.get_vector(sol.force);
   r.get_vector(sol.torque);
+  r.get_vector(sol.product);
+  sol.product_drift = r.get<double>();
   // the factor's ordering (pfv's ordering_reuse makes it depend on the mesh history): the rebuilt
   // mesh factors as the saved run's did, and the next remesh keeps it as that run would have
   pfv::FlowSolver::OrderingState ord;

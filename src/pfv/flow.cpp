@@ -96,6 +96,9 @@ struct FlowSolver::Impl : FlowMesh::State {
   // sources (false after distribute_injection) and the pressures (false after a commit or a
   // restore_solution)
   bool source_unchanged = false, pressure_unchanged = false;
+  // the carried product given by restore_solution, until the next solve (solution() returns it
+  // meanwhile: a checkpoint taken before that solve holds it again)
+  detail::PressureSolver::Product restored_product;
 
   void distribute_injection() {
     source_unchanged = false;
@@ -353,6 +356,7 @@ void FlowSolver::commit(FlowMesh mesh) {
   m.free_rate_sum = 0.0;
   m.pressure.assign(m.geo.pores(), 0.0);
   m.pressure_unchanged = false;
+  m.restored_product = {};
   m.force.assign(m.nspheres, Vec3{});
   m.torque.assign(m.nspheres, Vec3{});
   m.wall_force.fill(Vec3{});
@@ -412,6 +416,7 @@ const std::vector<double>& FlowSolver::solve() {
   const double c0 = cpu_now();
   m.solver.solve(m.source, m.rate, m.pressure, {m.source_unchanged, m.pressure_unchanged});
   m.source_unchanged = m.pressure_unchanged = true;
+  m.restored_product = {};
   m.timings.solve_s = seconds_since(t0);
   m.timings.solve_cpu_s = cpu_now() - c0;
   m.timings.solve_iterations = m.solver.last_iterations();
@@ -421,17 +426,24 @@ const std::vector<double>& FlowSolver::solve() {
 const std::vector<double>& FlowSolver::pressures() const { return impl_->pressure; }
 
 FlowSolver::Solution FlowSolver::solution() const {
-  return {impl_->rate, impl_->pressure, impl_->force, impl_->torque};
+  const Impl& m = *impl_;
+  Solution s{m.rate, m.pressure, m.force, m.torque, {}, 0.0};
+  detail::PressureSolver::Product prod = m.pressure_unchanged ? m.solver.product() : m.restored_product;
+  s.product = std::move(prod.ax);
+  s.product_drift = prod.drift;
+  return s;
 }
 
 void FlowSolver::restore_solution(Solution s) {
   Impl& m = *impl_;
   if (s.rate.size() != m.rate.size() || s.pressure.size() != m.pressure.size() || s.force.size() != m.force.size() ||
-      s.torque.size() != m.torque.size())
+      s.torque.size() != m.torque.size() || (!s.product.empty() && s.product.size() != m.pressure.size()))
     throw std::runtime_error("checkpoint: the pore model's solution does not fit the rebuilt mesh");
   m.rate = std::move(s.rate);
   m.pressure = std::move(s.pressure);
   m.pressure_unchanged = false;
+  m.restored_product = {std::move(s.product), s.product_drift};
+  m.solver.restore_product(m.restored_product);
   m.force = std::move(s.force);
   m.torque = std::move(s.torque);
 }

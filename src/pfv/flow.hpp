@@ -145,9 +145,14 @@ class FlowSolver {
   /// The last solve's state, for checkpoints: pore volume rates and pressures (per pore), fluid
   /// force and torque per sphere. restore_solution() puts them back on the same mesh (the one the
   /// same remesh() rebuilt); std::runtime_error when the sizes are not those of this mesh.
+  /// `product`: the single-precision solve's carried A p (per pore; empty for none) and the bound
+  /// of its drift (docs/pfv.md), which the next solve starts from instead of a new matrix
+  /// product: a checkpoint holds them so that a resumed run repeats the uninterrupted one.
   struct Solution {
     std::vector<double> rate, pressure;
     std::vector<Vec3> force, torque;
+    std::vector<double> product;
+    double product_drift = 0.0;
   };
   [[nodiscard]] Solution solution() const;
   void restore_solution(Solution s);

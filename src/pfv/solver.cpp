@@ -164,6 +164,17 @@ struct PressureSolver::Impl {
   std::vector<double> src_f;
   std::array<double, 2> src_sum{};
   bool source_kept = false, start_kept = false;
+  // A x0 carried from the last solve instead of a new product (ax_f, the factor's order): a true
+  // product when the start is not the solver's own, then ax += alpha q at each update. ax_drift
+  // bounds ||ax_f - A x||_2 (A x exact) by the rounding of those updates; the stopping rule
+  // allows for it, and a true product is taken again when it exceeds 0.1 of the solve's
+  // targets (see mixed_solve).
+  std::vector<double> ax_f;
+  double ax_drift = 0.0;
+  bool ax_kept = false;       // ax_f belongs to cg_x (with start_kept)
+  bool ax_restored = false;   // restore_product(): ax_f belongs to the p of the next solve
+  double abs_row = 0.0;       // max_i sum_j |A_ij| (0: not yet computed for this factor)
+  int row_nnz = 0;            // max entries of a row of A
   double analyse_cpu_s = 0, flops = 0;
   // Ordering kept across remeshes (FlowParams::ordering_reuse): each pore of the last factor,
   // named by its sorted vertices, with its place in that factor's order; the fill per unknown
@@ -903,6 +914,10 @@ void PressureSolver::Impl::schedule() {
   wf.clear();
   source_kept = start_kept = false;  // a new factor: the mixed solve keeps nothing of the last
   src_f.clear();
+  ax_kept = ax_restored = false;
+  ax_f.clear();
+  ax_drift = abs_row = 0.0;
+  row_nnz = 0;
   if (precision == FactorPrecision::single) wf.size(n, max_rows, top_rows, dense_root);
   else wd.size(n, max_rows, top_rows, dense_root);
 }
@@ -1129,8 +1144,10 @@ struct Exec {
 // Conjugate gradient on P A P^T x = b in double, preconditioned by the float factor
 // (M = L_f L_f^T, applied by the float back-substitution), from x0 = the pressures in p (the last
 // solution; with hints.same_start, the solver's own copy of it in the factor's order, the same
-// values, so that p is not gathered again). Stops when the recursive double residual
-// r = b - A x has ||r||_2 <= solve_tol ||b||_2 and |sum_i r_i| (the global mass balance)
+// values, so that p is not gathered again), and then from A x0 as the last solve left it (ax_f,
+// updated with x; see the members) instead of a new product, while the bound of its drift is
+// below 0.1 of the targets. Stops when the recursive double residual r = b - A x, widened by
+// that drift bound, has ||r||_2 <= solve_tol ||b||_2 and |sum_i r_i| (the global mass balance)
 // <= min(solve_tol, 1e-6) max(|sum Q|, |sum dV/dt|, 1e-4 ||b||_2); b = 0 gives x = 0 at once.
 // The preconditioner is applied in rounded arithmetic, so beta is the flexible (Polak-Ribiere)
 // one, z_k+1 . (r_k+1 - r_k) / z_k . r_k. Every loop runs over two fixed halves of the unknowns
@@ -1205,14 +1222,34 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   };
   const bool kept_start = hints.same_start && start_kept;
   const bool kept_source = hints.same_source && source_kept;
+  // the carried product may serve (if its drift allows) when it belongs to this solve's start
+  const bool ax_belongs = kept_start ? ax_kept : ax_restored;
   start_kept = false;  // until this solve returns
   source_kept = false;
+  ax_kept = ax_restored = false;
   if (!kept_source) src_f.resize(n);
   const double* sf = src_f.data();
+  if (ax_f.size() != n) ax_f.assign(n, 0.0);
+  double* axf = ax_f.data();
+  if (abs_row == 0.0) {
+    for (std::size_t k = 0; k < n; ++k) {
+      double a = 0.0;
+      for (int e = rp[k]; e < rp[k + 1]; ++e) a += std::abs(rv[e]);
+      abs_row = std::max(abs_row, a);
+      row_nnz = std::max(row_nnz, rp[k + 1] - rp[k]);
+    }
+  }
+  // Rounding bounds (u the unit roundoff): a computed product fl(A v) is within gamma_m |A| |v|
+  // of A v (m entries per row), and || |A| v ||_2 <= rho ||v||_2 with rho = max_i sum_j |A_ij|
+  // (|A| is symmetric: its 2-norm is at most its largest row sum).
+  constexpr double u = std::numeric_limits<double>::epsilon() / 2;
+  const double gamma = row_nnz * u / (1.0 - row_nnz * u);
+  const double rho = abs_row;
+  Pair s_dd{}, s_qq{}, s_aa{}, x_sq{};
   // what the master reports (the other thread of a team reaches the same values)
   enum class End { converged, zero, no_convergence, breakdown };
   End end = End::converged;
-  double end_rr = 0.0, end_bb = 0.0, end_dq = 0.0;
+  double end_rr = 0.0, end_bb = 0.0, end_dq = 0.0, end_drift = 0.0;
   int end_iterations = 0;
   auto body = [&](const Exec& ex) {
     // x0: the last solution as the solver left it (cg_x, of which p is the scatter: the same
@@ -1222,32 +1259,47 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
         const auto [lo, hi] = range(h);
         for (std::size_t k = lo; k < hi; ++k) x[k] = p[static_cast<std::size_t>(pp[k])];
       });
+    // A x0 carried when it belongs to x0; else a true product (drift 0), kept for the next solve
+    bool carried = ax_belongs;
+    double drift = carried ? ax_drift : 0.0;
     // one pass: the sources in the factor's order and their sum per half unless kept (they change
-    // with the injection only), b = Q - dV/dt, r = b - A x0, and the sums of b^2, r^2, r and
-    // dV/dt, each in the four interleaved partial sums of sum4 (the same values as four separate
-    // sum4 passes). From x0 = 0 the product is exactly 0, so r = b, as if it were skipped.
-    ex.phase([&](int h) {
-      const auto [lo, hi] = range(h);
-      const auto uh = static_cast<std::size_t>(h);
-      if (!kept_source) {
-        for (std::size_t k = lo; k < hi; ++k) src_f[k] = source[static_cast<std::size_t>(pp[k])];
-        src_sum[uh] = sum4(lo, hi, [&](std::size_t k) { return sf[k]; });
-      }
-      const auto s = sum4n<4>(lo, hi, [&](std::size_t k) {
-        const double rate_k = rate[static_cast<std::size_t>(pp[k])];
-        const double bk = sf[k] - rate_k;
-        double ax = 0.0;
-        for (int e = rp[k]; e < rp[k + 1]; ++e) ax += rv[e] * x[rc[e]];
-        const double rk = bk - ax;
-        b[k] = bk;
-        r[k] = rk;
-        return std::array<double, 4>{bk * bk, rk * rk, rk, rate_k};
+    // with the injection only), b = Q - dV/dt, r = b - A x0 (A x0 carried, or a true product
+    // kept for the next solve), and the sums of b^2, r^2, r and dV/dt, each in the four
+    // interleaved partial sums of sum4 (the same values as four separate sum4 passes). From
+    // x0 = 0 the product is exactly 0, so r = b, as if it were skipped.
+    auto first_pass = [&] {
+      ex.phase([&](int h) {
+        const auto [lo, hi] = range(h);
+        const auto uh = static_cast<std::size_t>(h);
+        if (!kept_source) {
+          for (std::size_t k = lo; k < hi; ++k) src_f[k] = source[static_cast<std::size_t>(pp[k])];
+          src_sum[uh] = sum4(lo, hi, [&](std::size_t k) { return sf[k]; });
+        }
+        const auto s = carried ? sum4n<4>(lo, hi, [&](std::size_t k) {
+          const double rate_k = rate[static_cast<std::size_t>(pp[k])];
+          const double bk = sf[k] - rate_k;
+          const double rk = bk - axf[k];
+          b[k] = bk;
+          r[k] = rk;
+          return std::array<double, 4>{bk * bk, rk * rk, rk, rate_k};
+        }) : sum4n<4>(lo, hi, [&](std::size_t k) {
+          const double rate_k = rate[static_cast<std::size_t>(pp[k])];
+          const double bk = sf[k] - rate_k;
+          double ax = 0.0;
+          for (int e = rp[k]; e < rp[k + 1]; ++e) ax += rv[e] * x[rc[e]];
+          const double rk = bk - ax;
+          axf[k] = ax;
+          b[k] = bk;
+          r[k] = rk;
+          return std::array<double, 4>{bk * bk, rk * rk, rk, rate_k};
+        });
+        s_bb[uh] = s[0];
+        s_rr[uh] = s[1];
+        s_r[uh] = s[2];
+        s_rate[uh] = s[3];
       });
-      s_bb[uh] = s[0];
-      s_rr[uh] = s[1];
-      s_r[uh] = s[2];
-      s_rate[uh] = s[3];
-    });
+    };
+    first_pass();
     const double bb = sum(s_bb);
     if (bb == 0.0) {
       if (ex.is_master()) end = End::zero;
@@ -1262,8 +1314,27 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     // that the double CG always reaches.
     const double mass_target = std::min(solve_tol, kMassTolerance) *
                                std::max({std::abs(sum(src_sum)), std::abs(sum(s_rate)), 1e-4 * std::sqrt(bb)});
+    // The rule on the recursive residual r, which starts from r0 = b - ax. With a carried
+    // product r0 may be off the exact b - A x0 by the drift bound carried in (in the 2-norm, so
+    // by sqrt(n) times it in the sum): the rule then holds for r widened by it. The updates of
+    // this solve round as those of any CG do (a true product's r0 has its own rounding, gamma_m
+    // |A| |x0|); they are added to the drift for the next solve. With a true product (drift 0)
+    // the rule is the plain one.
+    const double sqrt_n = std::sqrt(static_cast<double>(n));
+    // the product is carried while its drift tightens these rules by at most 10 % (the drift
+    // bound grows by the rounding of each update: a true product every few tens of solves)
+    if (carried && !(drift <= 0.1 * std::min(t, mass_target / sqrt_n))) {
+      carried = false;
+      drift = 0.0;
+      first_pass();
+    }
+    const double drift0 = drift;
+    auto met = [&](double rr_, double sum_r) {
+      if (drift0 == 0.0) return rr_ <= target2 && std::abs(sum_r) <= mass_target;
+      return std::sqrt(rr_) + drift0 <= t && std::abs(sum_r) + sqrt_n * drift0 <= mass_target;
+    };
     double rr = sum(s_rr);
-    bool done = rr <= target2 && std::abs(sum(s_r)) <= mass_target;
+    bool done = met(rr, sum(s_r));
     double rz_prev = 0.0, alpha_prev = 0.0;
     int it = 0;
     // converged at x0: p is already its scatter (p gathered or kept)
@@ -1287,16 +1358,19 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
         // value: y is not written in this pass), z . r and d . q in one pass
         ex.phase([&](int h) {
           const auto [lo, hi] = range(h);
-          const auto s = sum4n<2>(lo, hi, [&](std::size_t k) {
+          const auto s = sum4n<4>(lo, hi, [&](std::size_t k) {
             const double zk = static_cast<double>(y[k]) * up;
             double ad = 0.0;
             for (int e = rp[k]; e < rp[k + 1]; ++e) ad += rv[e] * (static_cast<double>(y[rc[e]]) * up);
             d[k] = zk;
             q[k] = ad;
-            return std::array<double, 2>{r[k] * zk, zk * ad};
+            return std::array<double, 4>{r[k] * zk, zk * ad, zk * zk, ad * ad};
           });
-          s_rz[static_cast<std::size_t>(h)] = s[0];
-          s_dq[static_cast<std::size_t>(h)] = s[1];
+          const auto uh = static_cast<std::size_t>(h);
+          s_rz[uh] = s[0];
+          s_dq[uh] = s[1];
+          s_dd[uh] = s[2];
+          s_qq[uh] = s[3];
         });
       } else {
         ex.phase([&](int h) {
@@ -1323,6 +1397,8 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
             q[k] = s;
           }
           s_dq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return d[k] * q[k]; });
+          s_dd[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return d[k] * d[k]; });
+          s_qq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return q[k] * q[k]; });
         });
       const double dq = sum(s_dq);
       if (!(dq > 0.0)) {
@@ -1337,25 +1413,38 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
       // solution: an iterate that does not stop is overwritten by the next one)
       ex.phase([&](int h) {
         const auto [lo, hi] = range(h);
-        const auto s = sum4n<2>(lo, hi, [&](std::size_t k) {
+        const auto s = sum4n<4>(lo, hi, [&](std::size_t k) {
           const double xk = x[k] + alpha * d[k];
           const double rk = r[k] - alpha * q[k];
+          const double ak = axf[k] + alpha * q[k];
           x[k] = xk;
           r[k] = rk;
+          axf[k] = ak;
           p[static_cast<std::size_t>(pp[k])] = xk;
-          return std::array<double, 2>{rk * rk, rk};
+          return std::array<double, 4>{rk * rk, rk, xk * xk, ak * ak};
         });
-        s_rr[static_cast<std::size_t>(h)] = s[0];
-        s_r[static_cast<std::size_t>(h)] = s[1];
+        const auto uh = static_cast<std::size_t>(h);
+        s_rr[uh] = s[0];
+        s_r[uh] = s[1];
+        x_sq[uh] = s[2];
+        s_aa[uh] = s[3];
       });
+      // ax_f - A x after this update: the error of q = fl(A d) times alpha, the roundings of
+      // alpha q and of the sum, and A times the rounding of x (a relative margin of 1 %
+      // for the rounding of this bound itself)
+      drift += 1.01 * (std::abs(alpha) * (gamma * rho * std::sqrt(sum(s_dd)) + u * std::sqrt(sum(s_qq))) +
+                       u * (std::sqrt(sum(s_aa)) + rho * std::sqrt(sum(x_sq))));
       rr = sum(s_rr);
-      done = rr <= target2 && std::abs(sum(s_r)) <= mass_target;
+      done = met(rr, sum(s_r));
       if (!done && std::isfinite(rr)) ex.phase([&](int h) { to_float(h, rr); });
       rz_prev = rz;
       alpha_prev = alpha;
       ++it;
     }
-    if (ex.is_master()) end_iterations = it;
+    if (ex.is_master()) {
+      end_iterations = it;
+      end_drift = drift;
+    }
   };
   const bool team = threads > 1 && !group[0].empty() && !group[1].empty();
   if (team) {
@@ -1373,6 +1462,8 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     case End::zero:
       std::fill(p.begin(), p.end(), 0.0);
       std::fill(cg_x.begin(), cg_x.end(), 0.0);
+      std::fill(ax_f.begin(), ax_f.end(), 0.0);
+      end_drift = 0.0;
       break;
     case End::no_convergence:
       throw std::runtime_error(
@@ -1387,7 +1478,30 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
       for (const int c : top_pores) p[static_cast<std::size_t>(c)] = 0.0;
       break;
   }
-  start_kept = source_kept = true;
+  start_kept = source_kept = ax_kept = true;
+  ax_drift = end_drift;
+}
+
+PressureSolver::Product PressureSolver::product() const {
+  const Impl& m = *impl_;
+  Product out;
+  if (!(m.start_kept && m.ax_kept) || m.ax_f.size() != m.pore_perm.size()) return out;
+  out.ax.assign(m.unknown.size(), 0.0);
+  for (std::size_t k = 0; k < m.ax_f.size(); ++k) out.ax[static_cast<std::size_t>(m.pore_perm[k])] = m.ax_f[k];
+  out.drift = m.ax_drift;
+  return out;
+}
+
+void PressureSolver::restore_product(const Product& prod) {
+  Impl& m = *impl_;
+  m.ax_restored = false;
+  if (prod.ax.size() != m.unknown.size() || m.pore_perm.empty() || m.precision != FactorPrecision::single ||
+      m.kind != LinearSolver::cholmod)
+    return;
+  m.ax_f.resize(m.pore_perm.size());
+  for (std::size_t k = 0; k < m.ax_f.size(); ++k) m.ax_f[k] = prod.ax[static_cast<std::size_t>(m.pore_perm[k])];
+  m.ax_drift = prod.drift;
+  m.ax_restored = true;
 }
 
 void PressureSolver::solve(const std::vector<double>& source, const std::vector<double>& rate,

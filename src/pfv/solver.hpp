@@ -49,6 +49,18 @@ class PressureSolver {
   /// iterative solves start from p. The result does not depend on `hints` (only the work does).
   void solve(const std::vector<double>& source, const std::vector<double>& rate,
              std::vector<double>& p, SolveHints hints = {});
+  /// The mixed solve's carried product A p of the last solution (per pore, 0 in the p = 0 pores)
+  /// with the bound of its drift from the exact A p; `ax` empty when there is none (another
+  /// solver kind, or no solve since setup or a restore).
+  struct Product {
+    std::vector<double> ax;
+    double drift = 0.0;
+  };
+  [[nodiscard]] Product product() const;
+  /// Puts back what product() returned, for the next solve from the pressures it belonged to (a
+  /// checkpoint: the resumed run then carries the same product as the uninterrupted one). Ignored
+  /// when the sizes do not fit.
+  void restore_product(const Product& prod);
   [[nodiscard]] std::size_t unknowns() const;
   [[nodiscard]] int last_iterations() const;  ///< PCG iterations of the last solve (0 for CHOLMOD)
   [[nodiscard]] double factor_nnz() const;    ///< nonzeros of the Cholesky factor

@@ -226,10 +226,9 @@ TEST(MixedPrecision, HighContrastLatticeConvergesToTheTolerance) {
   }
 }
 
-TEST(MixedPrecision, KeptStartAndSourcesGiveTheSamePressuresAsGatheredOnes) {
-  // SolveHints let the solve keep its own copy of the last solution (instead of gathering p) and
-  // of the sources in the factor's order: the same values, so the same pressures bit for bit,
-  // whatever the hints say; a new source with same_source = false is taken
+TEST(MixedPrecision, KeptSourcesGiveTheSamePressuresAsGatheredOnes) {
+  // SolveHints::same_source lets the solve keep the sources in the factor's order: the same
+  // values, so the same pressures bit for bit; a new source with same_source = false is taken
   Rng rng(8);
   const detail::Geometry g = testing::high_contrast_lattice(16, rng);
   detail::PressureSolver kept, gathered;
@@ -245,31 +244,113 @@ TEST(MixedPrecision, KeptStartAndSourcesGiveTheSamePressuresAsGatheredOnes) {
       for (std::size_t c = 0; c < 10; ++c) source[c] += 0.5;
       same_source = false;
     }
-    kept.solve(source, rate, pk, {solve > 0 && same_source, solve > 0});
+    kept.solve(source, rate, pk, {solve > 0 && same_source, false});
     gathered.solve(source, rate, pg);
-    EXPECT_TRUE(pk == pg) << "solve " << solve << ": kept start and sources (2 threads) against gathered (1 thread), bit for bit";
+    EXPECT_TRUE(pk == pg) << "solve " << solve << ": kept sources (2 threads) against gathered (1 thread), bit for bit";
     EXPECT_EQ(kept.last_iterations(), gathered.last_iterations()) << "solve " << solve;
   }
 }
 
+TEST(MixedPrecision, CarriedProductStaysWithinItsDriftBoundAndTheRuleHolds) {
+  // From its own last solution the solve carries A x (ax += alpha A d at each update) instead of
+  // a new product, with a bound of its drift from the exact A x. Over a run of warm solves on the
+  // paper packing: the carried product is within that bound of A p (computed here, to the
+  // rounding of this product, gamma_m |A| |p|), the stopping rule holds for the true residual,
+  // and the product is carried (its drift grows from solve to solve) most of the time.
+  if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
+  Case c(12);
+  const double tol = FlowParams{}.solve_tolerance;
+  FlowSolver f(params(FactorPrecision::single, 2, tol)), ref(params(FactorPrecision::double_, 1));
+  c.setup(f);
+  c.setup(ref);
+  Rng rng(4);
+  double last_drift = 0.0;
+  int grew = 0;
+  constexpr int kSolves = 30;
+  for (int solve = 0; solve < kSolves; ++solve) {
+    c.perturb(0.05, rng);
+    for (FlowSolver* g : {&f, &ref}) {
+      g->set_velocities(c.v);
+      g->solve();
+    }
+    const FlowSolver::Solution s = f.solution();
+    const PoreNetwork net = f.network();
+    ASSERT_EQ(s.product.size(), s.pressure.size()) << "solve " << solve << ": a product is carried";
+    const auto ap = matvec(net, s.pressure);
+    // the rounding of this test's own product: entry i sums the throat fluxes g (p_i - p_j),
+    // each rounded, so it is within 32 u sum_t |g (p_i - p_j)| of the exact one (u = 2^-53;
+    // 32 covers the pores' throat counts)
+    std::vector<double> abs_flux(ap.size(), 0.0);
+    for (std::size_t t = 0; t < net.throat_pores.size(); ++t) {
+      const auto i = static_cast<std::size_t>(net.throat_pores[t][0]);
+      const auto j = static_cast<std::size_t>(net.throat_pores[t][1]);
+      const double q = std::abs(net.throat_conductance[t] * (s.pressure[i] - s.pressure[j]));
+      abs_flux[i] += q;
+      abs_flux[j] += q;
+    }
+    double dev = 0.0, own = 0.0;
+    for (std::size_t i = 0; i < ap.size(); ++i) {
+      if (net.pore_kind[i] == 2) continue;
+      dev += (s.product[i] - ap[i]) * (s.product[i] - ap[i]);
+      own += abs_flux[i] * abs_flux[i];
+    }
+    const double own_rounding = 32.0 * std::ldexp(1.0, -53) * std::sqrt(own);
+    RecordProperty(fmt::format("solve_{}", solve), fmt::format("deviation {:.2e} drift bound {:.2e} own rounding {:.2e}",
+                                                               std::sqrt(dev), s.product_drift, own_rounding));
+    EXPECT_LE(std::sqrt(dev), s.product_drift + own_rounding)
+        << "||carried A p - A p||_2 <= drift bound + 32 u ||sum_t |g (p_i - p_j)| ||_2 (this test's rounding), solve "
+        << solve;
+    // the stopping rule for the true residual, b = A p_ref of the double direct solve
+    const double res = rel_residual(net, s.pressure, ref.pressures());
+    EXPECT_LE(res, tol * (1.0 + 1e-3)) << "||b - A p|| / ||b|| <= tol = " << tol << ", solve " << solve;
+    const MassBalance mb = f.global_balance();
+    const double imbalance = std::abs(mb.injected - mb.outflow_top - mb.volume_rate);
+    const double scale = std::max({std::abs(mb.injected), std::abs(mb.volume_rate), 1e-4 * rhs_norm(net, ref.pressures())});
+    EXPECT_LE(imbalance, std::min(tol, 1e-6) * scale * (1.0 + 1e-3))
+        << "|injected - outflow - sum dV/dt| <= min(tol, 1e-6) max(|injected|, |sum dV/dt|, 1e-4 ||b||), solve " << solve;
+    if (s.product_drift > last_drift) ++grew;
+    last_drift = s.product_drift;
+  }
+  EXPECT_GE(grew, kSolves / 2) << "the product is carried (its drift bound grows) in most solves";
+}
+
 TEST(MixedPrecision, RestoredPressuresAndNewInjectionsAreTheStartOfTheNextSolve) {
   // FlowSolver tells the solve what changed: after restore_solution the restored pressures are
-  // the start (not the solver's copy of its last solution), after set_injection the new sources.
-  // A solver that has solved twice and one just meshed, both given the same restored state and
-  // injection, must then solve to the same pressures bit for bit.
+  // the start (not the solver's copy of its last solution), with the restored carried product
+  // when the solution has one, after set_injection the new sources. A solver that has solved and
+  // one just meshed, both given the same restored state and injection, must then solve to the
+  // same pressures bit for bit: with the product (a checkpoint) and without it (pressures set
+  // from outside).
   if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
   Case c(9);
-  FlowSolver used(params(FactorPrecision::single, 2)), fresh(params(FactorPrecision::single, 2));
+  FlowSolver used(params(FactorPrecision::single, 2)), fresh(params(FactorPrecision::single, 2)),
+      resumed(params(FactorPrecision::single, 1));
   c.setup(used);
   c.setup(fresh);
+  c.setup(resumed);
   Rng rng(3);
-  for (int solve = 0; solve < 2; ++solve) {
+  for (int solve = 0; solve < 3; ++solve) {
     c.perturb(0.05, rng);
     used.set_velocities(c.v);
     used.solve();
   }
+  // a checkpoint: the solution with its carried product, put back in a solver just meshed
+  FlowSolver::Solution saved = used.solution();
+  ASSERT_FALSE(saved.product.empty()) << "the solve carries a product";
+  resumed.restore_solution(saved);
+  const FlowSolver::Solution again = resumed.solution();
+  EXPECT_TRUE(again.product == saved.product && again.product_drift == saved.product_drift)
+      << "a checkpoint taken before the next solve holds the restored product again";
+  c.perturb(0.05, rng);
+  for (FlowSolver* f : {&used, &resumed}) {
+    f->set_velocities(c.v);
+    f->solve();
+  }
+  EXPECT_TRUE(used.pressures() == resumed.pressures()) << "resumed from the solution and its product (1 and 2 threads), bit for bit";
+  // pressures set from outside: no product (it belonged to the pressures before)
   FlowSolver::Solution s = used.solution();
-  for (double& p : s.pressure) p *= 0.5;  // not the solver's last solution
+  for (double& p : s.pressure) p *= 0.5;
+  s.product.clear();
   used.restore_solution(s);
   fresh.restore_solution(s);
   c.perturb(0.05, rng);
