@@ -1166,7 +1166,6 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   const std::size_t n = pore_of.size();
   const auto ns = static_cast<std::size_t>(L->nsuper);
   const int* pp = pore_perm.data();
-  double* b = cg_b.data();
   double* x = cg_x.data();
   double* r = cg_r.data();
   double* z = cg_z.data();
@@ -1279,7 +1278,6 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
           const double rate_k = rate[static_cast<std::size_t>(pp[k])];
           const double bk = sf[k] - rate_k;
           const double rk = bk - axf[k];
-          b[k] = bk;
           r[k] = rk;
           return std::array<double, 4>{bk * bk, rk * rk, rk, rate_k};
         }) : sum4n<4>(lo, hi, [&](std::size_t k) {
@@ -1289,7 +1287,6 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
           for (int e = rp[k]; e < rp[k + 1]; ++e) ax += rv[e] * x[rc[e]];
           const double rk = bk - ax;
           axf[k] = ax;
-          b[k] = bk;
           r[k] = rk;
           return std::array<double, 4>{bk * bk, rk * rk, rk, rate_k};
         });
