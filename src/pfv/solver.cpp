@@ -10,15 +10,18 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <cstddef>
 #include <cstdlib>
 #include <ctime>
 #include <string>
 #include <utility>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "pfv/factor.hpp"
 #include "pfv/ordering.hpp"
@@ -87,6 +90,109 @@ void single_threaded_blas() {
   (void)done;
 }
 
+/// factor_exp of the float copy: 2^e brings the largest sqrt(A_kk), a bound of every |L_ij|,
+/// near 1.
+int single_exponent(const std::vector<double>& diag) {
+  const double amax = *std::max_element(diag.begin(), diag.end());
+  return -std::ilogb(std::sqrt(amax));
+}
+
+/// The double values of a single-precision factorization are scratch: rounded to the float copy
+/// as they are made, then dropped. One spare buffer is kept process-wide for the next remesh,
+/// because a fresh one is first touched page by page: at 30k pores 27 MB, ~6.6k page faults,
+/// measured 4-9 ms of a remesh's CPU (docs/benchmarks.md, issue 14). Buffers above kKeepBytes
+/// (a layer of about 45k spheres, the fill growing like N^4/3) are freed as before, so a large
+/// run does not hold its double factor between remeshes. The peak is unchanged: the spare is at
+/// most the double factor that a remesh allocates anyway. A remesh that finds the spare in use
+/// (two at once) allocates its own. The contents never matter: the factorization zeroes each
+/// block before it writes it.
+class FactorScratch {
+ public:
+  static constexpr std::size_t kKeepBytes = std::size_t{512} << 20;
+  static FactorScratch take(std::size_t n) {
+    FactorScratch s;
+    {
+      const std::lock_guard<std::mutex> lock(mutex());
+      if (spare().size_ >= n) s = std::move(spare());
+    }
+    if (s.size_ < n) {
+      // a quarter spare, as the next mesh's factor is often a little larger; not value-initialized,
+      // so the pages never written (the spare part, most of the time) are never mapped
+      s = FactorScratch{};
+      s.size_ = n + n / 4;
+      s.p_ = std::unique_ptr<double[]>(new double[s.size_]);
+    }
+    return s;
+  }
+  static void give(FactorScratch s) {
+    if (!s.p_ || s.size_ * sizeof(double) > kKeepBytes) return;
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (s.size_ > spare().size_) spare() = std::move(s);
+  }
+  [[nodiscard]] double* data() const { return p_.get(); }
+  FactorScratch() = default;
+  FactorScratch(FactorScratch&& o) noexcept : p_(std::move(o.p_)), size_(std::exchange(o.size_, 0)) {}
+  FactorScratch& operator=(FactorScratch&& o) noexcept {
+    p_ = std::move(o.p_);
+    size_ = std::exchange(o.size_, 0);
+    return *this;
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static FactorScratch& spare() {
+    static FactorScratch s;
+    return s;
+  }
+  std::unique_ptr<double[]> p_;
+  std::size_t size_ = 0;
+};
+
+/// The float factor's vector, handed from a released factor to the next setup. A fresh
+/// std::vector<float> of the factor's size is zeroed (value-initialized) and first touched page
+/// by page before the factorization overwrites every entry: 5-6 ms of a remesh's CPU at 30k
+/// pores (13 MB; measured, docs/benchmarks.md, issue 14). The spare keeps its size, so that
+/// resize() to the next factor's size initializes at most the few entries beyond it (and never
+/// touches the reserve beyond that). The memory peak is
+/// unchanged: a remesh releases the factor in use before it builds the next one
+/// (FlowSolver::remesh), and the spare is that factor's vector; above kKeepBytes it is freed as
+/// before. Never destroyed (a solver destroyed during static destruction may still give).
+class FloatFactorSpare {
+ public:
+  static constexpr std::size_t kKeepBytes = std::size_t{512} << 20;
+  static std::vector<float> take(std::size_t n) {
+    std::vector<float> v;
+    {
+      const std::lock_guard<std::mutex> lock(state().mutex);
+      if (state().spare.capacity() >= n) v.swap(state().spare);
+    }
+    if (v.capacity() < n) {
+      v = {};
+      v.reserve(n + n / 4);  // a quarter spare: the next factor is often a little larger
+    }
+    v.resize(n);  // initializes only the entries beyond the spare's last size
+    return v;
+  }
+  static void give(std::vector<float>&& v) {
+    if (v.capacity() == 0 || v.capacity() * sizeof(float) > kKeepBytes) return;
+    const std::lock_guard<std::mutex> lock(state().mutex);
+    if (v.capacity() > state().spare.capacity()) state().spare.swap(v);
+  }
+
+ private:
+  struct State {
+    std::mutex mutex;
+    std::vector<float> spare;
+  };
+  static State& state() {
+    static State* s = new State;  // never destroyed
+    return *s;
+  }
+};
+
 }  // namespace
 
 /// The back-substitution's buffers in the value type T of the factor it reads: the right-hand side
@@ -109,6 +215,55 @@ struct SolveWork {
     }
   }
   void clear() { *this = SolveWork{}; }
+};
+
+/// The pores of a factor named by their sorted vertices (sphere or plane ids), each with its
+/// place in that factor's order: bucketed by the largest vertex (a sphere id: every pore has one),
+/// each bucket in insertion order, so a repeated key finds its first entry. Two passes to build
+/// and a scan of about six entries per look-up, no allocation per pore (it replaced an
+/// std::unordered_map: 3-4 ms less per remesh at 30k pores, docs/benchmarks.md, issue 14).
+class PoreIndex {
+ public:
+  using Key = std::array<int, 4>;
+  [[nodiscard]] bool empty() const { return rank_.empty(); }
+  void clear() {
+    start_.clear();
+    rest_.clear();
+    rank_.clear();
+  }
+  /// keys[k] (sorted ascending) is the pore at place k.
+  void build(const std::vector<Key>& keys) {
+    int nv = 0;
+    for (const Key& k : keys) nv = std::max(nv, k[3] + 1);
+    start_.assign(static_cast<std::size_t>(nv) + 1, 0);
+    for (const Key& k : keys) {
+      if (k[3] < 0) throw std::logic_error("pfv: a pore without a sphere vertex");
+      ++start_[static_cast<std::size_t>(k[3]) + 1];
+    }
+    for (std::size_t v = 0; v + 1 < start_.size(); ++v) start_[v + 1] += start_[v];
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    rest_.resize(keys.size());
+    rank_.resize(keys.size());
+    for (std::size_t r = 0; r < keys.size(); ++r) {
+      const Key& k = keys[r];
+      const auto f = static_cast<std::size_t>(fill[static_cast<std::size_t>(k[3])]++);
+      rest_[f] = {k[0], k[1], k[2]};
+      rank_[f] = static_cast<int>(r);
+    }
+  }
+  /// The place of the pore with sorted vertices `k`, or -1.
+  [[nodiscard]] int find(const Key& k) const {
+    if (k[3] < 0 || static_cast<std::size_t>(k[3]) + 1 >= start_.size()) return -1;
+    const std::array<int, 3> head{k[0], k[1], k[2]};
+    for (int q = start_[static_cast<std::size_t>(k[3])]; q < start_[static_cast<std::size_t>(k[3]) + 1]; ++q)
+      if (rest_[static_cast<std::size_t>(q)] == head) return rank_[static_cast<std::size_t>(q)];
+    return -1;
+  }
+
+ private:
+  std::vector<int> start_;
+  std::vector<std::array<int, 3>> rest_;
+  std::vector<int> rank_;
 };
 
 struct PressureSolver::Impl {
@@ -154,19 +309,30 @@ struct PressureSolver::Impl {
   template <typename T>
   void root_solve(SolveWork<T>& w, const T* lx, const T* idiag, double* p);
   void make_single_copy();
-  void mixed_solve(const std::vector<double>& source, const std::vector<double>& rate, std::vector<double>& p);
+  void mixed_solve(const std::vector<double>& source, const std::vector<double>& rate, std::vector<double>& p,
+                   SolveHints hints);
+  // what the mixed solve keeps between calls (valid only after a solve that returned): the
+  // sources in the factor's order and their sums per half (source_kept), and cg_x = the last
+  // solution, of which p is the scatter (start_kept)
+  std::vector<double> src_f;
+  std::array<double, 2> src_sum{};
+  bool source_kept = false, start_kept = false;
+  // A x0 carried from the last solve instead of a new product (ax_f, the factor's order): a true
+  // product when the start is not the solver's own, then ax += alpha q at each update. ax_drift
+  // bounds ||ax_f - A x||_2 (A x exact) by the rounding of those updates; the stopping rule
+  // allows for it, and a true product is taken again when it exceeds 0.1 of the solve's
+  // targets (see mixed_solve).
+  std::vector<double> ax_f;
+  double ax_drift = 0.0;
+  bool ax_kept = false;       // ax_f belongs to cg_x (with start_kept)
+  bool ax_restored = false;   // restore_product(): ax_f belongs to the p of the next solve
+  double abs_row = 0.0;       // max_i sum_j |A_ij| (0: not yet computed for this factor)
+  int row_nnz = 0;            // max entries of a row of A
   double analyse_cpu_s = 0, flops = 0;
   // Ordering kept across remeshes (FlowParams::ordering_reuse): each pore of the last factor,
   // named by its sorted vertices, with its place in that factor's order; the fill per unknown
   // of the last fresh ordering; what the last setup did.
-  struct KeyHash {
-    std::size_t operator()(const std::array<int, 4>& k) const noexcept {
-      std::size_t h = 1469598103934665603ULL;
-      for (int v : k) h = (h ^ static_cast<std::size_t>(static_cast<unsigned>(v))) * 1099511628211ULL;
-      return h;
-    }
-  };
-  std::unordered_map<std::array<int, 4>, int, KeyHash> last_rank;
+  PoreIndex last_rank;
   std::vector<int> last_parent;  // elimination-tree parent of each column of the last factor (-1: root)
   double fresh_fill = 0.0;  // L entries per unknown of the last fresh ordering
   std::vector<int> restored_perm;  // restore_ordering(): the permutation the next setup takes
@@ -188,6 +354,7 @@ struct PressureSolver::Impl {
   }
   void release() {
     if (L) cholmod_free_factor(&L, &cc);
+    FloatFactorSpare::give(std::move(lx_f));  // for the next setup (see FloatFactorSpare)
     lx_f = {};
     inv_diag_f = {};
   }
@@ -299,16 +466,17 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
   auto* Ax = static_cast<double*>(A->x);
   // column j of the upper triangle holds rows i <= j: take row j's entries with col <= j
   std::size_t pos = 0;
+  std::vector<std::pair<int, double>> row;
   for (std::size_t j = 0; j < nu; ++j) {
     Ap[j] = static_cast<int>(pos);
     // entries of row j with column <= j, sorted
-    std::vector<std::pair<int, double>> e;
+    row.clear();
     for (int q = m.row_ptr[j]; q < m.row_ptr[j + 1]; ++q) {
       const auto uq = static_cast<std::size_t>(q);
-      if (m.col[uq] <= static_cast<int>(j)) e.emplace_back(m.col[uq], m.val[uq]);
+      if (m.col[uq] <= static_cast<int>(j)) row.emplace_back(m.col[uq], m.val[uq]);
     }
-    std::sort(e.begin(), e.end());
-    for (auto& [i, v] : e) {
+    std::sort(row.begin(), row.end());
+    for (auto& [i, v] : row) {
       if (pos > 0 && static_cast<std::size_t>(Ap[j]) < pos && Ai[pos - 1] == i) {
         Ax[pos - 1] += v;  // duplicate throat between the same pair of pores
         continue;
@@ -350,43 +518,47 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     // links no two subtrees early. In a postordered tree the subtree of v is the range
     // [first(v), v], so the common ancestor of ranks lo < hi is the first ancestor of lo that is
     // >= hi. A new pore with no persisting neighbour goes last.
-    constexpr double kUnplaced = -1.0;
-    std::vector<double> rank(nu, kUnplaced);
+    // Each unknown's slot in the new order: 2 r + 1 for a pore kept at place r, 2 v for a new
+    // pore just before the common ancestor v, 2 n_last for a new pore placed last; ties in
+    // unknown order (a stable counting sort over the slots).
+    const auto n_last = static_cast<int>(prev->last_parent.size());
+    constexpr int kUnplaced = -1;
+    std::vector<int> rank(nu, kUnplaced);
     std::size_t kept = 0;
     for (std::size_t i = 0; i < nu; ++i) {
-      const auto it = prev->last_rank.find(key_of(i));
-      if (it != prev->last_rank.end()) {
-        rank[i] = it->second;
+      const int r = prev->last_rank.find(key_of(i));
+      if (r >= 0) {
+        rank[i] = r;
         ++kept;
       }
     }
     m.stats.kept = kept;
-    std::vector<double> placed(rank);
+    std::vector<int> slot(nu);
     for (std::size_t i = 0; i < nu; ++i) {
-      if (rank[i] != kUnplaced) continue;
+      if (rank[i] != kUnplaced) {
+        slot[i] = 2 * rank[i] + 1;
+        continue;
+      }
       int lo = -1, hi = -1;
       for (int q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q) {
-        const double rj = rank[static_cast<std::size_t>(m.col[static_cast<std::size_t>(q)])];
-        if (rj == kUnplaced) continue;
-        const int r = static_cast<int>(rj);
+        const int r = rank[static_cast<std::size_t>(m.col[static_cast<std::size_t>(q)])];
+        if (r == kUnplaced) continue;
         lo = lo < 0 ? r : std::min(lo, r);
         hi = std::max(hi, r);
       }
       if (lo < 0) {
-        placed[i] = 1e18;
+        slot[i] = 2 * n_last;
         continue;
       }
       int v = lo;
       while (v >= 0 && v < hi) v = prev->last_parent[static_cast<std::size_t>(v)];
-      placed[i] = v < 0 ? 1e18 : v - 0.5;  // a forest: no common ancestor, last
+      slot[i] = v < 0 ? 2 * n_last : 2 * v;  // a forest: no common ancestor, last
     }
-    rank.swap(placed);
+    std::vector<int> first(static_cast<std::size_t>(2 * n_last) + 2, 0);
+    for (int sl : slot) ++first[static_cast<std::size_t>(sl) + 1];
+    for (std::size_t k = 0; k + 1 < first.size(); ++k) first[k + 1] += first[k];
     std::vector<int> order(nu);
-    for (std::size_t i = 0; i < nu; ++i) order[i] = static_cast<int>(i);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
-      const double ra = rank[static_cast<std::size_t>(a)], rb = rank[static_cast<std::size_t>(b)];
-      return ra < rb || (ra == rb && a < b);
-    });
+    for (std::size_t i = 0; i < nu; ++i) order[static_cast<std::size_t>(first[static_cast<std::size_t>(slot[i])]++)] = static_cast<int>(i);
     m.cc.nmethods = 1;
     m.cc.method[0].ordering = CHOLMOD_GIVEN;
     m.L = cholmod_analyze_p(A, order.data(), nullptr, 0, &m.cc);
@@ -469,8 +641,27 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     // our supernodal numeric factorization on CHOLMOD's symbolic factor (factor.cpp): the two
     // subtree groups of the elimination tree on two threads, the same factor for 1 and 2
     cholmod_free_sparse(&A, &m.cc);
-    if (!cholmod_change_factor(CHOLMOD_REAL, true, true, true, true, m.L, &m.cc) || !m.L->x)
-      throw std::runtime_error("pfv: CHOLMOD could not allocate the factor");
+    // Single precision: the float copy is made supernode by supernode as the factorization
+    // finishes each (factor.hpp, FloatCopy), and the double values are scratch from
+    // factor_scratch(): CHOLMOD's factor stays symbolic. Double: the values go into CHOLMOD's.
+    const bool fused = m.precision == FactorPrecision::single;
+    const std::size_t nx = m.L->xsize;
+    FactorScratch scratch;
+    FloatCopy copy;
+    double* x = nullptr;
+    if (fused) {
+      if (nx == 0) throw std::runtime_error("pfv: the symbolic factor has no size");
+      scratch = FactorScratch::take(nx);
+      x = scratch.data();
+      m.factor_exp = single_exponent(m.diag);
+      m.lx_f = FloatFactorSpare::take(nx);
+      m.inv_diag_f.resize(nu);
+      copy = FloatCopy{m.lx_f.data(), m.inv_diag_f.data(), std::ldexp(1.0, m.factor_exp)};
+    } else {
+      if (!cholmod_change_factor(CHOLMOD_REAL, true, true, true, true, m.L, &m.cc) || !m.L->x)
+        throw std::runtime_error("pfv: CHOLMOD could not allocate the factor");
+      x = static_cast<double*>(m.L->x);
+    }
     SupernodalPattern pat;
     pat.n = static_cast<int>(nu);
     pat.nsuper = static_cast<int>(m.L->nsuper);
@@ -481,7 +672,8 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     pat.perm = static_cast<const int*>(m.L->Perm);
     const SymmetricCsr csr{m.row_ptr.data(), m.col.data(), m.val.data()};
     const int bad = factorize_supernodal(pat, csr, split_tree(pat), factor_threads > 0 ? factor_threads : m.threads,
-                                         static_cast<double*>(m.L->x));
+                                         x, fused ? &copy : nullptr);
+    FactorScratch::give(std::move(scratch));
     if (bad >= 0) throw std::runtime_error("pfv: factorization failed (matrix not positive definite)");
     m.L->minor = nu;
   } else {
@@ -497,8 +689,9 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     m.last_rank.clear();
     m.last_parent.clear();
     if (params.ordering_reuse > 0.0 && m.L->is_super) {
-      m.last_rank.reserve(nu);
-      for (std::size_t k = 0; k < nu; ++k) m.last_rank.emplace(key_of(static_cast<std::size_t>(perm[k])), static_cast<int>(k));
+      std::vector<PoreIndex::Key> keys(nu);
+      for (std::size_t k = 0; k < nu; ++k) keys[k] = key_of(static_cast<std::size_t>(perm[k]));
+      m.last_rank.build(keys);
       // column parents: the next column inside a supernode; after its last column, the first
       // row below the supernode's diagonal block
       const auto* su = static_cast<const int*>(m.L->super);
@@ -515,7 +708,7 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
   if (!m.L->is_super)
     throw std::runtime_error("pfv: CHOLMOD returned a simplicial factor (supernodal expected)");
   const auto* pi = static_cast<const int*>(m.L->pi);
-  {
+  if (m.L->x) {  // the double factor (not the fused float copy): its reciprocal diagonal
     const auto* su = static_cast<const int*>(m.L->super);
     const auto* lpx = static_cast<const int*>(m.L->px);
     const auto* lx = static_cast<const double*>(m.L->x);
@@ -892,6 +1085,12 @@ void PressureSolver::Impl::schedule() {
   const std::size_t top_rows = n - static_cast<std::size_t>(split);
   wd.clear();
   wf.clear();
+  source_kept = start_kept = false;  // a new factor: the mixed solve keeps nothing of the last
+  src_f.clear();
+  ax_kept = ax_restored = false;
+  ax_f.clear();
+  ax_drift = abs_row = 0.0;
+  row_nnz = 0;
   if (precision == FactorPrecision::single) wf.size(n, max_rows, top_rows, dense_root);
   else wd.size(n, max_rows, top_rows, dense_root);
 }
@@ -980,6 +1179,33 @@ template <typename F>
   return (s0 + s1) + (s2 + s3);
 }
 
+/// sum4 of N quantities in one pass: f(k) returns the k-th term of each (and may write entry k
+/// of some array: it is called once per k, in increasing k). Each sum is the one sum4 gives.
+template <std::size_t N, typename F>
+[[gnu::always_inline]] inline std::array<double, N> sum4n(std::size_t lo, std::size_t hi, F&& f) {
+  std::array<double, N> s0{}, s1{}, s2{}, s3{};
+  std::size_t k = lo;
+  for (; k + 4 <= hi; k += 4) {
+    const auto v0 = f(k);
+    const auto v1 = f(k + 1);
+    const auto v2 = f(k + 2);
+    const auto v3 = f(k + 3);
+    for (std::size_t i = 0; i < N; ++i) {
+      s0[i] += v0[i];
+      s1[i] += v1[i];
+      s2[i] += v2[i];
+      s3[i] += v3[i];
+    }
+  }
+  for (; k < hi; ++k) {
+    const auto v = f(k);
+    for (std::size_t i = 0; i < N; ++i) s0[i] += v[i];
+  }
+  std::array<double, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = (s0[i] + s1[i]) + (s2[i] + s3[i]);
+  return out;
+}
+
 }  // namespace
 
 // The single-precision copy: the factor's values times a power of two s (exact) that brings the
@@ -988,25 +1214,29 @@ template <typename F>
 // permeability_factor; values below the smallest normal float flushed to 0, so that no subnormal
 // slows the kernels. Then the double values freed (CHOLMOD keeps the factor as a symbolic supernodal one: its pattern,
 // permutation and size stay), and the matrix permuted into the factor's order for the residuals.
+// Our factorization makes the float copy as it goes (setup, FloatCopy in factor.hpp) and never
+// fills CHOLMOD's values; CHOLMOD's numeric factorization (FLUIDIZE_CHOLMOD_FACTORIZE=1) leaves
+// them in L->x, rounded here the same way.
 void PressureSolver::Impl::make_single_copy() {
-  const std::size_t nx = L->xsize;
-  const auto* lx = static_cast<const double*>(L->x);
-  auto to_float = [](double v) {
-    return std::abs(v) < static_cast<double>(std::numeric_limits<float>::min()) ? 0.0F : static_cast<float>(v);
-  };
   const std::size_t n = pore_of.size();
-  const double amax = *std::max_element(diag.begin(), diag.end());
-  factor_exp = -std::ilogb(std::sqrt(amax));
-  // times 2^e, not std::ldexp per entry: the same correctly rounded result, but a multiply the
-  // compiler vectorizes instead of a libm call (ldexp was 6 % of a remesh's CPU by perf)
-  const double up = std::ldexp(1.0, factor_exp), down = std::ldexp(1.0, -factor_exp);
-  lx_f.resize(nx);
-  for (std::size_t k = 0; k < nx; ++k) lx_f[k] = to_float(lx[k] * up);
-  inv_diag_f.resize(n);
-  for (std::size_t k = 0; k < n; ++k) inv_diag_f[k] = to_float(inv_diag[k] * down);
+  if (L->x) {
+    const std::size_t nx = L->xsize;
+    const auto* lx = static_cast<const double*>(L->x);
+    auto to_float = [](double v) {
+      return std::abs(v) < static_cast<double>(std::numeric_limits<float>::min()) ? 0.0F : static_cast<float>(v);
+    };
+    factor_exp = single_exponent(diag);
+    // times 2^e, not std::ldexp per entry: the same correctly rounded result, but a multiply the
+    // compiler vectorizes instead of a libm call (ldexp was 6 % of a remesh's CPU by perf)
+    const double up = std::ldexp(1.0, factor_exp), down = std::ldexp(1.0, -factor_exp);
+    lx_f.resize(nx);
+    for (std::size_t k = 0; k < nx; ++k) lx_f[k] = to_float(lx[k] * up);
+    inv_diag_f.resize(n);
+    for (std::size_t k = 0; k < n; ++k) inv_diag_f[k] = to_float(inv_diag[k] * down);
+    if (!cholmod_change_factor(CHOLMOD_PATTERN, 1, 1, 1, 1, L, &cc) || !L->is_super || L->xsize != nx)
+      throw std::runtime_error("pfv: could not free the double factor values");
+  }
   inv_diag = {};
-  if (!cholmod_change_factor(CHOLMOD_PATTERN, 1, 1, 1, 1, L, &cc) || !L->is_super || L->xsize != nx)
-    throw std::runtime_error("pfv: could not free the double factor values");
   const auto* perm = static_cast<const int*>(L->Perm);
   std::vector<int> rank(n);
   for (std::size_t k = 0; k < n; ++k) rank[static_cast<std::size_t>(perm[k])] = static_cast<int>(k);
@@ -1028,52 +1258,105 @@ void PressureSolver::Impl::make_single_copy() {
 
 namespace {
 
-/// The phases of the vector work of the mixed solve: phase(f) runs f(0) then f(1) over two fixed
-/// halves of the unknowns. They run on the calling thread: on two threads each phase would end in a
-/// barrier, and under the passive wait policy (app/main.cpp) a barrier puts a thread to sleep and
-/// wakes it; measured (bench pfv deposit_5000 --redraw 0.01, two threads, load 2.4-2.7): solve
-/// 0.99-1.15 ms with the phases on two threads, 0.86-0.99 ms on one.
-struct Phases {
-  template <typename F>
-  void operator()(F&& f) const {
-    f(0);
-    f(1);
+/// Two threads meeting between the phases of the mixed solve: each waits until the other has
+/// arrived. The waiter spins for at most kSpin (the two halves of a phase end within a few
+/// microseconds of each other), then sleeps (std::atomic::wait, a futex): a spin no longer than
+/// that costs a loaded machine little, and the passive OpenMP barrier it replaces puts the waiter
+/// to sleep and wakes it at every phase (20-50 us each on this VM, docs/benchmarks.md).
+class TeamSync {
+ public:
+  void operator()() {
+    const unsigned g = gen_.load(std::memory_order_acquire);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == 1) {
+      arrived_.store(0, std::memory_order_relaxed);
+      gen_.store(g + 1, std::memory_order_release);
+      gen_.notify_one();
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0;; ++i) {
+      if (gen_.load(std::memory_order_acquire) != g) return;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+      if ((i & 63) == 63 && std::chrono::steady_clock::now() - t0 > kSpin) break;
+    }
+    while (gen_.load(std::memory_order_acquire) == g) gen_.wait(g, std::memory_order_acquire);
   }
+
+ private:
+  static constexpr std::chrono::microseconds kSpin{20};
+  std::atomic<unsigned> arrived_{0};
+  std::atomic<unsigned> gen_{0};
+};
+
+/// How the mixed solve's body runs: serially (one thread does both halves of every phase, and the
+/// master parts), or as thread `me` of a team of two (its half of every phase, then a meeting).
+/// The halves and the order of every sum are the same either way.
+struct Exec {
+  int me = -1;  ///< -1: serial; 0 or 1: this thread of the team
+  TeamSync* sync = nullptr;
+  /// f(h) for this thread's halves, then (team) wait for the other thread
+  template <typename F>
+  void phase(F&& f) const {
+    if (me < 0) {
+      f(0);
+      f(1);
+    } else {
+      f(me);
+      (*sync)();
+    }
+  }
+  /// f() on one thread (the master), then (team) the other waits for it
+  template <typename F>
+  void master(F&& f) const {
+    if (me <= 0) f();
+    if (me >= 0) (*sync)();
+  }
+  [[nodiscard]] bool is_master() const { return me <= 0; }
 };
 
 }  // namespace
 
 // Conjugate gradient on P A P^T x = b in double, preconditioned by the float factor
 // (M = L_f L_f^T, applied by the float back-substitution), from x0 = the pressures in p (the last
-// solution). Stops when the recursive double residual r = b - A x has ||r||_2 <= solve_tol ||b||_2
-// and |sum_i r_i| (the global mass balance) <= min(solve_tol, 1e-6) max(|sum Q|, |sum dV/dt|,
-// 1e-4 ||b||_2);
-// b = 0 gives x = 0 at once. The preconditioner is applied in rounded arithmetic, so beta is the
-// flexible (Polak-Ribiere) one, z_k+1 . (r_k+1 - r_k) / z_k . r_k. Every loop runs over two fixed
-// halves of the unknowns and every sum adds the halves' partial sums in a fixed order, on the
-// calling thread (Phases); the back-substitution's two halves of the elimination tree run on two
-// threads when allowed, with the same arithmetic: the result does not depend on the thread count.
+// solution; with hints.same_start, the solver's own copy of it in the factor's order, the same
+// values, so that p is not gathered again), and then from A x0 as the last solve left it (ax_f,
+// updated with x; see the members) instead of a new product, while the bound of its drift is
+// below 0.1 of the targets. Stops when the recursive double residual r = b - A x, widened by
+// that drift bound, has ||r||_2 <= solve_tol ||b||_2 and |sum_i r_i| (the global mass balance)
+// <= min(solve_tol, 1e-6) max(|sum Q|, |sum dV/dt|, 1e-4 ||b||_2); b = 0 gives x = 0 at once.
+// The preconditioner is applied in rounded arithmetic, so beta is the flexible (Polak-Ribiere)
+// one, z_k+1 . (r_k+1 - r_k) / z_k . r_k. Every loop runs over two fixed halves of the unknowns
+// and every sum adds the halves' partial sums in a fixed order. On two threads the whole solve is
+// one parallel region: each thread does its half of every vector phase and its group of the
+// elimination tree in the back-substitution, the master the dense root, and the two meet between
+// phases (TeamSync); both compute the same scalars from the same partial sums, so they take the
+// same decisions. On one thread the same halves run one after the other: the result does not
+// depend on the thread count.
 void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const std::vector<double>& rate,
-                                       std::vector<double>& p) {
+                                       std::vector<double>& p, SolveHints hints) {
   constexpr int kMaxIterations = 50;
   // the mass balance at most this fraction off, whatever solve_tol: the coupled loop's checks
   // (tests/coupling) allow 1e-6
   constexpr double kMassTolerance = 1e-6;
   const std::size_t n = pore_of.size();
+  const auto ns = static_cast<std::size_t>(L->nsuper);
   const int* pp = pore_perm.data();
-  double* b = cg_b.data();
   double* x = cg_x.data();
   double* r = cg_r.data();
   double* z = cg_z.data();
   double* d = cg_d.data();
   double* q = cg_q.data();
   float* y = wf.y.data();
+  const float* lx = lx_f.data();
+  const float* idiag = inv_diag_f.data();
   const int* rp = fr_ptr.data();
   const int* rc = fr_col.data();
   const double* rv = fr_val.data();
   using Pair = std::array<double, 2>;
-  Pair s_bb{}, s_rr{}, s_rz{}, s_zq{}, s_dq{}, s_src{}, s_rate{}, s_r{};
-  std::array<bool, 2> nonzero{};
+  // partial sums of the halves: written by the thread of that half, read after the meeting
+  Pair s_bb{}, s_rr{}, s_rz{}, s_zq{}, s_dq{}, s_rate{}, s_r{};
   auto range = [n](int h) {
     return std::pair<std::size_t, std::size_t>{h == 0 ? 0 : n / 2, h == 0 ? n / 2 : n};
   };
@@ -1085,158 +1368,328 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     const auto [lo, hi] = range(h);
     for (std::size_t k = lo; k < hi; ++k) y[k] = static_cast<float>(r[k] * down);
   };
-  auto scatter = [&](int h) {
-    const auto [lo, hi] = range(h);
-    for (std::size_t k = lo; k < hi; ++k) p[static_cast<std::size_t>(pp[k])] = x[k];
-  };
-  // results of the phases read after them
-  bool zero = false, done = false, broke = false;
-  double rr_out = 0.0, rz_prev = 0.0, alpha_prev = 0.0, dq_out = 0.0, bnorm2 = 0.0, target2 = 0.0;
-  double mass_target = 0.0;  // bound of |sum_i r_i| (see below)
-  iterations = 0;
-  [&](const Phases& ph) {
-    ph([&](int h) {
-      const auto [lo, hi] = range(h);
-      bool nz = false;
-      for (std::size_t k = lo; k < hi; ++k) {
-        const auto c = static_cast<std::size_t>(pp[k]);
-        b[k] = source[c] - rate[c];
-        x[k] = p[c];
-        nz = nz || x[k] != 0.0;
-      }
-      s_bb[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return b[k] * b[k]; });
-      s_src[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return source[static_cast<std::size_t>(pp[k])]; });
-      s_rate[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return rate[static_cast<std::size_t>(pp[k])]; });
-      nonzero[static_cast<std::size_t>(h)] = nz;
+  // y := (L_f L_f^T)^-1 y: forward over the two groups (a thread each in a team), their updates
+  // of the top rows and the top chain on the master, backward over the groups
+  auto precondition = [&](const Exec& ex) {
+    ex.phase([&](int g) {
+      const auto ug = static_cast<std::size_t>(g);
+      std::fill(wf.acc[ug].begin(), wf.acc[ug].end(), 0.0F);
+      for (const auto& [lo, hi] : group[ug])
+        forward_supernodes(*L, lx, idiag, lo, hi, split, y, wf.acc[ug].data(), wf.work2[ug].data());
     });
+    ex.master([&] {
+      const auto s0 = static_cast<std::size_t>(split);
+      for (std::size_t k = s0; k < n; ++k) y[k] -= wf.acc[0][k - s0] + wf.acc[1][k - s0];
+      if (dense_root) {
+        root_solve(wf, lx, idiag, static_cast<double*>(nullptr));
+      } else {
+        forward_supernodes(*L, lx, idiag, top_begin, ns, static_cast<int>(n), y, static_cast<float*>(nullptr),
+                           wf.gather.data());
+        backward_supernodes(*L, lx, idiag, top_begin, ns, y, wf.gather.data(), wf.dots.data(), pore_perm.data(),
+                            static_cast<double*>(nullptr));
+      }
+    });
+    ex.phase([&](int g) {
+      const auto ug = static_cast<std::size_t>(g);
+      for (auto it = group[ug].rbegin(); it != group[ug].rend(); ++it)
+        backward_supernodes(*L, lx, idiag, it->first, it->second, y, wf.work2[ug].data(), wf.dots2[ug].data(),
+                            pore_perm.data(), static_cast<double*>(nullptr));
+    });
+  };
+  const bool kept_start = hints.same_start && start_kept;
+  const bool kept_source = hints.same_source && source_kept;
+  // the carried product may serve (if its drift allows) when it belongs to this solve's start
+  const bool ax_belongs = kept_start ? ax_kept : ax_restored;
+  start_kept = false;  // until this solve returns
+  source_kept = false;
+  ax_kept = ax_restored = false;
+  if (!kept_source) src_f.resize(n);
+  const double* sf = src_f.data();
+  if (ax_f.size() != n) ax_f.assign(n, 0.0);
+  double* axf = ax_f.data();
+  if (abs_row == 0.0) {
+    for (std::size_t k = 0; k < n; ++k) {
+      double a = 0.0;
+      for (int e = rp[k]; e < rp[k + 1]; ++e) a += std::abs(rv[e]);
+      abs_row = std::max(abs_row, a);
+      row_nnz = std::max(row_nnz, rp[k + 1] - rp[k]);
+    }
+  }
+  // Rounding bounds (u the unit roundoff): a computed product fl(A v) is within gamma_m |A| |v|
+  // of A v (m entries per row), and || |A| v ||_2 <= rho ||v||_2 with rho = max_i sum_j |A_ij|
+  // (|A| is symmetric: its 2-norm is at most its largest row sum).
+  constexpr double u = std::numeric_limits<double>::epsilon() / 2;
+  const double gamma = row_nnz * u / (1.0 - row_nnz * u);
+  const double rho = abs_row;
+  Pair s_dd{}, s_qq{}, s_aa{}, x_sq{};
+  // what the master reports (the other thread of a team reaches the same values)
+  enum class End { converged, zero, no_convergence, breakdown };
+  End end = End::converged;
+  double end_rr = 0.0, end_bb = 0.0, end_dq = 0.0, end_drift = 0.0;
+  int end_iterations = 0;
+  auto body = [&](const Exec& ex) {
+    // x0: the last solution as the solver left it (cg_x, of which p is the scatter: the same
+    // values), or gathered from p
+    if (!kept_start)
+      ex.phase([&](int h) {
+        const auto [lo, hi] = range(h);
+        for (std::size_t k = lo; k < hi; ++k) x[k] = p[static_cast<std::size_t>(pp[k])];
+      });
+    // A x0 carried when it belongs to x0; else a true product (drift 0), kept for the next solve
+    bool carried = ax_belongs;
+    double drift = carried ? ax_drift : 0.0;
+    // one pass: the sources in the factor's order and their sum per half unless kept (they change
+    // with the injection only), b = Q - dV/dt, r = b - A x0 (A x0 carried, or a true product
+    // kept for the next solve), and the sums of b^2, r^2, r and dV/dt, each in the four
+    // interleaved partial sums of sum4 (the same values as four separate sum4 passes). From
+    // x0 = 0 the product is exactly 0, so r = b, as if it were skipped.
+    auto first_pass = [&] {
+      ex.phase([&](int h) {
+        const auto [lo, hi] = range(h);
+        const auto uh = static_cast<std::size_t>(h);
+        if (!kept_source) {
+          for (std::size_t k = lo; k < hi; ++k) src_f[k] = source[static_cast<std::size_t>(pp[k])];
+          src_sum[uh] = sum4(lo, hi, [&](std::size_t k) { return sf[k]; });
+        }
+        const auto s = carried ? sum4n<4>(lo, hi, [&](std::size_t k) {
+          const double rate_k = rate[static_cast<std::size_t>(pp[k])];
+          const double bk = sf[k] - rate_k;
+          const double rk = bk - axf[k];
+          r[k] = rk;
+          return std::array<double, 4>{bk * bk, rk * rk, rk, rate_k};
+        }) : sum4n<4>(lo, hi, [&](std::size_t k) {
+          const double rate_k = rate[static_cast<std::size_t>(pp[k])];
+          const double bk = sf[k] - rate_k;
+          double ax = 0.0;
+          for (int e = rp[k]; e < rp[k + 1]; ++e) ax += rv[e] * x[rc[e]];
+          const double rk = bk - ax;
+          axf[k] = ax;
+          r[k] = rk;
+          return std::array<double, 4>{bk * bk, rk * rk, rk, rate_k};
+        });
+        s_bb[uh] = s[0];
+        s_rr[uh] = s[1];
+        s_r[uh] = s[2];
+        s_rate[uh] = s[3];
+      });
+    };
+    first_pass();
     const double bb = sum(s_bb);
+    if (bb == 0.0) {
+      if (ex.is_master()) end = End::zero;
+      return;
+    }
     const double t = solve_tol * std::sqrt(bb);
-    const double t2 = t * t;
+    const double target2 = t * t;
     // The global mass balance: sum_i r_i = injected - outflow - sum dV/dt (the interior fluxes
     // cancel), which the 2-norm rule does not bound when the volume rates, large pore by pore,
     // nearly cancel in the sum (walled box, tol 1e-5: 8e-3 of the injected flux). So also
     // |sum_i r_i| <= min(tol, 1e-6) max(|sum Q_i|, |sum dV_i/dt|, 1e-4 ||b||_2), the last a floor
     // that the double CG always reaches.
-    const double mt = std::min(solve_tol, kMassTolerance) *
-                      std::max({std::abs(sum(s_src)), std::abs(sum(s_rate)), 1e-4 * std::sqrt(bb)});
-    double rr = bb;
-    if (bb == 0.0) {
-      zero = true;
-      return;
+    const double mass_target = std::min(solve_tol, kMassTolerance) *
+                               std::max({std::abs(sum(src_sum)), std::abs(sum(s_rate)), 1e-4 * std::sqrt(bb)});
+    // The rule on the recursive residual r, which starts from r0 = b - ax. With a carried
+    // product r0 may be off the exact b - A x0 by the drift bound carried in (in the 2-norm, so
+    // by sqrt(n) times it in the sum): the rule then holds for r widened by it. The updates of
+    // this solve round as those of any CG do (a true product's r0 has its own rounding, gamma_m
+    // |A| |x0|); they are added to the drift for the next solve. With a true product (drift 0)
+    // the rule is the plain one.
+    const double sqrt_n = std::sqrt(static_cast<double>(n));
+    // the product is carried while its drift tightens these rules by at most 10 % (the drift
+    // bound grows by the rounding of each update: a true product every few tens of solves)
+    if (carried && !(drift <= 0.1 * std::min(t, mass_target / sqrt_n))) {
+      carried = false;
+      drift = 0.0;
+      first_pass();
     }
-    if (nonzero[0] || nonzero[1]) {
-      ph([&](int h) {
-        const auto [lo, hi] = range(h);
-        for (std::size_t k = lo; k < hi; ++k) {
-          double s = 0.0;
-          for (int e = rp[k]; e < rp[k + 1]; ++e) s += rv[e] * x[rc[e]];
-          r[k] = b[k] - s;
+    const double drift0 = drift;
+    auto met = [&](double rr_, double sum_r) {
+      if (drift0 == 0.0) return rr_ <= target2 && std::abs(sum_r) <= mass_target;
+      return std::sqrt(rr_) + drift0 <= t && std::abs(sum_r) + sqrt_n * drift0 <= mass_target;
+    };
+    double rr = sum(s_rr);
+    bool done = met(rr, sum(s_r));
+    double rz_prev = 0.0, alpha_prev = 0.0;
+    int it = 0;
+    // converged at x0: p is already its scatter (p gathered or kept)
+    if (!done) ex.phase([&](int h) { to_float(h, rr); });
+    while (!done) {
+      if (it == kMaxIterations || !std::isfinite(rr)) {
+        if (ex.is_master()) {
+          end = End::no_convergence;
+          end_rr = rr;
+          end_bb = bb;
+          end_iterations = it;
         }
-        s_rr[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
-        s_r[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k]; });
-      });
-      rr = sum(s_rr);
-    } else {
-      ph([&](int h) {
-        const auto [lo, hi] = range(h);
-        std::copy(b + lo, b + hi, r + lo);
-        s_r[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k]; });
-      });
-    }
-    const bool met = rr <= t2 && std::abs(sum(s_r)) <= mt;
-    if (met) ph(scatter);
-    else ph([&](int h) { to_float(h, rr); });
-    {
-      done = met;
-      rr_out = rr;
-      bnorm2 = bb;
-      target2 = t2;
-      mass_target = mt;
-    }
-  }(Phases{});
-  if (zero) {
-    std::fill(p.begin(), p.end(), 0.0);
-    return;
-  }
-  while (!done) {
-    if (iterations == kMaxIterations || !std::isfinite(rr_out))
-      throw std::runtime_error(
-          "pfv: the mixed-precision pressure solve did not converge (relative residual " +
-          std::to_string(std::sqrt(rr_out / bnorm2)) + " after " + std::to_string(iterations) +
-          " iterations, fluid.solve_tolerance " + std::to_string(solve_tol) +
-          "); use fluid.factor_precision = \"double\"");
-    // z = M^-1 r = 2^(2 factor_exp) (L_f L_f^T)^-1 r
-    back_substitute(wf, lx_f.data(), inv_diag_f.data(), static_cast<double*>(nullptr));
-    const double up = std::ldexp(1.0, std::ilogb(std::sqrt(rr_out)) + 2 * factor_exp);
-    const bool first = iterations == 0;
-    [&](const Phases& ph) {
-      ph([&](int h) {
-        const auto [lo, hi] = range(h);
-        for (std::size_t k = lo; k < hi; ++k) z[k] = static_cast<double>(y[k]) * up;
-        s_rz[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * z[k]; });
-        s_zq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return z[k] * q[k]; });
-      });
+        return;
+      }
+      // z = M^-1 r = 2^(2 factor_exp) (L_f L_f^T)^-1 r
+      precondition(ex);
+      const double up = std::ldexp(1.0, std::ilogb(std::sqrt(rr)) + 2 * factor_exp);
+      const bool first = it == 0;
+      if (first) {
+        // beta = 0, so d = z = 2^e y: d, q = A d (each d_j formed again from y_j, the same
+        // value: y is not written in this pass), z . r and d . q in one pass
+        ex.phase([&](int h) {
+          const auto [lo, hi] = range(h);
+          const auto s = sum4n<4>(lo, hi, [&](std::size_t k) {
+            const double zk = static_cast<double>(y[k]) * up;
+            double ad = 0.0;
+            for (int e = rp[k]; e < rp[k + 1]; ++e) ad += rv[e] * (static_cast<double>(y[rc[e]]) * up);
+            d[k] = zk;
+            q[k] = ad;
+            return std::array<double, 4>{r[k] * zk, zk * ad, zk * zk, ad * ad};
+          });
+          const auto uh = static_cast<std::size_t>(h);
+          s_rz[uh] = s[0];
+          s_dq[uh] = s[1];
+          s_dd[uh] = s[2];
+          s_qq[uh] = s[3];
+        });
+      } else {
+        ex.phase([&](int h) {
+          const auto [lo, hi] = range(h);
+          for (std::size_t k = lo; k < hi; ++k) z[k] = static_cast<double>(y[k]) * up;
+          s_rz[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * z[k]; });
+          s_zq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return z[k] * q[k]; });
+        });
+      }
       const double rz = sum(s_rz);
-      const double beta = first ? 0.0 : -alpha_prev * sum(s_zq) / rz_prev;
-      ph([&](int h) {
-        const auto [lo, hi] = range(h);
-        for (std::size_t k = lo; k < hi; ++k) d[k] = z[k] + beta * d[k];
-      });
-      ph([&](int h) {
-        const auto [lo, hi] = range(h);
-        for (std::size_t k = lo; k < hi; ++k) {
-          double s = 0.0;
-          for (int e = rp[k]; e < rp[k + 1]; ++e) s += rv[e] * d[rc[e]];
-          q[k] = s;
-        }
-        s_dq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return d[k] * q[k]; });
-      });
+      if (!first) {
+        const double beta = -alpha_prev * sum(s_zq) / rz_prev;
+        ex.phase([&](int h) {
+          const auto [lo, hi] = range(h);
+          for (std::size_t k = lo; k < hi; ++k) d[k] = z[k] + beta * d[k];
+        });
+      }
+      if (!first)
+        ex.phase([&](int h) {
+          const auto [lo, hi] = range(h);
+          for (std::size_t k = lo; k < hi; ++k) {
+            double s = 0.0;
+            for (int e = rp[k]; e < rp[k + 1]; ++e) s += rv[e] * d[rc[e]];
+            q[k] = s;
+          }
+          s_dq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return d[k] * q[k]; });
+          s_dd[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return d[k] * d[k]; });
+          s_qq[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return q[k] * q[k]; });
+        });
       const double dq = sum(s_dq);
       if (!(dq > 0.0)) {
-        {
-          broke = true;
-          dq_out = dq;
+        if (ex.is_master()) {
+          end = End::breakdown;
+          end_dq = dq;
         }
         return;
       }
       const double alpha = rz / dq;
-      ph([&](int h) {
+      // x and r updated, and x handed to the pores in the same pass (the last iterate is the
+      // solution: an iterate that does not stop is overwritten by the next one)
+      ex.phase([&](int h) {
         const auto [lo, hi] = range(h);
-        for (std::size_t k = lo; k < hi; ++k) {
-          x[k] += alpha * d[k];
-          r[k] -= alpha * q[k];
-        }
-        s_rr[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k] * r[k]; });
-        s_r[static_cast<std::size_t>(h)] = sum4(lo, hi, [&](std::size_t k) { return r[k]; });
+        const auto s = sum4n<4>(lo, hi, [&](std::size_t k) {
+          const double xk = x[k] + alpha * d[k];
+          const double rk = r[k] - alpha * q[k];
+          const double ak = axf[k] + alpha * q[k];
+          x[k] = xk;
+          r[k] = rk;
+          axf[k] = ak;
+          p[static_cast<std::size_t>(pp[k])] = xk;
+          return std::array<double, 4>{rk * rk, rk, xk * xk, ak * ak};
+        });
+        const auto uh = static_cast<std::size_t>(h);
+        s_rr[uh] = s[0];
+        s_r[uh] = s[1];
+        x_sq[uh] = s[2];
+        s_aa[uh] = s[3];
       });
-      const double rr = sum(s_rr);
-      const bool met = rr <= target2 && std::abs(sum(s_r)) <= mass_target;
-      if (met) ph(scatter);
-      else if (std::isfinite(rr)) ph([&](int h) { to_float(h, rr); });
-      {
-        done = met;
-        rr_out = rr;
-        rz_prev = rz;
-        alpha_prev = alpha;
-      }
-    }(Phases{});
-    if (broke)
-      throw std::runtime_error("pfv: the mixed-precision pressure solve broke down (d . A d = " +
-                               std::to_string(dq_out) + "); use fluid.factor_precision = \"double\"");
-    ++iterations;
+      // ax_f - A x after this update: the error of q = fl(A d) times alpha, the roundings of
+      // alpha q and of the sum, and A times the rounding of x (a relative margin of 1 %
+      // for the rounding of this bound itself)
+      drift += 1.01 * (std::abs(alpha) * (gamma * rho * std::sqrt(sum(s_dd)) + u * std::sqrt(sum(s_qq))) +
+                       u * (std::sqrt(sum(s_aa)) + rho * std::sqrt(sum(x_sq))));
+      rr = sum(s_rr);
+      done = met(rr, sum(s_r));
+      if (!done && std::isfinite(rr)) ex.phase([&](int h) { to_float(h, rr); });
+      rz_prev = rz;
+      alpha_prev = alpha;
+      ++it;
+    }
+    if (ex.is_master()) {
+      end_iterations = it;
+      end_drift = drift;
+    }
+  };
+  const bool team = threads > 1 && !group[0].empty() && !group[1].empty();
+  if (team) {
+    TeamSync sync;
+#pragma omp parallel num_threads(2)
+    {
+      if (omp_get_num_threads() == 2) body(Exec{omp_get_thread_num(), &sync});
+      else body(Exec{});
+    }
+  } else {
+    body(Exec{});
   }
-  for (const int c : top_pores) p[static_cast<std::size_t>(c)] = 0.0;
+  iterations = end_iterations;
+  switch (end) {
+    case End::zero:
+      std::fill(p.begin(), p.end(), 0.0);
+      std::fill(cg_x.begin(), cg_x.end(), 0.0);
+      std::fill(ax_f.begin(), ax_f.end(), 0.0);
+      end_drift = 0.0;
+      break;
+    case End::no_convergence:
+      throw std::runtime_error(
+          "pfv: the mixed-precision pressure solve did not converge (relative residual " +
+          std::to_string(std::sqrt(end_rr / end_bb)) + " after " + std::to_string(end_iterations) +
+          " iterations, fluid.solve_tolerance " + std::to_string(solve_tol) +
+          "); use fluid.factor_precision = \"double\"");
+    case End::breakdown:
+      throw std::runtime_error("pfv: the mixed-precision pressure solve broke down (d . A d = " +
+                               std::to_string(end_dq) + "); use fluid.factor_precision = \"double\"");
+    case End::converged:
+      for (const int c : top_pores) p[static_cast<std::size_t>(c)] = 0.0;
+      break;
+  }
+  start_kept = source_kept = ax_kept = true;
+  ax_drift = end_drift;
+}
+
+PressureSolver::Product PressureSolver::product() const {
+  const Impl& m = *impl_;
+  Product out;
+  if (!(m.start_kept && m.ax_kept) || m.ax_f.size() != m.pore_perm.size()) return out;
+  out.ax.assign(m.unknown.size(), 0.0);
+  for (std::size_t k = 0; k < m.ax_f.size(); ++k) out.ax[static_cast<std::size_t>(m.pore_perm[k])] = m.ax_f[k];
+  out.drift = m.ax_drift;
+  return out;
+}
+
+void PressureSolver::restore_product(const Product& prod) {
+  Impl& m = *impl_;
+  m.ax_restored = false;
+  if (prod.ax.size() != m.unknown.size() || m.pore_perm.empty() || m.precision != FactorPrecision::single ||
+      m.kind != LinearSolver::cholmod)
+    return;
+  m.ax_f.resize(m.pore_perm.size());
+  for (std::size_t k = 0; k < m.ax_f.size(); ++k) m.ax_f[k] = prod.ax[static_cast<std::size_t>(m.pore_perm[k])];
+  m.ax_drift = prod.drift;
+  m.ax_restored = true;
 }
 
 void PressureSolver::solve(const std::vector<double>& source, const std::vector<double>& rate,
-                           std::vector<double>& p) {
+                           std::vector<double>& p, SolveHints hints) {
   Impl& m = *impl_;
   const std::size_t nu = m.pore_of.size();
-  if (p.size() != m.unknown.size()) p.assign(m.unknown.size(), 0.0);
+  if (p.size() != m.unknown.size()) {
+    p.assign(m.unknown.size(), 0.0);
+    hints.same_start = false;
+  }
   if (m.kind == LinearSolver::cholmod) {
     if (m.L == nullptr) throw std::logic_error("pfv: pressure solve without a factor (released by a remesh that failed)");
     if (m.precision == FactorPrecision::single) {
-      m.mixed_solve(source, rate, p);
+      m.mixed_solve(source, rate, p, hints);
       return;
     }
     // right-hand side gathered straight into the factor's order, solved in place, scattered

@@ -9,10 +9,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "core/rng.hpp"
+#include "tests/pfv/packings.hpp"
 #include "pfv/factor.hpp"
+#include "pfv/flow.hpp"
+#include "pfv/geometry.hpp"
 #include "pfv/ordering.hpp"
 
 namespace fluidize::pfv::detail {
@@ -158,6 +162,118 @@ TEST(PfvFactor, SupernodalFactorEqualsCholmodsAndIsTheSameOnTwoThreads) {
                                 << size << " stored entries (same symbolic factor)";
   cholmod_free_factor(&ref, &ch.cc);
   cholmod_free_sparse(&A, &ch.cc);
+}
+
+TEST(PfvFactor, FusedFloatCopyEqualsTheRoundedDoubleFactor) {
+  // The float copy made supernode by supernode during the factorization (FloatCopy) must be the
+  // double factor rounded entry by entry afterwards, float(2^e L_ij) and float(2^-e / L_kk) with
+  // |v| < FLT_MIN flushed to 0 (what the solver did before, make_single_copy), on 1 and 2
+  // threads; and the double values beside it the same as without the copy.
+  const GridMatrix g = grid_matrix(20, 18, 16, 11);
+  Cholmod ch;
+  cholmod_sparse* A = upper(g, &ch.cc);
+  std::vector<int> order = metis_order(g.graph);
+  cholmod_factor* L = cholmod_analyze_p(A, order.data(), nullptr, 0, &ch.cc);
+  ASSERT_NE(L, nullptr);
+  const SupernodalPattern p = pattern_of(L);
+  const TreeSplit split = split_tree(p);
+  const SymmetricCsr csr{g.row_ptr.data(), g.col.data(), g.val.data()};
+  const auto size = static_cast<std::size_t>(p.px[p.nsuper]);
+  const auto n = static_cast<std::size_t>(p.n);
+  std::vector<double> plain(size);
+  ASSERT_EQ(factorize_supernodal(p, csr, split, 1, plain.data()), -1);
+  const int e = 7;  // the scale 2^e (a power of two, as the solver's)
+  const double up = std::ldexp(1.0, e), down = std::ldexp(1.0, -e);
+  auto to_float = [](double v) {
+    return std::abs(v) < static_cast<double>(std::numeric_limits<float>::min()) ? 0.0F : static_cast<float>(v);
+  };
+  std::vector<float> want_x(size), want_d(n);
+  for (std::size_t k = 0; k < size; ++k) want_x[k] = to_float(plain[k] * up);
+  for (int s = 0; s < p.nsuper; ++s) {
+    const int nrow = p.pi[s + 1] - p.pi[s];
+    for (int j = 0; j < p.super[s + 1] - p.super[s]; ++j)
+      want_d[static_cast<std::size_t>(p.super[s] + j)] =
+          to_float((1.0 / plain[static_cast<std::size_t>(p.px[s]) + static_cast<std::size_t>(j) * static_cast<std::size_t>(nrow + 1)]) * down);
+  }
+  for (int threads : {1, 2}) {
+    std::vector<double> x(size, -3.0);
+    std::vector<float> xf(size, -4.0F), df(n, -5.0F);
+    const FloatCopy copy{xf.data(), df.data(), up};
+    ASSERT_EQ(factorize_supernodal(p, csr, split, threads, x.data(), &copy), -1);
+    EXPECT_EQ(std::memcmp(x.data(), plain.data(), size * sizeof(double)), 0)
+        << "threads " << threads << ": the double values with the float copy must equal those without, bit for bit";
+    EXPECT_EQ(std::memcmp(xf.data(), want_x.data(), size * sizeof(float)), 0)
+        << "threads " << threads << ": xf[k] must be float(2^e L[k]) (|v| < FLT_MIN -> 0) for all " << size << " entries";
+    EXPECT_EQ(std::memcmp(df.data(), want_d.data(), n * sizeof(float)), 0)
+        << "threads " << threads << ": inv_diag[k] must be float(2^-e / L_kk) for all " << n << " columns";
+  }
+  cholmod_free_factor(&L, &ch.cc);
+  cholmod_free_sparse(&A, &ch.cc);
+}
+
+TEST(PfvFactor, Atan2BatchMatchesStd) {
+  // The geometry's batched arc tangent (geometry.cpp, atan2_batch) against std::atan2: within
+  // 2 ulp of it over all four quadrants and magnitudes 1e-30..1e30 (|r - r_std| <= 2 ulp(r_std)),
+  // and exact at the axes.
+  Rng rng(5);
+  const std::size_t n = 200000;
+  std::vector<double> y(n), x(n), out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    y[i] = rng.uniform(-1.0, 1.0) * std::pow(10.0, i % 3 == 0 ? rng.uniform(-30.0, 30.0) : 0.0);
+    x[i] = rng.uniform(-1.0, 1.0) * std::pow(10.0, i % 5 == 0 ? rng.uniform(-30.0, 30.0) : 0.0);
+  }
+  atan2_batch(y.data(), x.data(), out.data(), n);
+  double worst = 0.0;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = std::atan2(y[i], x[i]);
+    const double ulp = std::nextafter(std::abs(r), INFINITY) - std::abs(r);
+    const double e = std::abs(out[i] - r) / ulp;
+    if (e > worst) { worst = e; at = i; }
+  }
+  EXPECT_LE(worst, 2.0) << "|atan2_batch - std::atan2| <= 2 ulp; worst at y = " << y[at] << ", x = " << x[at]
+                        << ": " << out[at] << " vs " << std::atan2(y[at], x[at]);
+  const double ys[] = {0.0, 0.0, 1.0, -1.0, 1.0, 1.0, 0.0};
+  const double xs[] = {1.0, -1.0, 0.0, 0.0, 1.0, -1.0, 0.0};
+  double axes[7];
+  atan2_batch(ys, xs, axes, 7);
+  for (int i = 0; i < 7; ++i)
+    EXPECT_EQ(axes[i], std::atan2(ys[i], xs[i])) << "atan2(" << ys[i] << ", " << xs[i] << ") must be exact (0, pi, +-pi/2, pi/4, 3pi/4, 0)";
+}
+
+TEST(PfvFactor, ReusedFactorBuffersDoNotChangeTheSolution) {
+  // The single-precision setup factorizes into a spare double buffer and a float vector handed
+  // on from the last released factor (solver.cpp, FactorScratch and FloatFactorSpare), so their
+  // old contents must not matter: a solver remeshed three times (ordering afresh each time) and
+  // a new solver remeshed once on the last positions give the same pressures bit for bit.
+  const Packing p = testing::fcc_packing(6, 5, 3, 0.0166, 1.06, 0.01, 21);
+  FlowParams params;
+  params.ordering_reuse = 0.0;
+  params.factor_precision = FactorPrecision::single;
+  Rng rng(4);
+  std::vector<Vec3> c(p.centers.begin(), p.centers.end()), v(p.size(), Vec3{});
+  for (auto& x : v) x = Vec3{rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)};
+  const FlowBox box{p.period_x, p.period_z, 0.0};
+  auto run = [&](FlowSolver& f) {
+    f.remesh(c, p.radii, box);
+    f.set_injection({Aperture::band, 0.5 * p.period_x, 0.0, 0.2 * p.period_x, 1e-5});
+    f.set_velocities(v);
+    f.solve();
+    return f.network().pore_pressure;
+  };
+  FlowSolver a(params);
+  std::vector<double> pa;
+  for (int r = 0; r < 3; ++r) {
+    if (r > 0)
+      for (auto& x : c) x += Vec3{rng.uniform(-2e-2, 2e-2), rng.uniform(-2e-2, 2e-2), rng.uniform(-2e-2, 2e-2)} * 0.0166;
+    pa = run(a);
+  }
+  FlowSolver b(params);
+  const std::vector<double> pb = run(b);
+  ASSERT_EQ(pa.size(), pb.size()) << "the same mesh";
+  ASSERT_GT(pa.size(), 0u);
+  EXPECT_EQ(std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(double)), 0)
+      << "pressures after two earlier remeshes (reused buffers) must equal a fresh solver's bit for bit";
 }
 
 TEST(PfvFactor, NotPositiveDefiniteNamesTheColumn) {
