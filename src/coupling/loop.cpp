@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <span>
 #include <stdexcept>
 
 #include "core/binary.hpp"
@@ -24,6 +26,17 @@ double seconds_since(Clock::time_point t0) {
 // minimum image along a periodic axis; a period <= 0 marks a walled axis (no image)
 double wrap_delta(double d, double period) {
   return period > 0.0 ? d - period * std::floor(d / period + 0.5) : d;
+}
+
+// true when every component is finite. The comparisons are independent (no chain of sums, as
+// the check once was: 30,000 dependent additions, ~40 us a solve), so GCC vectorises the loop.
+bool all_finite(std::span<const Vec3> a) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  int bad = 0;
+  for (const Vec3& v : a)
+    bad |= static_cast<int>(!(std::abs(v.x) <= kMax)) | static_cast<int>(!(std::abs(v.y) <= kMax)) |
+           static_cast<int>(!(std::abs(v.z) <= kMax));
+  return bad == 0;
 }
 
 }  // namespace
@@ -162,10 +175,7 @@ void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_in
     t_.solve_s += seconds_since(t0);  // the mass check counts as part of the solve
     t0 = Clock::now();
     f_.forces(force_, torque_);
-    double check = 0.0;
-    for (const auto& v : force_) check += v.x + v.y + v.z;
-    for (const auto& v : torque_) check += v.x + v.y + v.z;
-    if (!std::isfinite(check))
+    if (!all_finite(force_) || !all_finite(torque_))
       throw std::runtime_error(fmt::format("inject: non-finite fluid force at t = {:g} s (level {})", sim_time_, level));
     g_.set_external(force_, torque_);
     t_.forces_s += seconds_since(t0);

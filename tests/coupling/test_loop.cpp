@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/binary.hpp"
@@ -70,6 +73,7 @@ class Resistor final : public FlowModel {
   void forces(std::vector<Vec3>& f, std::vector<Vec3>& t) override {
     for (auto& v : f) v = Vec3{0, p_ * 1e-3, 0};
     for (auto& v : t) v = Vec3{};
+    if (poison_after >= 0 && solves > poison_after) t[7].z = poison;  // one bad component
   }
   double mass_residual() const override { return 1e-14; }
   std::size_t cells() const override { return 1; }
@@ -78,6 +82,8 @@ class Resistor final : public FlowModel {
   int remeshes = 0, solves = 0;
   Vec3 seen_velocity;
   double dt_solve = 0.0;
+  int poison_after = -1;  ///< from this many solves on, one torque component is `poison`
+  double poison = 0.0;
 
  private:
   double R_, tau_, Q_ = 0.0, p_ = 0.0;
@@ -398,4 +404,29 @@ TEST(InjectionLoop, CheckpointWithAMeshInBuildResumesAtTheSameSteps) {
   EXPECT_EQ(sb.timings.remeshes, sa.timings.remeshes);
   EXPECT_EQ(sb.timings.steps, sa.timings.steps);
   EXPECT_EQ(gb.positions()[0].x, ga.positions()[0].x) << "the same final state";
+}
+
+// A non-finite fluid force or torque stops the run with a message at the step it appears, for a
+// NaN, an infinity of either sign, and not for the largest finite value.
+TEST(InjectionLoop, NonFiniteFluidForceStopsTheRun) {
+  const double dt = 1e-4;
+  for (const double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL, std::numeric_limits<double>::max()}) {
+    Ballistic g({0, 0, 0}, dt);
+    Resistor f(2e5, 0.0);
+    f.poison_after = 5;
+    f.poison = bad;
+    InjectionLoop loop(settings({1e-3}), g, f);
+    Collect obs;
+    if (std::isfinite(bad)) {
+      EXPECT_NO_THROW(loop.run(obs)) << "a finite torque component " << bad << " is not an error";
+      continue;
+    }
+    try {
+      loop.run(obs);
+      ADD_FAILURE() << "a torque component " << bad << " must stop the run";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("non-finite fluid force"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(f.solves, 6) << "stopped at the first solve that gave it";
+  }
 }
