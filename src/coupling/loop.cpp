@@ -59,12 +59,26 @@ void LoopSettings::check() const {
 
 double max_displacement(std::span<const Vec3> a, std::span<const Vec3> b, double period_x,
                         double period_z) {
+  // Called every step (the remesh trigger). Positions are wrapped into [0, l) on a periodic
+  // axis, so |d| < l there and the minimum image's length is min(|d|, l - |d|): exact (Sterbenz),
+  // the same lengths as wrap_delta's, with no floor per axis, so the loop vectorises. Any
+  // |d| >= l (positions not wrapped) takes wrap_delta instead, below.
+  const double lx = period_x > 0.0 ? period_x : HUGE_VAL, lz = period_z > 0.0 ? period_z : HUGE_VAL;
   double m2 = 0.0;
+  int far = 0;
   const std::size_t n = std::min(a.size(), b.size());
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 d{wrap_delta(a[i].x - b[i].x, period_x), a[i].y - b[i].y,
-                 wrap_delta(a[i].z - b[i].z, period_z)};
-    m2 = std::max(m2, norm2(d));
+    const double ax = std::abs(a[i].x - b[i].x), az = std::abs(a[i].z - b[i].z), dy = a[i].y - b[i].y;
+    far |= static_cast<int>(ax >= lx) | static_cast<int>(az >= lz);
+    const double dx = std::min(ax, lx - ax), dz = std::min(az, lz - az);
+    m2 = std::max(m2, dx * dx + dy * dy + dz * dz);
+  }
+  if (far != 0) {
+    m2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 d{wrap_delta(a[i].x - b[i].x, period_x), a[i].y - b[i].y, wrap_delta(a[i].z - b[i].z, period_z)};
+      m2 = std::max(m2, norm2(d));
+    }
   }
   return std::sqrt(m2);
 }

@@ -430,3 +430,36 @@ TEST(InjectionLoop, NonFiniteFluidForceStopsTheRun) {
     EXPECT_EQ(f.solves, 6) << "stopped at the first solve that gave it";
   }
 }
+
+// The remesh trigger's displacement: the largest minimum-image distance between two sets of
+// positions, against the distance over the images k l, k = -2..2, taken directly; for wrapped
+// positions (the loop's case, |d| < l) and for unwrapped ones (the general path), periodic x and
+// z or a walled z (period 0).
+TEST(InjectionLoop, MaxDisplacementIsTheLargestMinimumImageDistance) {
+  std::uint64_t state = 99;
+  auto uniform = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  const double lx = 1.3, lz = 0.4;
+  for (const bool wrapped : {true, false})
+    for (const double pz : {lz, 0.0}) {
+      std::vector<Vec3> a, b;
+      double expect = 0.0;
+      for (int i = 0; i < 500; ++i) {
+        const double s = wrapped ? 1.0 : 3.0;
+        a.push_back({s * lx * uniform(), uniform(), s * lz * uniform()});
+        b.push_back({s * lx * uniform(), uniform(), s * lz * uniform()});
+        double best = HUGE_VAL;
+        for (int kx = -3; kx <= 3; ++kx)
+          for (int kz = -3; kz <= 3; ++kz) {
+            if (pz == 0.0 && kz != 0) continue;
+            const Vec3 d{a.back().x - b.back().x + kx * lx, a.back().y - b.back().y, a.back().z - b.back().z + kz * pz};
+            best = std::min(best, std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z));
+          }
+        expect = std::max(expect, best);
+      }
+      EXPECT_NEAR(max_displacement(a, b, lx, pz), expect, 1e-14)
+          << "max over spheres of min over images |a - b + k l| (wrapped " << wrapped << ", period z " << pz << ")";
+    }
+}
