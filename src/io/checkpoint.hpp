@@ -25,7 +25,7 @@ namespace fluidize::io {
 
 // 1: first layout; 2: the run state also holds the pore solver's fill-reducing ordering (kept
 // across remeshes, so a resumed factor needs it to stay bit for bit).
-inline constexpr std::uint32_t kCheckpointFormat = 3;
+inline constexpr std::uint32_t kCheckpointFormat = 4;  // 4: the solve's carried product (2026-12-24)
 inline constexpr const char* kCheckpointName = "checkpoint.bin";
 
 struct Checkpoint {
