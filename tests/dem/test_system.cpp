@@ -18,6 +18,19 @@
 namespace fluidize::dem {
 namespace {
 
+// 300 spheres of 0.01 m at random in a box of period_x x period_z (walls at x = 0 and period_x
+// when `walled`), filling `fraction` of the cloud's volume
+Packing small_cloud(double period_x, double period_z, double fraction, bool walled) {
+  DepositParams dp;
+  dp.count = 300;
+  dp.diameter = 0.01;
+  dp.period_x = period_x;
+  dp.period_z = period_z;
+  dp.cloud_fraction = fraction;
+  dp.system.boundaries.periodic_x = !walled;
+  return random_cloud(dp);
+}
+
 SystemConfig no_gravity() {
   SystemConfig c;
   c.gravity = 0.0;
@@ -83,13 +96,7 @@ TEST(DemPeriodic, ContactAcrossCornerEqualsInBoxPair) {
 }
 
 TEST(DemInvariants, MomentumConservedWithoutWallsAndGravity) {
-  DepositParams dp;
-  dp.count = 300;
-  dp.diameter = 0.01;
-  dp.period_x = 0.1;
-  dp.period_z = 0.1;
-  dp.cloud_fraction = 0.3;
-  Packing p = random_cloud(dp);
+  Packing p = small_cloud(0.1, 0.1, 0.3, false);
   SystemConfig c = no_gravity();
   c.contact.restitution = 0.7;
   System s(p, c);
@@ -122,14 +129,7 @@ TEST(DemNeighbours, VerletListHoldsEveryPairWithinTheCutoffOnce) {
   // cut-off 2 r_max + skin ~ 0.013 m: 2, 3 and 15 cells along x, 3 and 2 along z
   for (const auto& [period, period_z] : {std::pair{0.035, 0.045}, std::pair{0.045, 0.035}, std::pair{0.2, 0.045}}) {
     for (const bool walled : {false, true}) {
-      DepositParams dp;
-      dp.count = 300;
-      dp.diameter = 0.01;
-      dp.period_x = period;
-      dp.period_z = period_z;
-      dp.cloud_fraction = 0.3;
-      dp.system.boundaries.periodic_x = !walled;
-      const Packing p = random_cloud(dp);
+      const Packing p = small_cloud(period, period_z, 0.3, walled);
       SystemConfig c;
       c.skin = 0.3;
       c.boundaries.periodic_x = !walled;
@@ -196,14 +196,7 @@ TEST(DemCheckpoint, LoadedStateStepsOnBitForBit) {
   // a System built from the same packing and configuration must follow the original's trajectory
   // exactly through more contacts and rebuilds: the saved state is the whole dynamic state.
   for (const bool walled : {false, true}) {
-    DepositParams dp;
-    dp.count = 300;
-    dp.diameter = 0.01;
-    dp.period_x = 0.08;
-    dp.period_z = 0.08;
-    dp.cloud_fraction = 0.25;
-    dp.system.boundaries.periodic_x = !walled;
-    const Packing p = random_cloud(dp);
+    const Packing p = small_cloud(0.08, 0.08, 0.25, walled);
     SystemConfig c;
     c.local_damping = 0.2;
     c.boundaries.periodic_x = !walled;
