@@ -3,7 +3,9 @@
 // the same lattice inside walls.
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include "core/packing.hpp"
@@ -89,18 +91,25 @@ inline detail::Geometry high_contrast_lattice(int n, Rng& rng) {
   return g;
 }
 
-/// Net outflow of every pore, sum over its throats of g (p_pore - p_other): continuity says it
-/// equals source - rate in every free pore.
-inline std::vector<double> throat_outflow(const detail::Geometry& g, const std::vector<double>& p) {
-  std::vector<double> out(g.pores(), 0.0);
-  for (std::size_t t = 0; t < g.throats(); ++t) {
-    const auto a = static_cast<std::size_t>(g.throat_pore[t][0]);
-    const auto b = static_cast<std::size_t>(g.throat_pore[t][1]);
-    const double q = g.conductance[t] * (p[a] - p[b]);
+/// Net outflow of every pore through the throats (pore pairs `pores`, conductances `g`):
+/// out_i = sum over the throats of pore i of g (p_i - p_j), i.e. (A p)_i of the pressure matrix.
+inline std::vector<double> throat_sum(std::span<const std::array<int, 2>> pores, std::span<const double> g,
+                                      const std::vector<double>& p) {
+  std::vector<double> out(p.size(), 0.0);
+  for (std::size_t t = 0; t < pores.size(); ++t) {
+    const auto a = static_cast<std::size_t>(pores[t][0]);
+    const auto b = static_cast<std::size_t>(pores[t][1]);
+    const double q = g[t] * (p[a] - p[b]);
     out[a] += q;
     out[b] -= q;
   }
   return out;
+}
+
+/// Net outflow of every pore of a geometry: continuity says it equals source - rate in every
+/// free pore.
+inline std::vector<double> throat_outflow(const detail::Geometry& g, const std::vector<double>& p) {
+  return throat_sum(g.throat_pore, g.conductance, p);
 }
 
 }  // namespace fluidize::pfv::testing

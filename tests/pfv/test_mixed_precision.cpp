@@ -28,15 +28,7 @@ const std::string kPacking = FLUIDIZE_SOURCE_DIR "/studies/data/deposit_5000.csv
 /// (A p)_i = sum over the throats of pore i of g (p_i - p_j), for every pore (the p = 0 pores'
 /// entries are not equations: callers skip them).
 std::vector<double> matvec(const PoreNetwork& net, const std::vector<double>& p) {
-  std::vector<double> out(p.size(), 0.0);
-  for (std::size_t t = 0; t < net.throat_pores.size(); ++t) {
-    const auto i = static_cast<std::size_t>(net.throat_pores[t][0]);
-    const auto j = static_cast<std::size_t>(net.throat_pores[t][1]);
-    const double q = net.throat_conductance[t] * (p[i] - p[j]);
-    out[i] += q;
-    out[j] -= q;
-  }
-  return out;
+  return testing::throat_sum(net.throat_pores, net.throat_conductance, p);
 }
 
 double norm2(const std::vector<double>& v) {
