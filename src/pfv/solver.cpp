@@ -488,6 +488,19 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
   }
   Ap[nu] = static_cast<int>(pos);
   const double c0 = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+  Graph graph;  // the pore graph without the diagonal (built at the first use)
+  auto pore_graph = [&]() -> const Graph& {
+    if (graph.ptr.empty()) {
+      graph.ptr.assign(nu + 1, 0);
+      graph.adj.reserve(m.col.size() - nu);
+      for (std::size_t i = 0; i < nu; ++i) {
+        for (int q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q)
+          if (m.col[static_cast<std::size_t>(q)] != static_cast<int>(i)) graph.adj.push_back(m.col[static_cast<std::size_t>(q)]);
+        graph.ptr[i + 1] = static_cast<int>(graph.adj.size());
+      }
+    }
+    return graph;
+  };
   auto key_of = [&](std::size_t u) {
     std::array<int, 4> k = geo.vertex[static_cast<std::size_t>(m.pore_of[u])];
     std::sort(k.begin(), k.end());
@@ -512,16 +525,11 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     m.cc.postorder = postorder;
     m.stats.reused = m.L != nullptr;
   } else if (params.ordering_reuse > 0.0 && prev && !prev->last_rank.empty() && m.fresh_fill > 0.0) {
-    // The last factor's order for the pores that persist. A new pore goes just before the
-    // lowest common ancestor, in the last elimination tree, of its persisting neighbours: it
-    // then joins the separator that splits them, as nested dissection would have placed it, and
-    // links no two subtrees early. In a postordered tree the subtree of v is the range
-    // [first(v), v], so the common ancestor of ranks lo < hi is the first ancestor of lo that is
-    // >= hi. A new pore with no persisting neighbour goes last.
-    // Each unknown's slot in the new order: 2 r + 1 for a pore kept at place r, 2 v for a new
-    // pore just before the common ancestor v, 2 n_last for a new pore placed last; ties in
-    // unknown order (a stable counting sort over the slots).
-    const auto n_last = static_cast<int>(prev->last_parent.size());
+    // The last factor's order for the pores that persist (same four vertices); each new pore
+    // joins the separator of the last elimination tree that splits its neighbours, and no edge
+    // links two subtrees that tree kept apart (mapped_order, ordering.hpp). CHOLMOD analyses
+    // that order; it is kept unless its fill exceeds the last fresh ordering's per unknown by
+    // more than FlowParams::ordering_reuse.
     constexpr int kUnplaced = -1;
     std::vector<int> rank(nu, kUnplaced);
     std::size_t kept = 0;
@@ -533,32 +541,7 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
       }
     }
     m.stats.kept = kept;
-    std::vector<int> slot(nu);
-    for (std::size_t i = 0; i < nu; ++i) {
-      if (rank[i] != kUnplaced) {
-        slot[i] = 2 * rank[i] + 1;
-        continue;
-      }
-      int lo = -1, hi = -1;
-      for (int q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q) {
-        const int r = rank[static_cast<std::size_t>(m.col[static_cast<std::size_t>(q)])];
-        if (r == kUnplaced) continue;
-        lo = lo < 0 ? r : std::min(lo, r);
-        hi = std::max(hi, r);
-      }
-      if (lo < 0) {
-        slot[i] = 2 * n_last;
-        continue;
-      }
-      int v = lo;
-      while (v >= 0 && v < hi) v = prev->last_parent[static_cast<std::size_t>(v)];
-      slot[i] = v < 0 ? 2 * n_last : 2 * v;  // a forest: no common ancestor, last
-    }
-    std::vector<int> first(static_cast<std::size_t>(2 * n_last) + 2, 0);
-    for (int sl : slot) ++first[static_cast<std::size_t>(sl) + 1];
-    for (std::size_t k = 0; k + 1 < first.size(); ++k) first[k + 1] += first[k];
-    std::vector<int> order(nu);
-    for (std::size_t i = 0; i < nu; ++i) order[static_cast<std::size_t>(first[static_cast<std::size_t>(slot[i])]++)] = static_cast<int>(i);
+    std::vector<int> order = mapped_order(pore_graph(), rank, prev->last_parent);
     m.cc.nmethods = 1;
     m.cc.method[0].ordering = CHOLMOD_GIVEN;
     m.L = cholmod_analyze_p(A, order.data(), nullptr, 0, &m.cc);
@@ -600,17 +583,9 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     // CHOLMOD_METIS so that its refinement passes can be set: 1 pass instead of METIS's default
     // 10 cuts the ordering time by about a quarter with the same fill on the paper packing
     // (2.34 M vs 2.36 M entries of L; docs/pfv.md). METIS is deterministic for a fixed seed.
-    Graph g;
-    g.ptr.assign(nu + 1, 0);
-    g.adj.reserve(m.col.size());
-    for (std::size_t i = 0; i < nu; ++i) {
-      for (int q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q)
-        if (m.col[static_cast<std::size_t>(q)] != static_cast<int>(i)) g.adj.push_back(m.col[static_cast<std::size_t>(q)]);
-      g.ptr[i + 1] = static_cast<int>(g.adj.size());
-    }
     std::vector<int> perm;
     try {
-      perm = metis_order(g, 1);
+      perm = metis_order(pore_graph(), 1);
     } catch (...) {
       cholmod_free_sparse(&A, &m.cc);
       throw;

@@ -79,12 +79,17 @@ struct FlowParams {
   LinearSolver solver = LinearSolver::cholmod;
   FillOrdering ordering = FillOrdering::metis;
   /// Ordering kept across remeshes: the pores of the new mesh that existed in the last one
-  /// (same four vertices) keep their place in the last factor's order, each new pore goes just
-  /// after its latest-placed neighbour, and the ordering above runs again only when that
-  /// factor's fill exceeds the last fresh ordering's fill per unknown by more than this
-  /// fraction [-]; 0 orders afresh at every remesh. Any ordering gives the same solution up to
-  /// round-off; it changes only the fill and the time. Default 0.05: see docs/pfv.md.
-  double ordering_reuse = 0.05;
+  /// (same four vertices) keep their place in the last factor's order, each new pore joins the
+  /// lowest part of the last elimination tree that its neighbours allow (mapped_order,
+  /// src/pfv/ordering.hpp), and the ordering above runs again only when that factor's fill
+  /// exceeds the last fresh ordering's fill per unknown by more than this fraction [-]; 0 orders
+  /// afresh at every remesh. Any ordering gives the same solution up to round-off; it changes
+  /// only the fill and the time. Default 0.2, a calibration on the paper cycle's 216 meshes
+  /// (docs/pfv.md, "Ordering kept across remeshes"): METIS + analysis 0.095 s CPU against the
+  /// extra fill's cost until the next remesh (~190 solves at 0.9 ms per 2.33 M entries of L, one
+  /// factorization at 0.037 s per 0.69 Gflop); 0.2 and 0.25 cost least (12.3 and 12.1 s per
+  /// cycle against 18.9 s at 0.05), 0.2 with less fill (+7.5 % against +10 % on average).
+  double ordering_reuse = 0.2;
   FactorPrecision factor_precision = FactorPrecision::single;
   /// FactorPrecision::single: a solve stops when ||b - A p||_2 <= tol ||b||_2 and the global mass
   /// balance |sum_i (b - A p)_i| <= min(tol, 1e-6) max(|sum Q_i|, |sum dV_i/dt|, 1e-4 ||b||_2).

@@ -395,9 +395,9 @@ namespace {
 // (factor_nnz counts the supernodal storage, the check inside the solver the true entries.)
 TEST(PfvSolve, OrderingKeptAcrossRemeshesGivesTheSamePressures) {
   const Packing p = testing::fcc_packing(6, 5, 3, kD, 1.06, 0.01, 11);
-  FlowParams fresh, kept;
+  FlowParams fresh, kept;  // kept: the default allowed fill growth
   fresh.ordering_reuse = 0.0;
-  kept.ordering_reuse = 0.10;  // this small near-FCC graph: ~2 % new pores per move, fill +4-7 %
+  const double allowed = kept.ordering_reuse;  // this near-FCC graph: ~2 % new pores per move, fill +4-7 %
   FlowSolver a(fresh), b(kept);
   Rng rng(12);
   std::vector<Vec3> c(p.centers.begin(), p.centers.end()), v(p.size());
@@ -419,9 +419,9 @@ TEST(PfvSolve, OrderingKeptAcrossRemeshesGivesTheSamePressures) {
     if (r > 0) {
       EXPECT_GT(b.timings().pores_kept, 0.9) << "a 1e-3 D move keeps most pores (remesh " << r << ")";
       reused += b.timings().ordering_reused ? 1 : 0;
-      // 1.10: the allowed growth; 1.03: METIS's own fill varies by that between nearby meshes
-      EXPECT_LE(b.timings().factor_nnz, 1.10 * 1.03 * a.timings().factor_nnz)
-          << "kept ordering: fill within the allowed 10 % over a fresh ordering's (remesh " << r << ")";
+      // 1 + allowed: the allowed growth; 1.03: METIS's own fill varies by that between nearby meshes
+      EXPECT_LE(b.timings().factor_nnz, (1.0 + allowed) * 1.03 * a.timings().factor_nnz)
+          << "kept ordering: fill within the allowed " << allowed << " over a fresh ordering's (remesh " << r << ")";
     }
     const auto& pa = a.network().pore_pressure;
     const auto& pb = b.network().pore_pressure;

@@ -298,5 +298,150 @@ TEST(PfvFactor, NotPositiveDefiniteNamesTheColumn) {
   cholmod_free_sparse(&A, &ch.cc);
 }
 
+/// The matrix of a graph (diagonal degree + 1, off-diagonal -1): what CHOLMOD's analysis needs.
+GridMatrix matrix_of(const Graph& gr) {
+  GridMatrix g;
+  g.n = gr.size();
+  g.graph = gr;
+  g.row_ptr.push_back(0);
+  for (int a = 0; a < g.n; ++a) {
+    const int b0 = gr.ptr[static_cast<std::size_t>(a)], b1 = gr.ptr[static_cast<std::size_t>(a) + 1];
+    g.col.push_back(a);
+    g.val.push_back(b1 - b0 + 1.0);
+    for (int q = b0; q < b1; ++q) {
+      g.col.push_back(gr.adj[static_cast<std::size_t>(q)]);
+      g.val.push_back(-1.0);
+    }
+    g.row_ptr.push_back(static_cast<int>(g.col.size()));
+  }
+  return g;
+}
+
+/// The column elimination tree of a supernodal factor (as PressureSolver::setup keeps it): the
+/// next column inside a supernode, then the first row below the supernode's diagonal block.
+std::vector<int> column_parents(const cholmod_factor* L) {
+  const auto* su = static_cast<const int*>(L->super);
+  const auto* pi = static_cast<const int*>(L->pi);
+  const auto* s = static_cast<const int*>(L->s);
+  std::vector<int> parent(L->n, -1);
+  for (std::size_t sn = 0; sn < L->nsuper; ++sn) {
+    const int f = su[sn], l = su[sn + 1], ncol = l - f;
+    for (int c = f; c + 1 < l; ++c) parent[static_cast<std::size_t>(c)] = c + 1;
+    if (pi[sn] + ncol < pi[sn + 1]) parent[static_cast<std::size_t>(l - 1)] = s[pi[sn] + ncol];
+  }
+  return parent;
+}
+
+TEST(PfvOrdering, MappedOrderKeepsTheLastOrderAndNoEdgeAcrossItsSubtrees) {
+  // A remesh that re-creates a slab of pores across the whole layer (new vertices, new edges
+  // between them), as the chimney does: the slab crosses the last nested dissection's top
+  // separators, so new pores on either side of a separator are adjacent.
+  constexpr int nx = 20, ny = 18, nz = 16;
+  const GridMatrix old_g = grid_matrix(nx, ny, nz, 5);
+  Cholmod ch;
+  cholmod_sparse* A0 = upper(old_g, &ch.cc);
+  std::vector<int> old_order = metis_order(old_g.graph);
+  cholmod_factor* L0 = cholmod_analyze_p(A0, old_order.data(), nullptr, 0, &ch.cc);
+  ASSERT_NE(L0, nullptr);
+  const std::vector<int> parent = column_parents(L0);
+  const auto n = static_cast<std::size_t>(old_g.n);
+  std::vector<int> rank(n);
+  for (std::size_t k = 0; k < n; ++k) rank[static_cast<std::size_t>(static_cast<const int*>(L0->Perm)[k])] = static_cast<int>(k);
+  // the last tree is postordered: parent above child
+  for (std::size_t c = 0; c < n; ++c) {
+    if (parent[c] >= 0) {
+      ASSERT_GT(parent[c], static_cast<int>(c)) << "postordered elimination tree";
+    }
+  }
+  {
+    // nothing new: the last order itself
+    const std::vector<int> same = mapped_order(old_g.graph, rank, parent);
+    EXPECT_TRUE(std::equal(same.begin(), same.end(), static_cast<const int*>(L0->Perm)))
+        << "a mesh with no new pore keeps the last factor's order";
+  }
+  // the new graph: the slab 8 <= i < 12 new, with a diagonal edge (i,j,k)-(i+1,j+1,k) inside it
+  auto id = [&](int i, int j, int k) { return (k * ny + j) * nx + i; };
+  auto in_slab = [](int i) { return i >= 8 && i < 12; };
+  std::vector<std::vector<int>> adj(n);
+  for (std::size_t a = 0; a < n; ++a)
+    for (int q = old_g.graph.ptr[a]; q < old_g.graph.ptr[a + 1]; ++q) adj[a].push_back(old_g.graph.adj[static_cast<std::size_t>(q)]);
+  std::vector<int> new_rank = rank;
+  int fresh = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        if (!in_slab(i)) continue;
+        new_rank[static_cast<std::size_t>(id(i, j, k))] = -1;
+        ++fresh;
+        auto link = [&](int a, int b) {
+          adj[static_cast<std::size_t>(a)].push_back(b);
+          adj[static_cast<std::size_t>(b)].push_back(a);
+        };
+        if (in_slab(i + 1) && j + 1 < ny) link(id(i, j, k), id(i + 1, j + 1, k));
+        // on the slab's faces, new vertices whose kept neighbours are two rows apart (possibly on
+        // either side of a separator of the last order)
+        if ((i == 8 || i == 11) && j + 2 < ny) link(id(i, j, k), id(i, j + 2, k));
+        if ((i == 8 || i == 11) && k + 2 < nz) link(id(i, j, k), id(i, j, k + 2));
+      }
+  Graph ng;
+  ng.ptr.push_back(0);
+  for (const auto& a : adj) {
+    ng.adj.insert(ng.adj.end(), a.begin(), a.end());
+    ng.ptr.push_back(static_cast<int>(ng.adj.size()));
+  }
+  std::vector<int> node;
+  const std::vector<int> order = mapped_order(ng, new_rank, parent, &node);
+  ASSERT_EQ(order.size(), n);
+  std::vector<int> pos(n, -1);
+  for (std::size_t k = 0; k < n; ++k) pos[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
+  EXPECT_EQ(std::count(pos.begin(), pos.end(), -1), 0) << "the mapped order is a permutation";
+  // kept vertices in their last order
+  int last_kept = -1, out_of_order = 0;
+  for (int v : order) {
+    const int r = new_rank[static_cast<std::size_t>(v)];
+    if (r < 0) continue;
+    out_of_order += r < last_kept ? 1 : 0;
+    last_kept = r;
+  }
+  EXPECT_EQ(out_of_order, 0) << "the kept vertices keep their order of the last factor";
+  // every edge on one root path of the last tree: node(u) an ancestor of node(w), or the reverse
+  std::vector<int> first(n + 1);
+  for (std::size_t c = 0; c <= n; ++c) first[c] = c < n ? static_cast<int>(c) : 0;
+  for (std::size_t c = 0; c < n; ++c)
+    if (parent[c] >= 0) first[static_cast<std::size_t>(parent[c])] = std::min(first[static_cast<std::size_t>(parent[c])], first[c]);
+  auto covers = [&](int a, int b) { return first[static_cast<std::size_t>(a)] <= b && b <= a; };
+  int across = 0;
+  for (std::size_t u = 0; u < n; ++u)
+    for (int w : adj[u]) {
+      const int a = node[u], b = node[static_cast<std::size_t>(w)];
+      across += covers(a, b) || covers(b, a) ? 0 : 1;
+    }
+  EXPECT_EQ(across, 0) << "edges whose two vertices' nodes lie in disjoint subtrees of the last elimination tree (of "
+                       << fresh << " new vertices)";
+  // the fill against a fresh METIS ordering of the new graph
+  const GridMatrix new_g = matrix_of(ng);
+  cholmod_sparse* A1 = upper(new_g, &ch.cc);
+  std::vector<int> mapped = order;
+  cholmod_factor* Lm = cholmod_analyze_p(A1, mapped.data(), nullptr, 0, &ch.cc);
+  ASSERT_NE(Lm, nullptr);
+  const double fill_mapped = ch.cc.lnz;
+  std::vector<int> fresh_order = metis_order(ng);
+  cholmod_factor* Lf = cholmod_analyze_p(A1, fresh_order.data(), nullptr, 0, &ch.cc);
+  ASSERT_NE(Lf, nullptr);
+  const double fill_fresh = ch.cc.lnz;
+  {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4f", fill_mapped / fill_fresh);
+    RecordProperty("mapped_over_fresh_fill", buf);
+  }
+  EXPECT_LE(fill_mapped, 1.5 * fill_fresh) << "entries of L, mapped order (" << fill_mapped << ") <= 1.5 x a fresh METIS order's ("
+                                          << fill_fresh << ") with " << fresh << " of " << n << " vertices new";
+  cholmod_free_factor(&Lf, &ch.cc);
+  cholmod_free_factor(&Lm, &ch.cc);
+  cholmod_free_factor(&L0, &ch.cc);
+  cholmod_free_sparse(&A1, &ch.cc);
+  cholmod_free_sparse(&A0, &ch.cc);
+}
+
 }  // namespace
 }  // namespace fluidize::pfv::detail
