@@ -13,7 +13,7 @@ FLUIDIZE_PACKAGES=(
   build-essential cmake pkg-config
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcgal-dev libgmp-dev libmpfr-dev libboost-dev libsuitesparse-dev libmetis-dev
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev libsuitesparse-dev libmetis-dev zlib1g-dev
   libopenblas0-pthread
   python3 python3-numpy python3-matplotlib python3-vtk9
   pybind11-dev python3-pybind11 python3-pytest

@@ -114,13 +114,23 @@ class FileObserver final : public LoopObserver {
       c.scenario = scenario;
       c.scenario_hash = io::scenario_hash(scenario);
       c.state = save_state(loop);
-      checkpoint_bytes = static_cast<double>(io::write_checkpoint(out_ / io::kCheckpointName, c));
+      // encoded here, written, fsync'ed and renamed on the writer's thread while the run goes on
+      checkpoint_bytes = static_cast<double>(writer_.submit(out_ / io::kCheckpointName, c));
       last_checkpoint_ = std::chrono::steady_clock::now();
       checkpoint_seconds = std::chrono::duration<double>(last_checkpoint_ - t0).count();
       checkpoint_total_s += checkpoint_seconds;
       ++checkpoints_written;
     }
-    if (pending_signal_) throw InjectInterrupted{pending_signal_, levels_done_};
+    if (pending_signal_) {
+      writer_.wait();  // the interrupted run's checkpoint is on disk before the run ends
+      throw InjectInterrupted{pending_signal_, levels_done_};
+    }
+  }
+
+  /// Waits for the checkpoint being written; throws its error. Returns the writer's own seconds.
+  double wait_checkpoint() {
+    writer_.wait();
+    return writer_.background_seconds();
   }
 
   /// The run state: the loop and the models, the measures, the tables and collections so far.
@@ -257,6 +267,7 @@ class FileObserver final : public LoopObserver {
   }
   int pending_signal_ = 0;
   std::chrono::steady_clock::time_point last_checkpoint_ = std::chrono::steady_clock::now();
+  io::CheckpointWriter writer_;
 };
 
 }  // namespace
@@ -652,6 +663,9 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
     throw;
   }
 
+  // the last checkpoint's write has ended (and its error, if any, stops the run here)
+  const double checkpoint_background_s = obs.wait_checkpoint();
+
   // --- summary --------------------------------------------------------------------------------
   res.json = summary_json(res, layer, c, st.permeability, flow, granular, opt);
   if (c.measure.fields) {
@@ -664,6 +678,7 @@ InjectResult run_inject(const InjectConfig& c, const InjectOptions& opt) {
                              {"last_bytes", obs.checkpoint_bytes},
                              {"last_write_s", obs.checkpoint_seconds},
                              {"total_write_s", obs.checkpoint_total_s},
+                             {"background_write_s", checkpoint_background_s},
                              {"resumed", !opt.resume_state.empty()}};
   io::write_json_atomic(opt.out / "summary.json", res.json);
   {

@@ -4,8 +4,11 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <zlib.h>
+
 #include <algorithm>
-#include <array>
+#include <chrono>
+#include <utility>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -21,16 +24,6 @@ namespace fluidize::io {
 namespace {
 
 constexpr char kMagic[8] = {'F', 'L', 'Z', 'C', 'K', 'P', 'T', '1'};
-
-std::array<std::uint32_t, 256> crc_table() {
-  std::array<std::uint32_t, 256> t{};
-  for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    t[i] = c;
-  }
-  return t;
-}
 
 void write_all(int fd, const std::string& data, const std::filesystem::path& temp, const std::filesystem::path& target) {
   std::size_t done = 0;
@@ -53,10 +46,19 @@ std::string text_of(const nlohmann::json& v) { return v.is_string() ? v.get<std:
 }  // namespace
 
 std::uint32_t crc32(std::string_view data, std::uint32_t crc) {
-  static const auto table = crc_table();
-  crc ^= 0xFFFFFFFFu;
-  for (const char ch : data) crc = table[(crc ^ static_cast<unsigned char>(ch)) & 0xFFu] ^ (crc >> 8);
-  return crc ^ 0xFFFFFFFFu;
+  // zlib's, which reads several bytes per step (the byte-at-a-time table took 14 ms of a 5.7 MB
+  // checkpoint); zlib takes lengths as uInt, so a long buffer goes in pieces
+  uLong c = crc;
+  const auto* p = reinterpret_cast<const Bytef*>(data.data());
+  std::size_t left = data.size();
+  constexpr std::size_t kPiece = std::size_t{1} << 30;
+  while (left > 0) {
+    const std::size_t n = std::min(left, kPiece);
+    c = ::crc32(c, p, static_cast<uInt>(n));
+    p += n;
+    left -= n;
+  }
+  return static_cast<std::uint32_t>(c);
 }
 
 std::uint64_t fnv1a64(std::string_view data) {
@@ -72,7 +74,7 @@ std::uint64_t scenario_hash(const nlohmann::json& record) {
   return fnv1a64(record.contains("values") ? record["values"].dump() : record.dump());
 }
 
-std::size_t write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
+std::string encode_checkpoint(const Checkpoint& c) {
   ByteWriter w;
   for (const char ch : kMagic) w.put(ch);
   w.put<std::uint32_t>(c.format);
@@ -82,8 +84,10 @@ std::size_t write_checkpoint(const std::filesystem::path& path, const Checkpoint
   w.put_string(c.state);
   const std::uint32_t crc = crc32(w.bytes());
   w.put(crc);
-  const std::string data = w.take();
+  return w.take();
+}
 
+void commit_checkpoint(const std::filesystem::path& path, const std::string& data) {
   const std::filesystem::path temp = path.string() + fmt::format(".tmp{}", ::getpid());
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(fmt::format("cannot write {}: {}", path.string(), std::strerror(errno)));
@@ -107,7 +111,43 @@ std::size_t write_checkpoint(const std::filesystem::path& path, const Checkpoint
     (void)::fsync(dfd);
     ::close(dfd);
   }
+}
+
+std::size_t write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
+  const std::string data = encode_checkpoint(c);
+  commit_checkpoint(path, data);
   return data.size();
+}
+
+CheckpointWriter::~CheckpointWriter() {
+  if (thread_.joinable()) thread_.join();
+}
+
+void CheckpointWriter::wait() {
+  if (thread_.joinable()) {
+    thread_.join();
+    background_s_ += last_s_;
+  }
+  if (error_) {
+    std::exception_ptr e = std::exchange(error_, nullptr);
+    std::rethrow_exception(e);
+  }
+}
+
+std::size_t CheckpointWriter::submit(const std::filesystem::path& path, const Checkpoint& c) {
+  std::string data = encode_checkpoint(c);
+  wait();
+  const std::size_t bytes = data.size();
+  thread_ = std::thread([this, path, data = std::move(data)] {
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      commit_checkpoint(path, data);
+    } catch (...) {
+      error_ = std::current_exception();
+    }
+    last_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
+  return bytes;
 }
 
 Checkpoint read_checkpoint(const std::filesystem::path& path) {

@@ -12,14 +12,18 @@
 //   u32      CRC-32 (IEEE 802.3, the zlib/PNG polynomial) of every byte before it
 // Written to `checkpoint.bin.tmp<pid>`, fsync'ed, renamed over the previous checkpoint, then the
 // folder is fsync'ed: the previous checkpoint stays whole until the new one is.
+// CheckpointWriter does that last part (write, fsync, rename) on a thread of its own, so that a
+// run goes on while the disk syncs.
 #pragma once
 
 #include <cstdint>
+#include <exception>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <thread>
 
 namespace fluidize::io {
 
@@ -36,16 +40,49 @@ struct Checkpoint {
   std::string state;            ///< the run state (opaque here)
 };
 
-/// CRC-32 (reflected polynomial 0xEDB88320, initial and final xor 0xFFFFFFFF).
+/// CRC-32 (reflected polynomial 0xEDB88320, initial and final xor 0xFFFFFFFF): zlib's crc32,
+/// `crc` the value of the bytes before `data` (0 for none).
 std::uint32_t crc32(std::string_view data, std::uint32_t crc = 0);
 /// FNV-1a 64-bit hash.
 std::uint64_t fnv1a64(std::string_view data);
 /// The hash a checkpoint records for a scenario record (of its "values").
 std::uint64_t scenario_hash(const nlohmann::json& record);
 
-/// Writes `c` atomically to `path` (see the top of this file). Returns the bytes written.
-/// Throws std::runtime_error naming the file and the reason (e.g. "No space left on device").
+/// The bytes of the checkpoint file of `c` (the layout at the top of this file), checksum last.
+std::string encode_checkpoint(const Checkpoint& c);
+/// Writes encoded bytes atomically to `path`: the temporary, fsync, rename, the folder's fsync.
+/// Throws std::runtime_error naming the file and the reason (e.g. "No space left on device"); the
+/// temporary is then removed and the previous checkpoint is untouched.
+void commit_checkpoint(const std::filesystem::path& path, const std::string& bytes);
+/// encode_checkpoint() then commit_checkpoint(). Returns the bytes written.
 std::size_t write_checkpoint(const std::filesystem::path& path, const Checkpoint& c);
+
+/// Checkpoints written in the background: submit() encodes on the caller's thread (the state is
+/// copied into the bytes, so the run may change right after), waits for the write before it, then
+/// hands the bytes to a thread that commits them (commit_checkpoint) and returns. One write is in
+/// flight at most. A failed write is thrown (std::runtime_error, as commit_checkpoint's) by the next
+/// submit() or by wait(); call wait() before relying on the file (an interrupted run's last
+/// checkpoint, or before removing it). The destructor waits too and drops an error (the run is
+/// already ending by another exception then).
+class CheckpointWriter {
+ public:
+  CheckpointWriter() = default;
+  CheckpointWriter(const CheckpointWriter&) = delete;
+  CheckpointWriter& operator=(const CheckpointWriter&) = delete;
+  ~CheckpointWriter();
+  /// Returns the size of the file being written.
+  std::size_t submit(const std::filesystem::path& path, const Checkpoint& c);
+  /// Waits for the write in flight; throws its error, if any.
+  void wait();
+  /// Wall seconds the background thread spent in its writes so far (finished writes).
+  [[nodiscard]] double background_seconds() const { return background_s_; }
+
+ private:
+  std::thread thread_;
+  std::exception_ptr error_;
+  double last_s_ = 0.0;  // written by the thread, read after its join
+  double background_s_ = 0.0;
+};
 
 /// Reads and verifies a checkpoint: size, checksum, magic, format version, fluidize version,
 /// scenario hash. Any failure throws InputError naming the file and what is wrong ("truncated or

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
+#include <string>
 
 #include "core/error.hpp"
 #include "core/version.hpp"
@@ -57,6 +59,52 @@ TEST(Checkpoint, RoundTripKeepsEveryField) {
   EXPECT_EQ(r.state, c.state) << "the state comes back byte for byte";
   for (const auto& e : std::filesystem::directory_iterator(d))
     EXPECT_EQ(e.path().filename(), kCheckpointName) << "no temporary left beside the checkpoint";
+}
+
+TEST(Checkpoint, Crc32InPiecesEqualsTheWholeAndTheBytewiseSum) {
+  // the incremental form: crc(a + b) = crc32(b, crc32(a)); and against the bitwise definition
+  // (reflected polynomial 0xEDB88320) on a buffer with every byte value
+  std::string data;
+  for (int k = 0; k < 3000; ++k) data.push_back(static_cast<char>((k * 131 + 7) & 0xFF));
+  std::uint32_t bitwise = 0xFFFFFFFFu;
+  for (const char ch : data) {
+    bitwise ^= static_cast<unsigned char>(ch);
+    for (int b = 0; b < 8; ++b) bitwise = (bitwise & 1u) ? 0xEDB88320u ^ (bitwise >> 1) : bitwise >> 1;
+  }
+  bitwise ^= 0xFFFFFFFFu;
+  EXPECT_EQ(crc32(data), bitwise) << "CRC-32 = the bit-by-bit division by 0xEDB88320";
+  const std::string_view v(data);
+  EXPECT_EQ(crc32(v.substr(1234), crc32(v.substr(0, 1234))), bitwise) << "crc32(b, crc32(a)) = crc32(a + b)";
+}
+
+TEST(Checkpoint, BackgroundWriterLeavesTheSameFileAndReportsAFailedWrite) {
+  const auto d = temp_dir("writer");
+  Checkpoint c = sample();
+  const std::string direct = encode_checkpoint(c);
+  {
+    CheckpointWriter w;
+    EXPECT_EQ(w.submit(d / kCheckpointName, c), direct.size()) << "submit returns the file size";
+    c.state += "changed after submit";  // the writer holds its own bytes
+    w.wait();
+    EXPECT_EQ(slurp(d / kCheckpointName), direct) << "the background write = encode_checkpoint's bytes";
+    (void)w.submit(d / kCheckpointName, c);  // a second one replaces the first
+    w.wait();
+    EXPECT_EQ(read_checkpoint(d / kCheckpointName).state, c.state) << "the second checkpoint is the file";
+    EXPECT_GE(w.background_seconds(), 0.0);
+  }
+  for (const auto& e : std::filesystem::directory_iterator(d))
+    EXPECT_EQ(e.path().filename(), kCheckpointName) << "no temporary left beside the checkpoint";
+  // a folder that does not exist: the write fails on the thread and wait() throws it, naming the file
+  CheckpointWriter w;
+  const auto missing = d / "no_such_folder" / kCheckpointName;
+  (void)w.submit(missing, c);
+  try {
+    w.wait();
+    FAIL() << "a write into a missing folder must fail";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(missing.string()), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(w.wait()) << "the error is thrown once";
 }
 
 TEST(Checkpoint, TruncatedCorruptedOrForeignFilesAreRefused) {
