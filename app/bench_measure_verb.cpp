@@ -109,7 +109,7 @@ void register_bench_measure(CLI::App& bench, Action& action) {
       const measure::ContactArrays ca{s.contact_i, s.contact_j, s.contact_force, s.contact_point};
 
       const double inf = std::numeric_limits<double>::infinity();
-      double tri = inf, cells = inf, lw = inf, one_map = inf, level_cells = inf, level_maps = inf;
+      double tri = inf, cells = inf, lw = inf, one_map = inf, level_cells = inf, level_maps = inf, level = inf;
       pfv::PowerCells pc;
       measure::MeasureParams mp;
       mp.threads = o->threads;
@@ -130,7 +130,9 @@ void register_bench_measure(CLI::App& bench, Action& action) {
         const auto nu = measure::CoarseGrainer(g, D, s.position).density(v);
         one_map = std::min(one_map, seconds_since(t0));
         if (nu.empty() || mom.empty()) throw std::logic_error("bench measure: empty result");
+        t0 = Clock::now();
         const measure::LevelMeasures m = measure::measure_level(s, nullptr, mp);
+        level = std::min(level, seconds_since(t0));
         level_cells = std::min(level_cells, m.cells_s);
         level_maps = std::min(level_maps, m.grid_s);
       }
@@ -154,7 +156,9 @@ void register_bench_measure(CLI::App& bench, Action& action) {
       j["love_weber_s"] = lw;
       j["one_map_s"] = one_map;
       j["level_cells_s"] = level_cells;
-      j["level_maps_s"] = level_maps;
+      j["level_maps_s"] = level_maps;  // the wall time of the level beyond its cells (on 2+ threads
+                                        // the cells and most maps are built at once)
+      j["level_s"] = level;
       j["tiling_error"] = sum / (p.period_x * p.period_z * pc.top) - 1.0;
       j["hidden"] = pc.hidden;
       if (o->json) {
@@ -163,8 +167,8 @@ void register_bench_measure(CLI::App& bench, Action& action) {
         fmt::print("spheres {}  contacts {}  pores {}  (min of {} repeats)\n", p.size(), s.contacts(), s.pores(), o->repeat);
         fmt::print("power cells {:.4f} s = triangulate {:.4f} + flags {:.4f}; Love-Weber {:.4f} s\n", tri + cells, tri,
                    cells, lw);
-        fmt::print("one map {:.4f} s; a level's cells + stress {:.4f} s, maps {:.4f} s; tiling error {:.1e}\n", one_map,
-                   level_cells, level_maps, sum / (p.period_x * p.period_z * pc.top) - 1.0);
+        fmt::print("one map {:.4f} s; a level {:.4f} s: cells + stress {:.4f} s, the rest {:.4f} s; tiling error {:.1e}\n",
+                   one_map, level, level_cells, level_maps, sum / (p.period_x * p.period_z * pc.top) - 1.0);
       }
       return 0;
     };

@@ -54,6 +54,11 @@ std::vector<double> slab_weights(std::span<const Vec3> points, double z0, double
 
 /// Kernel weights of a set of points on a grid, computed once and applied to any number of
 /// quantities carried by those points.
+/// out[i] = erf(x[i]) for i < n, vectorized where the C library has a vector erf (glibc's
+/// libmvec: within 2 ulp of std::erf; a value depends on x and the CPU's vector width only, not
+/// on its place in the batch); std::erf without it.
+void erf_batch(const double* x, double* out, std::size_t n);
+
 class CoarseGrainer {
  public:
   /// `width` = w [m] > 0. Points may lie anywhere in x (wrapped) and in [0, y_top] in y
@@ -64,6 +69,8 @@ class CoarseGrainer {
 
   [[nodiscard]] const GridSpec& grid() const { return grid_; }
   [[nodiscard]] std::size_t points() const { return start_.size(); }
+  /// Threads of the next density() and ratio() calls (the same values for any count).
+  void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
 
   /// Density of `k` quantities at once: values[p * k + f] is quantity f of point p; result
   /// [f * cells + cell] = Σ_p values w_pc / (hx hy depth).

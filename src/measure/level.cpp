@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "analytic/band.hpp"
@@ -15,6 +17,7 @@
 #include "io/columns.hpp"
 #include "io/csv.hpp"
 #include "measure/bed.hpp"
+#include "pfv/tessellation.hpp"
 #include "pfv/types.hpp"
 
 namespace fluidize::measure {
@@ -27,6 +30,34 @@ double seconds_since(Clock::time_point t0) {
 }
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Runs a() and b() at once on two threads when `parallel`, else one after the other; an
+/// exception of either is thrown here once both have ended.
+template <typename A, typename B>
+void both(bool parallel, A& a, B& b) {
+  std::exception_ptr ea, eb;
+  auto run = [](auto& f, std::exception_ptr& e) {
+    try {
+      f();
+    } catch (...) {
+      e = std::current_exception();
+    }
+  };
+  if (!parallel) {
+    run(a, ea);
+    if (!ea) run(b, eb);
+  } else {
+#pragma omp parallel sections num_threads(2)
+    {
+#pragma omp section
+      run(a, ea);
+#pragma omp section
+      run(b, eb);
+    }
+  }
+  if (ea) std::rethrow_exception(ea);
+  if (eb) std::rethrow_exception(eb);
+}
 
 double wrap_unit(double v) { return v - std::round(v); }
 
@@ -91,49 +122,112 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
   const double D = s.diameter > 0 ? s.diameter : mean_diameter(s.radius);
   const double H = m.height;
 
-  // --- particles ----------------------------------------------------------------------------
+  // --- particles and maps ---------------------------------------------------------------------
+  // The power cells (CGAL, one thread) and the maps that do not need them run at once when
+  // threads >= 2: task 1 builds the cells; task 2 the grid, the weights of the three point sets
+  // (particles, half-branches, pores) and the maps of volume, stress, velocity and pressure.
+  // Then the maps that weight by the cells (Laguerre porosity, the instantaneous mean stress)
+  // on `threads`. Every value is computed by the same operations in the same order whatever
+  // the split (CoarseGrainer's maps are the same for any thread count), so the maps do not
+  // depend on it.
   const auto t0 = Clock::now();
   const ContactArrays contacts{s.contact_i, s.contact_j, s.contact_force, s.contact_point};
-  m.particles = particle_fields(s.position, s.radius, contacts, l, depth, s.top, p.ghost_band, s.periodic_x, s.periodic_z);
-  m.cells_s = seconds_since(t0);
-  const auto& pf = m.particles;
-
-  // --- maps -----------------------------------------------------------------------------------
-  const auto t1 = Clock::now();
-  m.grid = make_grid(l, depth, pf.top, p.grid_spacing * D, s.periodic_x);
+  const double top = pfv::power_cells_top(s.position, s.radius, pfv::FlowBox{l, depth, s.top, s.periodic_x, s.periodic_z});
+  m.grid = make_grid(l, depth, top, p.grid_spacing * D, s.periodic_x);
   const GridSpec& g = m.grid;
   const std::size_t nc = g.cells();
   const double w = p.kernel_width * D;
-  const CoarseGrainer cg(g, w, s.position, p.threads);
-  std::vector<double> vol(n), mass(n), por(n), vel_in(n * 3);
+  const bool overlap = p.threads >= 2;
+  const int map_threads = overlap ? 1 : p.threads;  // task 2's maps, beside task 1
+  std::optional<CoarseGrainer> cg;
+  std::vector<double> vol(n), mass(n), vel_in(n * 3), solid_cg, dens(nc * 4, 0.0), vel;
   const bool averaged = s.velocity_window_s > 0 && s.mean_velocity.size() == n && s.mean_speed.size() == n;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double r = s.radius[i];
-    vol[i] = 4.0 / 3.0 * kPi * r * r * r;
-    mass[i] = vol[i];  // one density: mass weights are volume weights
-    por[i] = pf.porosity[i];
-    const Vec3 v = averaged ? s.mean_velocity[i] : s.velocity[i];
-    vel_in[i * 3 + 0] = v.x;
-    vel_in[i * 3 + 1] = v.y;
-    vel_in[i * 3 + 2] = averaged ? s.mean_speed[i] : norm(s.velocity[i]);
+  const bool disc = s.shape == "disc";
+
+  // pore pressure, and the closed form at the pore centres (same weights: the comparison is not
+  // biased by the smoothing of the steep field near the inlet)
+  m.band = s.shape == "band" && s.width > 0;
+  const double astar = std::clamp(s.width / l, 1e-6, 1.0);
+  const double aspect = std::clamp(H / l, 0.02, 50.0);
+  const std::size_t np = s.pores();
+  analytic::Band unit{};
+  if (m.band) {
+    unit = analytic::make_band(astar, aspect, 1.0, "snapshot");
+    m.analytic_qk = std::max(0.0, s.qk_pfv_star);
+    m.p_inlet_analytic = m.analytic_qk * analytic::band_inlet_pressure(unit);
   }
-  const std::vector<double> solid_cg = cg.density(vol, 1);
-  // stress: the contact moments along their half-branches (particles.hpp)
-  const BranchMoments bm = branch_moments(s.position, contacts, s.periodic_x ? l : 0.0, s.periodic_z ? depth : 0.0);
-  std::vector<double> mom(bm.point.size() * 4);
-  for (std::size_t k = 0; k < bm.point.size(); ++k) {
-    const Sym3& M = bm.moment[k];
-    mom[k * 4 + 0] = M.xx;
-    mom[k * 4 + 1] = M.yy;
-    mom[k * 4 + 2] = M.zz;
-    mom[k * 4 + 3] = M.xy;
-  }
-  std::vector<double> dens(nc * 4, 0.0);
-  if (!bm.point.empty()) {
-    dens = CoarseGrainer(g, w, bm.point, p.threads).density(mom, 4);
-  }
-  const std::vector<double> lag = cg.ratio(pf.cell_volume, por, 1, 1.0);
-  const std::vector<double> vel = cg.ratio(mass, vel_in, 3, 0.0);
+  std::vector<double> pore_fields;
+  auto cells_task = [&] {
+    const auto tc = Clock::now();
+    m.particles = particle_fields(s.position, s.radius, contacts, l, depth, s.top, p.ghost_band, s.periodic_x, s.periodic_z);
+    m.cells_s = seconds_since(tc);
+  };
+  auto maps_task = [&] {
+    cg.emplace(g, w, s.position, map_threads);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = s.radius[i];
+      vol[i] = 4.0 / 3.0 * kPi * r * r * r;
+      mass[i] = vol[i];  // one density: mass weights are volume weights
+      const Vec3 v = averaged ? s.mean_velocity[i] : s.velocity[i];
+      vel_in[i * 3 + 0] = v.x;
+      vel_in[i * 3 + 1] = v.y;
+      vel_in[i * 3 + 2] = averaged ? s.mean_speed[i] : norm(s.velocity[i]);
+    }
+    solid_cg = cg->density(vol, 1);
+    // stress: the contact moments along their half-branches (particles.hpp)
+    const BranchMoments bm = branch_moments(s.position, contacts, s.periodic_x ? l : 0.0, s.periodic_z ? depth : 0.0);
+    std::vector<double> mom(bm.point.size() * 4);
+    for (std::size_t k = 0; k < bm.point.size(); ++k) {
+      const Sym3& M = bm.moment[k];
+      mom[k * 4 + 0] = M.xx;
+      mom[k * 4 + 1] = M.yy;
+      mom[k * 4 + 2] = M.zz;
+      mom[k * 4 + 3] = M.xy;
+    }
+    if (!bm.point.empty()) dens = CoarseGrainer(g, w, bm.point, map_threads).density(mom, 4);
+    vel = cg->ratio(mass, vel_in, 3, 0.0);
+    // the closed form at the pores: bilinear interpolation in a tensor table (kTableX x kTableY
+    // nodes over x* in [-1/2, 1/2), y* in [0, 1], separable evaluation): within 1e-3 of the inlet
+    // pressure everywhere (measured against point evaluations), 20 ms instead of 0.1 s
+    std::vector<double> pw(s.pore_volume), pv(np * 2, 0.0), table;
+    constexpr int kTableX = 256, kTableY = 128;
+    if (m.band && m.analytic_qk > 0) {
+      std::vector<double> tx(kTableX), ty(kTableY + 1);
+      for (int i = 0; i < kTableX; ++i) tx[static_cast<std::size_t>(i)] = -0.5 + static_cast<double>(i) / kTableX;
+      for (int j = 0; j <= kTableY; ++j) ty[static_cast<std::size_t>(j)] = static_cast<double>(j) / kTableY;
+      table = analytic::band_pressure_grid(unit, tx, ty);
+    }
+    auto analytic_at = [&](double xs, double ys) {
+      const double fx = (xs + 0.5) * kTableX, fy = ys * kTableY;
+      const int i = std::clamp(static_cast<int>(std::floor(fx)), 0, kTableX - 1);
+      const int j = std::clamp(static_cast<int>(std::floor(fy)), 0, kTableY - 1);
+      const double u = fx - i, v = fy - j;
+      const auto at = [&](int a, int b) { return table[static_cast<std::size_t>(b) * kTableX + static_cast<std::size_t>(a % kTableX)]; };
+      return (1 - u) * (1 - v) * at(i, j) + u * (1 - v) * at(i + 1, j) + (1 - u) * v * at(i, j + 1) + u * v * at(i + 1, j + 1);
+    };
+    for (std::size_t k = 0; k < np; ++k) {
+      pv[2 * k] = s.sigma0 > 0 ? s.pore_pressure[k] / s.sigma0 : 0.0;
+      if (!table.empty()) {
+        const double xs = wrap_unit((s.pore_center[k].x - s.x0) / l);
+        const double ys = std::clamp(s.pore_center[k].y / H, 0.0, 1.0);
+        pv[2 * k + 1] = m.analytic_qk * analytic_at(xs, ys);
+      }
+    }
+    if (np > 0) {
+      pore_fields = CoarseGrainer(g, w, s.pore_center, map_threads).ratio(pw, pv, 2, 0.0);
+    } else {
+      pore_fields.assign(2 * nc, 0.0);
+    }
+  };
+  both(overlap, cells_task, maps_task);
+  const auto& pf = m.particles;
+  if (!(std::abs(pf.top - top) <= 0.0))
+    throw std::logic_error("measure_level: the grid's top is not the power cells' top plane");
+
+  std::vector<double> por(n);
+  for (std::size_t i = 0; i < n; ++i) por[i] = pf.porosity[i];
+  if (overlap) cg->set_threads(p.threads);
+  const std::vector<double> lag = cg->ratio(pf.cell_volume, por, 1, 1.0);
   auto slice = [&](const std::vector<double>& a, std::size_t f) {
     return std::vector<double>(a.begin() + static_cast<std::ptrdiff_t>(f * nc),
                                a.begin() + static_cast<std::ptrdiff_t>((f + 1) * nc));
@@ -149,12 +243,11 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
   std::vector<double> myy(n);
   const bool mean_m = s.mean_moment_diag.size() == n;
   for (std::size_t i = 0; i < n; ++i) myy[i] = mean_m ? s.mean_moment_diag[i].y : pf.moment[i].yy;
-  const std::vector<double> syy_mean = cg.density(myy, 1);
+  const std::vector<double> syy_mean = cg->density(myy, 1);
   std::vector<double> sstar_mean(nc);
   for (std::size_t c = 0; c < nc; ++c) sstar_mean[c] = s.sigma0 > 0 ? syy_mean[c] / s.sigma0 : 0.0;
   for (std::size_t c = 0; c < nc; ++c) sstar[c] = s.sigma0 > 0 ? syy[c] / s.sigma0 : 0.0;
   // disc orifice: the same estimates on the vertical slab through the orifice centre z = z0
-  const bool disc = s.shape == "disc";
   std::vector<double> syy_slab, speed_slab, porosity_slab;
   if (disc) {
     const std::vector<double> zw = slab_weights(s.position, s.z0, w, depth, s.periodic_z);
@@ -164,58 +257,10 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
       b[i] = vol[i] * zw[i];
       sp[i] = vel_in[i * 3 + 2];
     }
-    syy_slab = cg.density(a, 1);
-    porosity_slab = cg.density(b, 1);
+    syy_slab = cg->density(a, 1);
+    porosity_slab = cg->density(b, 1);
     for (double& x : porosity_slab) x = 1.0 - x;
-    speed_slab = cg.ratio(b, sp, 1, 0.0);  // mass (volume) weights times the slab factor
-  }
-
-  // pore pressure, and the closed form at the pore centres (same weights: the comparison is not
-  // biased by the smoothing of the steep field near the inlet)
-  m.band = s.shape == "band" && s.width > 0;
-  const double astar = std::clamp(s.width / l, 1e-6, 1.0);
-  const double aspect = std::clamp(H / l, 0.02, 50.0);
-  const std::size_t np = s.pores();
-  std::vector<double> pw(s.pore_volume), pv(np * 2, 0.0);
-  analytic::Band unit{};
-  if (m.band) {
-    unit = analytic::make_band(astar, aspect, 1.0, "snapshot");
-    m.analytic_qk = std::max(0.0, s.qk_pfv_star);
-    m.p_inlet_analytic = m.analytic_qk * analytic::band_inlet_pressure(unit);
-  }
-  // the closed form at the pores: bilinear interpolation in a tensor table (kTableX x kTableY
-  // nodes over x* in [-1/2, 1/2), y* in [0, 1], separable evaluation): within 1e-3 of the inlet
-  // pressure everywhere (measured against point evaluations), 20 ms instead of 0.1 s
-  std::vector<double> table;
-  constexpr int kTableX = 256, kTableY = 128;
-  if (m.band && m.analytic_qk > 0) {
-    std::vector<double> tx(kTableX), ty(kTableY + 1);
-    for (int i = 0; i < kTableX; ++i) tx[static_cast<std::size_t>(i)] = -0.5 + static_cast<double>(i) / kTableX;
-    for (int j = 0; j <= kTableY; ++j) ty[static_cast<std::size_t>(j)] = static_cast<double>(j) / kTableY;
-    table = analytic::band_pressure_grid(unit, tx, ty);
-  }
-  auto analytic_at = [&](double xs, double ys) {
-    const double fx = (xs + 0.5) * kTableX, fy = ys * kTableY;
-    const int i = std::clamp(static_cast<int>(std::floor(fx)), 0, kTableX - 1);
-    const int j = std::clamp(static_cast<int>(std::floor(fy)), 0, kTableY - 1);
-    const double u = fx - i, v = fy - j;
-    const auto at = [&](int a, int b) { return table[static_cast<std::size_t>(b) * kTableX + static_cast<std::size_t>(a % kTableX)]; };
-    return (1 - u) * (1 - v) * at(i, j) + u * (1 - v) * at(i + 1, j) + (1 - u) * v * at(i, j + 1) + u * v * at(i + 1, j + 1);
-  };
-  for (std::size_t k = 0; k < np; ++k) {
-    pv[2 * k] = s.sigma0 > 0 ? s.pore_pressure[k] / s.sigma0 : 0.0;
-    if (!table.empty()) {
-      const double xs = wrap_unit((s.pore_center[k].x - s.x0) / l);
-      const double ys = std::clamp(s.pore_center[k].y / H, 0.0, 1.0);
-      pv[2 * k + 1] = m.analytic_qk * analytic_at(xs, ys);
-    }
-  }
-  std::vector<double> pore_fields;
-  if (np > 0) {
-    const CoarseGrainer cgp(g, w, s.pore_center, p.threads);
-    pore_fields = cgp.ratio(pw, pv, 2, 0.0);
-  } else {
-    pore_fields.assign(2 * nc, 0.0);
+    speed_slab = cg->ratio(b, sp, 1, 0.0);  // mass (volume) weights times the slab factor
   }
   std::vector<double> pstar = slice(pore_fields, 0), pan = slice(pore_fields, 1);
   std::vector<double> pressure(nc);
@@ -333,7 +378,7 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
     m.cavity_analytic = analytic::band_cavity_height(analytic::make_band(astar, aspect, m.analytic_qk, "snapshot"));
     m.cavity_analytic_k0 = analytic::band_cavity_height(analytic::make_band(astar, aspect, qk0, "snapshot"));
   }
-  m.grid_s = seconds_since(t1);
+  m.grid_s = std::max(0.0, seconds_since(t0) - m.cells_s);  // the rest of the wall time
 
   // --- scalars ------------------------------------------------------------------------------------
   const double rw = s.region_width > 0 ? std::min(s.region_width, l) : std::min(std::max(s.width, D), l);

@@ -123,6 +123,13 @@ FlagSum apex_flags(const std::array<Row, 3>& r) {
 
 }  // namespace
 
+double power_cells_top(std::span<const Vec3> centers, std::span<const double> radii, const FlowBox& box) {
+  if (box.top > 0) return box.top;
+  double top = 0.0;  // the wrap of x and z leaves y as it is
+  for (std::size_t i = 0; i < centers.size() && i < radii.size(); ++i) top = std::max(top, centers[i].y + radii[i]);
+  return top;
+}
+
 PowerCells power_cells(std::span<const Vec3> centers, std::span<const double> radii,
                        const FlowBox& box, double ghost_band) {
   if (centers.size() != radii.size())
@@ -133,7 +140,7 @@ PowerCells power_cells(std::span<const Vec3> centers, std::span<const double> ra
   if (!(ghost_band >= 1.0)) throw std::invalid_argument("pfv::power_cells: ghost_band must be >= 1");
   const double lx = box.period_x, lz = box.period_z;
   std::vector<Vec3> wrapped(centers.begin(), centers.end());
-  double top = 0.0, dmax = 0.0;
+  double dmax = 0.0;
   for (std::size_t i = 0; i < wrapped.size(); ++i) {
     Vec3& c = wrapped[i];
     if (box.periodic_x) {
@@ -149,11 +156,10 @@ PowerCells power_cells(std::span<const Vec3> centers, std::span<const double> ra
       throw std::invalid_argument("pfv::power_cells: a sphere centre is outside the walls z = 0, s");
     }
     if (!(radii[i] > 0)) throw std::invalid_argument("pfv::power_cells: radius <= 0");
-    top = std::max(top, c.y + radii[i]);
     dmax = std::max(dmax, 2 * radii[i]);
   }
   PowerCells out;
-  out.top = box.top > 0 ? box.top : top;
+  out.top = power_cells_top(centers, radii, box);
   const auto t0 = Clock::now();
   detail::Triangulator tri;
   detail::Mesh mesh;

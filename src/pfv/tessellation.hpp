@@ -63,4 +63,8 @@ struct PowerCells {
 PowerCells power_cells(std::span<const Vec3> centers, std::span<const double> radii,
                        const FlowBox& box, double ghost_band = 2.5);
 
+/// The top plane power_cells() uses: box.top when > 0, else max(y + r) over the spheres (before
+/// any work: for the callers that need it while the cells are built).
+double power_cells_top(std::span<const Vec3> centers, std::span<const double> radii, const FlowBox& box);
+
 }  // namespace fluidize::pfv

@@ -2,6 +2,8 @@
 // and the statics of settled layers.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -63,6 +65,30 @@ TEST(LoveWeber, LeverTakesTheMinimumImage) {
   const std::vector<Vec3> f = {{1.0, 0.0, 0.0}}, pt = {{0.999 - 1.0 + 1.0, 0.5, 0.5}};  // x_c = 0.999
   const auto m = stress_moments(x, {i, j, f, pt}, 1.0, 1.0);
   EXPECT_NEAR(m[0].xx, 0.002, 1e-12) << "lever -0.002 across x = 0: M_xx = -(1)(-0.002)";
+}
+
+TEST(CoarseGrain, ErfBatchIsWithinTwoUlpOfStdErfAndIndependentOfItsPlace) {
+  // the weights' erf (coarse.hpp erf_batch): every argument in [-6, 6] in steps of 1e-4, the
+  // tails and signed zero; against std::erf (correctly rounded within 1 ulp by glibc's own
+  // bound), and each value the same in a batch of 1 as in the long batch
+  std::vector<double> x;
+  for (int k = -60000; k <= 60000; ++k) x.push_back(k * 1e-4);
+  for (double v : {-0.0, 1e-300, -1e-300, 7.0, -7.0, 30.0, -30.0}) x.push_back(v);
+  std::vector<double> y(x.size());
+  erf_batch(x.data(), y.data(), x.size());
+  auto ulps = [](double a, double b) {
+    return std::abs(a - b) / std::max(std::numeric_limits<double>::denorm_min(),
+                                       std::abs(std::nextafter(b, 2.0 * b + 1.0) - b));
+  };
+  double worst = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    worst = std::max(worst, ulps(y[i], std::erf(x[i])));
+    double one = 0.0;
+    erf_batch(&x[i], &one, 1);
+    ASSERT_EQ(one, y[i]) << "erf_batch(x) alone = within a batch, x = " << x[i];
+  }
+  EXPECT_LE(worst, 2.0) << "erf_batch within 2 ulp of std::erf";
+  EXPECT_EQ(y[60000], 0.0) << "erf(0) = 0";
 }
 
 TEST(CoarseGrain, SolidFractionIntegratesToTheSolidVolume) {
@@ -502,6 +528,55 @@ TEST(LevelMeasures, SlotAgainstItsReferenceReadsTheWholeDepth) {
   ASSERT_TRUE(still.has_reference);
   EXPECT_EQ(still.zone.regime, Regime::static_expansion) << "the static layer against itself: ratio 1 everywhere";
   EXPECT_EQ(still.zone.cavity_height, 0.0) << "static layer: H_c = 0 (sigma'_yy criterion)";
+}
+
+TEST(LevelMeasures, OneTwoAndThreeThreadsGiveTheSameMapsBitForBit) {
+  // measure_level on two or more threads builds the power cells and the maps that do not need
+  // them at once (level.cpp): every map and scalar must equal the one-thread reading exactly.
+  // The static layer as a band orifice with pores (centres on a lattice through the layer,
+  // pressure falling linearly with height) and a closed form (q*_k > 0), so that every map is made.
+  Packing p = io::read_packing(std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/experiment/smoke_packing.csv");
+  dem::SystemConfig sc = testing::settle_config();
+  sc.boundaries.periodic_x = sc.boundaries.periodic_z = false;
+  dem::System sys(p, sc);
+  sys.run(1000);
+  io::Snapshot s = disc_snapshot(sys, 0.014);
+  s.shape = "band";
+  s.qk_pfv_star = 0.3;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 10; ++j)
+      for (int k = 0; k < 6; ++k) {
+        const Vec3 c{(i + 0.5) / 12 * s.period_x, (j + 0.5) / 10 * s.top, (k + 0.5) / 6 * s.period_z};
+        s.pore_center.push_back(c);
+        s.pore_volume.push_back(1e-7 * (1 + (i + j + k) % 3));
+        s.pore_pressure.push_back(s.sigma0 * (1.0 - c.y / s.top));
+        s.pore_kind.push_back(0);
+      }
+  MeasureParams mp;
+  mp.kernel_width = 0.5;
+  mp.threads = 1;
+  const LevelMeasures ref1 = measure_level(s, nullptr, mp);
+  const Reference ref = reference_of(ref1);
+  const LevelMeasures one = measure_level(s, &ref, mp);
+  ASSERT_GE(one.fields.size(), 15u) << "the band reading makes every map";
+  for (int t : {2, 3}) {
+    mp.threads = t;
+    const LevelMeasures m = measure_level(s, &ref, mp);
+    ASSERT_EQ(m.fields.size(), one.fields.size());
+    for (std::size_t f = 0; f < one.fields.size(); ++f) {
+      ASSERT_EQ(m.fields[f].name, one.fields[f].name);
+      ASSERT_EQ(m.fields[f].values.size(), one.fields[f].values.size());
+      for (std::size_t c = 0; c < one.fields[f].values.size(); ++c)
+        ASSERT_EQ(m.fields[f].values[c], one.fields[f].values[c])
+            << "map " << one.fields[f].name << " on " << t << " threads = on one thread, bit for bit, cell " << c;
+    }
+    for (std::size_t i = 0; i < one.particles.porosity.size(); ++i)
+      ASSERT_EQ(m.particles.porosity[i], one.particles.porosity[i]) << "Laguerre porosity of particle " << i;
+    EXPECT_EQ(m.porosity_laguerre, one.porosity_laguerre);
+    EXPECT_EQ(m.zone.cavity_height, one.zone.cavity_height);
+    EXPECT_EQ(m.p_error_far_mean, one.p_error_far_mean);
+    EXPECT_EQ(m.grid.ny, one.grid.ny) << "the grid's top is the power cells' top plane";
+  }
 }
 
 }  // namespace
