@@ -126,16 +126,19 @@ void RunMeasures::on_series(SeriesRecord& r) {
   const auto t0 = Clock::now();
   const auto vel = granular_.velocities();
   // the contact stress moments of this sample
-  const std::vector<dem::ContactForce> cs = granular_.system().contacts();
-  std::vector<std::int32_t> ci(cs.size()), cj(cs.size());
-  std::vector<Vec3> cf(cs.size()), cp(cs.size());
+  std::vector<dem::ContactForce>& cs = sample_contacts_;
+  granular_.system().contacts(cs);
+  sample_i_.resize(cs.size());
+  sample_j_.resize(cs.size());
+  sample_force_.resize(cs.size());
+  sample_point_.resize(cs.size());
   for (std::size_t k = 0; k < cs.size(); ++k) {
-    ci[k] = cs[k].i;
-    cj[k] = cs[k].j;
-    cf[k] = cs[k].force;
-    cp[k] = cs[k].point;
+    sample_i_[k] = cs[k].i;
+    sample_j_[k] = cs[k].j;
+    sample_force_[k] = cs[k].force;
+    sample_point_[k] = cs[k].point;
   }
-  const auto mom = measure::stress_moments(granular_.positions(), {ci, cj, cf, cp},
+  const auto mom = measure::stress_moments(granular_.positions(), {sample_i_, sample_j_, sample_force_, sample_point_},
                                            granular_.periodic_x() ? granular_.period_x() : 0.0,
                                            granular_.periodic_z() ? granular_.period_z() : 0.0);
   if (mean_v_.size() != vel.size()) {

@@ -78,6 +78,11 @@ class RunMeasures {
   std::unique_ptr<measure::SummaryWriter> summary_;
   measure::LevelMeasures last_;
   double cavity_q_ = 0.0, chimney_q_ = 0.0, seconds_ = 0.0;
+  // on_series' contact arrays, kept between samples (1784 samples of 15k contacts in the paper
+  // cycle: no fresh allocation and copy per sample)
+  std::vector<dem::ContactForce> sample_contacts_;
+  std::vector<std::int32_t> sample_i_, sample_j_;
+  std::vector<Vec3> sample_force_, sample_point_;
 };
 
 }  // namespace fluidize::coupling
