@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -480,28 +481,42 @@ void FlowSolver::compute_forces() {
   const auto t0 = Clock::now();
   const double c0 = cpu_now();
   const auto& g = m.geo;
-  // Spheres in two halves (on two threads when allowed); each sphere's sum runs in the same
-  // order whatever the thread count.
+  // Spheres in chunks claimed by the threads as they come (on two threads when allowed): the
+  // calling thread starts at once, while the other is still waking (a passive wait: tens of us on
+  // this VM), and neither waits for a fixed half of the other. Each sphere's sum runs in the same
+  // order whoever computes it, so the forces do not depend on the thread count.
   const std::size_t ns = m.nspheres;
-  auto half = [&](int h) {
-    const std::size_t lo = h == 0 ? 0 : ns / 2, hi = h == 0 ? ns / 2 : ns;
+  constexpr std::size_t kChunk = 128;
+  const std::size_t chunks = (ns + kChunk - 1) / kChunk;
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
     const double* p = m.pressure.data();
-    for (std::size_t s = lo; s < hi; ++s) {
-      const auto b = static_cast<std::size_t>(m.fop_ptr[s]), e = static_cast<std::size_t>(m.fop_ptr[s + 1]);
-      double a[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-      if (b < e) {
-        const double ref = p[m.fop_pore[b]];
-        for (std::size_t q = b; q < e; ++q) {
-          const double d = p[m.fop_pore[q]] - ref;
-          const auto& c = m.fop_coef[q];
-          for (int k = 0; k < 6; ++k) a[k] += d * c[static_cast<std::size_t>(k)];
+    for (;;) {
+      const std::size_t c = next.fetch_add(1, std::memory_order_relaxed);
+      if (c >= chunks) return;
+      const std::size_t lo = c * kChunk, hi = std::min(ns, lo + kChunk);
+      for (std::size_t s = lo; s < hi; ++s) {
+        const auto b = static_cast<std::size_t>(m.fop_ptr[s]), e = static_cast<std::size_t>(m.fop_ptr[s + 1]);
+        double a[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+        if (b < e) {
+          const double ref = p[m.fop_pore[b]];
+          for (std::size_t q = b; q < e; ++q) {
+            const double d = p[m.fop_pore[q]] - ref;
+            const auto& cf = m.fop_coef[q];
+            for (int k = 0; k < 6; ++k) a[k] += d * cf[static_cast<std::size_t>(k)];
+          }
         }
+        m.force[s] = Vec3{a[0], a[1], a[2]};
+        m.torque[s] = Vec3{a[3], a[4], a[5]};
       }
-      m.force[s] = Vec3{a[0], a[1], a[2]};
-      m.torque[s] = Vec3{a[3], a[4], a[5]};
     }
   };
-  detail::two_way(m.threads() > 1, half);
+  if (m.threads() > 1 && chunks > 1) {
+#pragma omp parallel num_threads(2)
+    work();
+  } else {
+    work();
+  }
   // walls: the pressure on the faces of their pores (pushing each wall outwards), plus the
   // viscous share of the throats along them
   std::array<double, detail::kPlanes> push{};

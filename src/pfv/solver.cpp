@@ -17,6 +17,7 @@
 #include <memory>
 #include <mutex>
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <ctime>
 #include <string>
@@ -196,20 +197,23 @@ class FloatFactorSpare {
 }  // namespace
 
 /// The back-substitution's buffers in the value type T of the factor it reads: the right-hand side
-/// / solution in the factor's order, the gathered rows of one supernode, and per group of the
-/// two-way split its updates of the top rows and its scratch.
+/// / solution in the factor's order, the gathered rows of one supernode, and per thread label of
+/// the two-way schedule its updates of the top rows and of the shared chain's rows (acc: the top
+/// rows from 0, the chain's after them) and its scratch.
 template <typename T>
 struct SolveWork {
   std::vector<T> y, gather, dots;
   std::array<std::vector<T>, 2> acc, work2, dots2;
   std::array<std::vector<T>, 2> root_part;  // backward partial sums of the dense root's two row halves
-  void size(std::size_t n, std::size_t max_rows, std::size_t top_rows, bool dense_root) {
+  std::vector<T> acc_chain;                 // the shared chain's updates of the top rows
+  void size(std::size_t n, std::size_t max_rows, std::size_t top_rows, std::size_t chain_rows, bool dense_root) {
     y.assign(n, T(0));
     gather.assign(max_rows, T(0));
     dots.assign(max_rows, T(0));
     for (auto& part : root_part) part.assign(dense_root ? top_rows : 0, T(0));
+    acc_chain.assign(chain_rows > 0 ? top_rows : 0, T(0));
     for (std::size_t g = 0; g < 2; ++g) {
-      acc[g].assign(top_rows, T(0));
+      acc[g].assign(top_rows + chain_rows, T(0));
       work2[g].assign(max_rows, T(0));
       dots2[g].assign(max_rows, T(0));
     }
@@ -266,6 +270,121 @@ class PoreIndex {
   std::vector<int> rank_;
 };
 
+namespace {
+
+/// Two threads meeting between the phases of the mixed solve: each waits until the other has
+/// arrived. The waiter spins for at most kSpin (the two halves of a phase end within a few
+/// microseconds of each other), then sleeps (std::atomic::wait, a futex): a spin no longer than
+/// that costs a loaded machine little, and the passive OpenMP barrier it replaces puts the waiter
+/// to sleep and wakes it at every phase (20-50 us each on this VM, docs/benchmarks.md).
+class TeamSync {
+ public:
+  void operator()() {
+    const unsigned g = gen_.load(std::memory_order_acquire);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == 1) {
+      arrived_.store(0, std::memory_order_relaxed);
+      gen_.store(g + 1, std::memory_order_release);
+      gen_.notify_one();
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0;; ++i) {
+      if (gen_.load(std::memory_order_acquire) != g) return;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+      if ((i & 63) == 63 && std::chrono::steady_clock::now() - t0 > kSpin) break;
+    }
+    while (gen_.load(std::memory_order_acquire) == g) gen_.wait(g, std::memory_order_acquire);
+  }
+
+ private:
+  static constexpr std::chrono::microseconds kSpin{20};
+  std::atomic<unsigned> arrived_{0};
+  std::atomic<unsigned> gen_{0};
+};
+
+
+/// A count that one thread of a team raises and the other waits on (the dependencies of the
+/// two-way back-substitution): a tag (substitution << 16) + tasks done, compared modulo 2^32, so
+/// that it never needs resetting; the waiter spins for at most kSpin, then sleeps, as TeamSync.
+class Flag {
+ public:
+  static std::uint32_t tag(std::uint32_t seq, int count) {
+    return (seq << 16) + static_cast<std::uint32_t>(count);
+  }
+  void set(std::uint32_t v) {
+    v_.store(v, std::memory_order_release);
+    v_.notify_all();
+  }
+  /// Returns whether it waited longer than its spin (the other thread was away: a loaded machine).
+  bool wait_for(std::uint32_t target) const {
+    auto reached = [&](std::uint32_t v) { return static_cast<std::int32_t>(v - target) >= 0; };
+    if (reached(v_.load(std::memory_order_acquire))) return false;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0;; ++i) {
+      if (reached(v_.load(std::memory_order_acquire))) return false;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+      if ((i & 63) == 63 && std::chrono::steady_clock::now() - t0 > kSpin) break;
+    }
+    for (;;) {
+      const std::uint32_t v = v_.load(std::memory_order_acquire);
+      if (reached(v)) return true;
+      v_.wait(v, std::memory_order_acquire);
+    }
+  }
+
+ private:
+  static constexpr std::chrono::microseconds kSpin{20};
+  std::atomic<std::uint32_t> v_{0};
+};
+
+/// The flags of a team, each raised by one label only: forward tasks, dense-root blocks (see
+/// root_forward) and backward tasks done; each on its own cache line.
+struct TeamFlags {
+  struct alignas(64) Line {
+    Flag f;
+  };
+  std::array<Line, 2> fwd, root, bwd;
+  /// a wait of the dense root's blocks outlasted its spin in this substitution (see root_team)
+  alignas(64) std::atomic<bool> root_slept{false};
+};
+
+/// The most tasks a label may have in one list (the flags count them in 16 bits).
+constexpr std::size_t kMaxTasks = 30000;
+/// Columns per block of the dense root (root_forward, root_backward): a multiple of 4, as the
+/// kernels' groups of columns.
+constexpr int kRootBlock = 64;
+
+/// How the mixed solve's body runs: serially (one thread does both halves of every phase, and the
+/// master parts), or as thread `me` of a team of two (its half of every phase, then a meeting;
+/// `flags`: the team's flags for the back-substitution's dependencies).
+/// The halves and the order of every sum are the same either way.
+struct Exec {
+  int me = -1;  ///< -1: serial; 0 or 1: this thread of the team
+  TeamSync* sync = nullptr;
+  TeamFlags* flags = nullptr;
+  void meet() const {
+    if (me >= 0) (*sync)();
+  }
+  /// f(h) for this thread's halves, then (team) wait for the other thread
+  template <typename F>
+  void phase(F&& f) const {
+    if (me < 0) {
+      f(0);
+      f(1);
+    } else {
+      f(me);
+      (*sync)();
+    }
+  }
+  [[nodiscard]] bool is_master() const { return me <= 0; }
+};
+
+}  // namespace
+
 struct PressureSolver::Impl {
   cholmod_common cc{};
   cholmod_factor* L = nullptr;
@@ -292,22 +411,54 @@ struct PressureSolver::Impl {
   std::vector<int> fr_ptr, fr_col;
   std::vector<double> fr_val;
   std::vector<double> cg_b, cg_x, cg_r, cg_z, cg_d, cg_q;
-  // Two-way split of the supernodal elimination tree (see schedule()): the subtrees of group 0
-  // and of group 1 are independent; the top chain [top_begin, nsuper) depends on both.
-  std::array<std::vector<std::pair<std::size_t, std::size_t>>, 2> group;
+  // Two-way schedule of the supernodal elimination tree (see schedule()): per thread label, the
+  // tasks of the forward pass in order (whole subtrees, and at most one shared chain, the one
+  // whose subtree both labels work in) and those of the backward pass; the top chain
+  // [top_begin, nsuper) after both.
+  struct Task {
+    std::size_t lo = 0, hi = 0;  // supernodes [lo, hi)
+    bool chain = false;          // the shared chain (its owner merges the other label's updates)
+    int need = 0;                // tasks of the other label's list done before this one
+  };
+  std::array<std::vector<Task>, 2> fwd_tasks, bwd_tasks;
+  std::vector<std::pair<int, Task>> serial_fwd;  // all the tasks with their labels, in postorder
+  int chain_owner = -1;                    // label that solves the shared chain (-1: none)
+  int chain_lo = 0, chain_len = 0;         // its columns
   std::size_t top_begin = 0;
   int split = 0;                           // first column of the top chain
+  std::size_t top_rows = 0;                // columns of the top chain
   int threads = 1;                         // threads allowed to the back-substitution
   std::vector<int> pore_perm;     // factor order -> pore (pore_of[Perm[k]])
   std::vector<int> top_pores;     // pores held at p = 0
-  bool dense_root = false;                 // the top chain is one dense root (see root_solve)
+  bool dense_root = false;                 // the top chain is one dense root (see root_forward)
+  std::vector<int> root_fcut, root_bcut;   // per column block of the dense root (see root_cuts)
+  std::unique_ptr<TeamFlags> flags = std::make_unique<TeamFlags>();
+  std::uint32_t seq = 0;                   // substitutions started (the flags' tags)
+  // The dense root on both threads of a team (root_forward: two flags per column block each way)
+  // or on the first alone while the other waits at a meeting: the same arithmetic. On a loaded
+  // machine the other thread is often away, and every block would wait for it: after a
+  // substitution in which a root wait outlasted its spin, the next kRootAloneSolves solves run
+  // the root alone, then both are tried again. Only the work depends on it.
+  static constexpr int kRootAloneSolves = 64;
+  int root_alone_left = 0;
+  bool root_team = true;                   // this solve's choice (read by both threads)
+  [[nodiscard]] bool team_ok() const { return threads > 1 && !fwd_tasks[0].empty() && !fwd_tasks[1].empty(); }
   void schedule();
-  // w.y := (L L^T)^-1 w.y in the factor's order with the factor values lx (double or float), and
-  // p[pore] from it when p is not null
+  // w.y := (L L^T)^-1 w.y in the factor's order with the factor values lx (double or float), the
+  // right-hand side put in by init(k0, k1) (entries [k0, k1) of w.y, called once for every
+  // column, before any update of it), and p[pore] from the result when p is not null. On a team
+  // (ex.me >= 0) each thread runs its label's tasks; serially the same tasks in an order that
+  // meets their dependencies: the same arithmetic either way.
+  template <typename T, typename Init>
+  void substitute(const Exec& ex, std::uint32_t tag_seq, SolveWork<T>& w, const T* lx, const T* idiag, double* p,
+                  Init&& init);
+  template <typename T, typename Init>
+  void root_forward(int me, std::uint32_t tag_seq, SolveWork<T>& w, const T* lx, const T* idiag, Init&& init);
   template <typename T>
-  void back_substitute(SolveWork<T>& w, const T* lx, const T* idiag, double* p);
-  template <typename T>
-  void root_solve(SolveWork<T>& w, const T* lx, const T* idiag, double* p);
+  void root_backward(int me, std::uint32_t tag_seq, SolveWork<T>& w, const T* lx, const T* idiag, double* p);
+  // body(ex) on a team of two threads when team_ok(), else serially
+  template <typename Body>
+  void run(Body&& body);
   void make_single_copy();
   void mixed_solve(const std::vector<double>& source, const std::vector<double>& rate, std::vector<double>& p,
                    SolveHints hints);
@@ -826,14 +977,15 @@ template <typename T>
 /// Forward substitution L y = y over the supernodes [begin, end) of CHOLMOD's supernodal factor
 /// P A P^T = L L^T, in the factor's (permuted) order: per supernode the dense diagonal triangle,
 /// then the rows below it as one column-major block. Updates of rows >= `split` are added to
-/// `acc` (indexed from `split`) instead of y, so that two independent subtrees can run at once.
+/// `acc` (indexed from `split`) instead of y, and those of rows in [chain_lo, chain_lo + chain_len)
+/// to acc[top_rows + row - chain_lo], so that two independent subtrees can run at once.
 /// `work` is scratch of the largest supernode's row count. Every dense product goes four columns
 /// per pass over the rows, in loops the compiler vectorizes, instead of one BLAS call (dtrsv +
 /// dgemv) per supernode as in cholmod_solve2: 2x faster on the paper packing (docs/pfv.md).
 template <typename T>
 [[gnu::always_inline]] inline void forward_impl(const cholmod_factor& f, const T* lx, const T* inv_diag,
                                              std::size_t begin, std::size_t end, int split, T* y, T* acc,
-                                             T* work) {
+                                             T* work, int chain_lo, int chain_len, int top_rows) {
   const auto* super = static_cast<const int*>(f.super);
   const auto* pi = static_cast<const int*>(f.pi);
   const auto* px = static_cast<const int*>(f.px);
@@ -883,8 +1035,11 @@ template <typename T>
       for (int i = 0; i < nbelow; ++i) work[i] += c0[i] * y0;
     }
     for (int i = 0; i < nbelow; ++i) {
-      if (rows[i] < split) y[rows[i]] -= work[i];
-      else acc[rows[i] - split] += work[i];
+      const int r = rows[i];
+      if (r >= split) acc[r - split] += work[i];
+      else if (static_cast<unsigned>(r - chain_lo) < static_cast<unsigned>(chain_len))
+        acc[top_rows + (r - chain_lo)] += work[i];
+      else y[r] -= work[i];
     }
   }
 }
@@ -984,8 +1139,8 @@ template <typename T>
 #define FLUIDIZE_KERNELS(T)                                                                              \
   __attribute__((target_clones("default", "arch=x86-64-v3"))) void forward_supernodes(                 \
       const cholmod_factor& f, const T* lx, const T* inv_diag, std::size_t begin, std::size_t end,     \
-      int split, T* y, T* acc, T* work) {                                                               \
-    forward_impl(f, lx, inv_diag, begin, end, split, y, acc, work);                                     \
+      int split, T* y, T* acc, T* work, int chain_lo, int chain_len, int top_rows) {                    \
+    forward_impl(f, lx, inv_diag, begin, end, split, y, acc, work, chain_lo, chain_len, top_rows);      \
   }                                                                                                     \
   __attribute__((target_clones("default", "arch=x86-64-v3"))) void backward_supernodes(                \
       const cholmod_factor& f, const T* lx, const T* inv_diag, std::size_t begin, std::size_t end,     \
@@ -1017,8 +1172,13 @@ FLUIDIZE_KERNELS(float)
 // The supernodes come in postorder (CHOLMOD postorders the elimination tree), so every subtree
 // is a contiguous range. From the root, follow single children down to the first supernode with
 // several children: that chain is the top, [top_begin, nsuper); the subtrees of its lowest node's
-// children tile [0, top_begin) and are dealt to two groups of about equal entries (largest
-// first). A forest (several roots) has an empty top and its trees are dealt the same way.
+// children (the kids) tile [0, top_begin). A forest (several roots) has an empty top and its
+// trees are the kids. The kids are dealt to two thread labels, or, when that balances the
+// entries better, the largest kid is opened: its own chain (the shared chain) and the subtrees
+// below it are dealt instead, the chain to the label that then finishes last the latest (it
+// waits, forward, for the other label's subtrees below it; backward, that label's subtrees below
+// it wait for it). On the paper packing the kids hold 1.53 M, 0.68 M and 0.62 M entries: dealt
+// whole, 1.53 M against 1.30 M; with the first opened, 1.42 M against 1.41 M.
 void PressureSolver::Impl::schedule() {
   const auto ns = static_cast<std::size_t>(L->nsuper);
   const auto* super = static_cast<const int*>(L->super);
@@ -1026,17 +1186,16 @@ void PressureSolver::Impl::schedule() {
   const auto* ls = static_cast<const int*>(L->s);
   const std::size_t n = pore_of.size();
   std::vector<int> col_super(n), parent(ns, -1), nchild(ns, 0), first(ns);
-  std::vector<double> subtree(ns, 0.0);
+  std::vector<double> subtree(ns, 0.0), own(ns, 0.0);
   for (std::size_t sn = 0; sn < ns; ++sn)
     for (int k = super[sn]; k < super[sn + 1]; ++k) col_super[static_cast<std::size_t>(k)] = static_cast<int>(sn);
-  double total = 0.0;
   for (std::size_t sn = 0; sn < ns; ++sn) {
     const int ncol = super[sn + 1] - super[sn];
     const int nrow = pi[sn + 1] - pi[sn];
     if (nrow > ncol) parent[sn] = col_super[static_cast<std::size_t>(ls[pi[sn] + ncol])];
     first[sn] = static_cast<int>(sn);
-    subtree[sn] += static_cast<double>(ncol) * nrow;
-    total += static_cast<double>(ncol) * nrow;
+    own[sn] = static_cast<double>(ncol) * nrow;
+    subtree[sn] += own[sn];
   }
   for (std::size_t sn = 0; sn < ns; ++sn) {
     const int p = parent[sn];
@@ -1047,42 +1206,223 @@ void PressureSolver::Impl::schedule() {
     subtree[up] += subtree[sn];
     first[up] = std::min(first[up], first[sn]);
   }
+  // the lowest node of the single-child chain from sn down (postorder: a single child sits just
+  // before its parent), and the children of a node
+  auto chain_low = [&](std::size_t sn) {
+    while (nchild[sn] == 1) --sn;
+    return sn;
+  };
+  auto children = [&](std::size_t low) {
+    std::vector<std::size_t> out;
+    for (auto sn = static_cast<std::size_t>(first[low]); sn < low; ++sn)
+      if (parent[sn] == static_cast<int>(low)) out.push_back(sn);
+    return out;
+  };
   std::vector<std::size_t> roots, kids;
   for (std::size_t sn = 0; sn < ns; ++sn)
     if (parent[sn] < 0) roots.push_back(sn);
   if (roots.size() == 1) {
-    std::size_t low = roots[0];
-    while (nchild[low] == 1) --low;  // postorder: a single child sits just before its parent
+    const std::size_t low = chain_low(roots[0]);
     top_begin = low;
-    for (std::size_t sn = 0; sn < low; ++sn)
-      if (parent[sn] == static_cast<int>(low)) kids.push_back(sn);
+    kids = children(low);
   } else {
     top_begin = ns;
     kids = roots;
   }
-  std::sort(kids.begin(), kids.end(), [&](std::size_t a, std::size_t b) { return subtree[a] > subtree[b]; });
-  double load[2] = {0.0, 0.0};
-  group[0].clear();
-  group[1].clear();
-  for (std::size_t c : kids) {
-    const int g = load[0] <= load[1] ? 0 : 1;
-    group[static_cast<std::size_t>(g)].emplace_back(static_cast<std::size_t>(first[c]), c + 1);
-    load[g] += subtree[c];
+  // The items to deal: whole subtrees [first, c + 1) with their entries; `below`: inside the
+  // opened kid (under the shared chain).
+  struct Item {
+    std::size_t lo, hi;
+    double w;
+    bool below;
+  };
+  // the best split of `items` into two labels, with a chain of weight cw (0: none) given to
+  // label `owner`: each label's forward and backward finishing times (see above), summed over
+  // both passes; exhaustive over the subsets up to 14 items (a few thousand cases), else largest
+  // first to the label that would finish first
+  struct Deal {
+    double cost = std::numeric_limits<double>::infinity();
+    std::vector<int> label;
+  };
+  auto deal = [&](const std::vector<Item>& items, double cw, int owner) {
+    // items in postorder, as each label runs them
+    auto cost_of = [&](const std::vector<int>& lab) {
+      double load[2] = {0.0, 0.0};
+      for (std::size_t i = 0; i < items.size(); ++i) load[lab[i]] += items[i].w;
+      if (cw <= 0.0) return std::max(load[0], load[1]) * 2.0;
+      const int o = owner, q = 1 - owner;
+      double t = 0.0, below_done = 0.0;  // forward: label q's last subtree below the chain done
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        if (lab[i] != q) continue;
+        t += items[i].w;
+        if (items[i].below) below_done = t;
+      }
+      const double fwd = std::max(std::max(load[o], below_done) + cw, load[q]);
+      t = 0.0;  // backward: label q's subtrees below the chain after the chain
+      for (std::size_t i = items.size(); i-- > 0;) {
+        if (lab[i] != q) continue;
+        if (items[i].below) t = std::max(t, cw);
+        t += items[i].w;
+      }
+      const double bwd = std::max(cw + load[o], t);
+      return fwd + bwd;
+    };
+    Deal best;
+    const std::size_t m = items.size();
+    if (m <= 14) {
+      std::vector<int> lab(m);
+      for (std::uint32_t mask = 0; mask < (1U << m); ++mask) {
+        for (std::size_t i = 0; i < m; ++i) lab[i] = static_cast<int>((mask >> i) & 1U);
+        const double c = cost_of(lab);
+        if (c < best.cost) {
+          best.cost = c;
+          best.label = lab;
+        }
+      }
+    } else {
+      std::vector<std::size_t> order(m);
+      for (std::size_t i = 0; i < m; ++i) order[i] = i;
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return items[a].w > items[b].w; });
+      double load[2] = {cw > 0.0 && owner == 0 ? cw : 0.0, cw > 0.0 && owner == 1 ? cw : 0.0};
+      best.label.assign(m, 0);
+      for (std::size_t i : order) {
+        const int g = load[0] <= load[1] ? 0 : 1;
+        best.label[i] = g;
+        load[g] += items[i].w;
+      }
+      best.cost = cost_of(best.label);
+    }
+    return best;
+  };
+  std::vector<Item> whole;
+  for (std::size_t c : kids) whole.push_back({static_cast<std::size_t>(first[c]), c + 1, subtree[c], false});
+  auto by_lo = [](const Item& a, const Item& b) { return a.lo < b.lo; };
+  std::sort(whole.begin(), whole.end(), by_lo);
+  Deal plain = deal(whole, 0.0, 0);
+  // the largest kid opened (the first of the largest, for a fixed choice)
+  std::vector<Item> opened;
+  std::size_t chain_b = 0, chain_e = 0;
+  double chain_w = 0.0;
+  Deal split_deal;
+  int owner = -1;
+  if (!kids.empty()) {
+    std::size_t big = kids[0];
+    for (std::size_t c : kids)
+      if (subtree[c] > subtree[big]) big = c;
+    const std::size_t low = chain_low(big);
+    const std::vector<std::size_t> under = children(low);
+    if (!under.empty()) {
+      chain_b = low;
+      chain_e = big + 1;
+      for (std::size_t sn = chain_b; sn < chain_e; ++sn) chain_w += own[sn];
+      for (std::size_t c : kids)
+        if (c != big) opened.push_back({static_cast<std::size_t>(first[c]), c + 1, subtree[c], false});
+      for (std::size_t c : under) opened.push_back({static_cast<std::size_t>(first[c]), c + 1, subtree[c], true});
+      std::sort(opened.begin(), opened.end(), by_lo);
+      for (int o = 0; o < 2; ++o) {
+        Deal d = deal(opened, chain_w, o);
+        if (d.cost < split_deal.cost) {
+          split_deal = std::move(d);
+          owner = o;
+        }
+      }
+    }
   }
+  for (auto& l : fwd_tasks) l.clear();
+  for (auto& l : bwd_tasks) l.clear();
+  chain_owner = -1;
+  chain_lo = chain_len = 0;
+  const bool open = owner >= 0 && split_deal.cost < plain.cost;
+  const std::vector<Item>& items = open ? opened : whole;
+  const std::vector<int>& label = open ? split_deal.label : plain.label;
+  // Forward: per label its subtrees in postorder, then (owner) the chain, after the other label's
+  // subtrees below it; backward: the reverse, the other label's subtrees below the chain after the
+  // chain. Serially: all the tasks in postorder (forward; backward the reverse), the chain among
+  // them, which streams the factor in one direction (one thread: 1.06 -> 1.02 ms per solve on
+  // the paper packing, bench pfv). The same arithmetic: a label's updates of the top rows are
+  // added in its order of subtrees either way, and the chain's go to their own acc.
+  std::array<std::vector<Item>, 2> mine;
+  for (std::size_t i = 0; i < items.size(); ++i) mine[static_cast<std::size_t>(label[i])].push_back(items[i]);
+  int below_last[2] = {0, 0};  // tasks of each label up to its last one below the chain
+  for (int g = 0; g < 2; ++g) {
+    auto& l = mine[static_cast<std::size_t>(g)];
+    std::sort(l.begin(), l.end(), [](const Item& a, const Item& b) { return a.lo < b.lo; });
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      fwd_tasks[static_cast<std::size_t>(g)].push_back({l[i].lo, l[i].hi, false, 0});
+      if (l[i].below) below_last[g] = static_cast<int>(i) + 1;
+    }
+  }
+  if (open) {
+    chain_owner = owner;
+    chain_lo = super[chain_b];
+    chain_len = super[chain_e] - chain_lo;
+    fwd_tasks[static_cast<std::size_t>(owner)].push_back({chain_b, chain_e, true, below_last[1 - owner]});
+  }
+  for (int g = 0; g < 2; ++g) {
+    const auto& f = fwd_tasks[static_cast<std::size_t>(g)];
+    auto& b = bwd_tasks[static_cast<std::size_t>(g)];
+    b.clear();
+    // the owner's chain first
+    if (open && g == owner) b.push_back({chain_b, chain_e, true, 0});
+    for (std::size_t i = f.size(); i-- > 0;) {
+      if (f[i].chain) continue;
+      Task t = f[i];
+      // the other label's subtrees below the chain wait for the chain: the owner's first task
+      t.need = open && g != owner && mine[static_cast<std::size_t>(g)][i].below ? 1 : 0;
+      b.push_back(t);
+    }
+  }
+  serial_fwd.clear();
+  for (int g = 0; g < 2; ++g)
+    for (std::size_t i = 0; i < fwd_tasks[static_cast<std::size_t>(g)].size(); ++i)
+      serial_fwd.emplace_back(g, fwd_tasks[static_cast<std::size_t>(g)][i]);
+  std::sort(serial_fwd.begin(), serial_fwd.end(), [](const auto& a, const auto& b) { return a.second.lo < b.second.lo; });
   std::size_t covered = 0;
-  for (auto& gr : group) {
-    std::sort(gr.begin(), gr.end());
-    for (const auto& [b, e] : gr) covered += e - b;
+  for (const auto& l : fwd_tasks)
+    for (const Task& t : l) covered += t.hi - t.lo;
+  if (covered != top_begin) throw std::logic_error("pfv: the tasks do not tile the elimination tree");
+  if (fwd_tasks[0].size() > kMaxTasks || fwd_tasks[1].size() > kMaxTasks) {
+    // more than the flags count: one label (run serially)
+    for (auto& t : fwd_tasks[1]) fwd_tasks[0].push_back(t);
+    std::sort(fwd_tasks[0].begin(), fwd_tasks[0].end(), [](const Task& a, const Task& b) { return a.lo < b.lo; });
+    for (auto& t : fwd_tasks[0]) t.need = 0;
+    fwd_tasks[1].clear();
+    bwd_tasks[0].assign(fwd_tasks[0].rbegin(), fwd_tasks[0].rend());
+    bwd_tasks[1].clear();
+    chain_owner = -1;
+    chain_lo = chain_len = 0;
+    serial_fwd.clear();
+    for (const Task& t : fwd_tasks[0]) serial_fwd.emplace_back(0, t);
   }
-  if (covered != top_begin) throw std::logic_error("pfv: subtrees do not tile the elimination tree");
   split = top_begin < ns ? super[top_begin] : static_cast<int>(n);
-  // A top chain that is one supernode without rows below (the root separator; 692 columns on
-  // the paper packing) is solved by column blocks (root_solve).
+  top_rows = n - static_cast<std::size_t>(split);
+  // A top chain that is one supernode without rows below (the root separator; 737 columns on
+  // the paper packing) is solved by column blocks (root_forward, root_backward).
   dense_root = top_begin + 1 == ns && pi[ns] - pi[ns - 1] == super[ns] - super[ns - 1] &&
                super[ns] - super[ns - 1] >= 128;
+  root_fcut.clear();
+  root_bcut.clear();
+  if (dense_root) {
+    // Per column block [j0, j1) of the root: the forward updates of rows [j1, fcut) go to label
+    // 0 (which also solves the block's triangle), those of [fcut, nt) to label 1; backward, the
+    // sums over rows [j1, bcut) to label 0 (with the triangle), [bcut, nt) to label 1. The cut
+    // gives both about the same entries (a triangle of 64 columns is 32 rows of 64); forward it
+    // is at least the end of the next block (so that label 0 can solve that block's triangle
+    // without waiting for label 1) and never decreases (each row passes from label 1 to label 0
+    // once).
+    const int nt = static_cast<int>(top_rows);
+    int last = 0;
+    for (int j0 = 0; j0 < nt; j0 += kRootBlock) {
+      const int j1 = std::min(nt, j0 + kRootBlock);
+      const int even = std::clamp((nt + j1) / 2 - kRootBlock / 4, j1, nt);
+      const int f = std::max({even, std::min(nt, j1 + kRootBlock), last});
+      root_fcut.push_back(f);
+      root_bcut.push_back(even);
+      last = f;
+    }
+  }
   std::size_t max_rows = 0;
   for (std::size_t sn = 0; sn < ns; ++sn) max_rows = std::max(max_rows, static_cast<std::size_t>(pi[sn + 1] - pi[sn]));
-  const std::size_t top_rows = n - static_cast<std::size_t>(split);
   wd.clear();
   wf.clear();
   source_kept = start_kept = false;  // a new factor: the mixed solve keeps nothing of the last
@@ -1091,73 +1431,211 @@ void PressureSolver::Impl::schedule() {
   ax_f.clear();
   ax_drift = abs_row = 0.0;
   row_nnz = 0;
-  if (precision == FactorPrecision::single) wf.size(n, max_rows, top_rows, dense_root);
-  else wd.size(n, max_rows, top_rows, dense_root);
+  const auto chain_rows = static_cast<std::size_t>(chain_len);
+  if (precision == FactorPrecision::single) wf.size(n, max_rows, top_rows, chain_rows, dense_root);
+  else wd.size(n, max_rows, top_rows, chain_rows, dense_root);
 }
 
-// Forward: both groups (at once when two threads are allowed; the same arithmetic either way),
-// then their updates of the top rows in a fixed order, then the top chain. Backward: the top
-// chain, then both groups.
-template <typename T>
-void PressureSolver::Impl::back_substitute(SolveWork<T>& w, const T* lx, const T* idiag, double* p) {
+template <typename Body>
+void PressureSolver::Impl::run(Body&& body) {
+  if (team_ok()) {
+    TeamSync sync;
+    root_team = root_alone_left == 0;
+    if (root_alone_left > 0) --root_alone_left;
+    flags->root_slept.store(false, std::memory_order_relaxed);
+#pragma omp parallel num_threads(2)
+    {
+      if (omp_get_num_threads() == 2) body(Exec{omp_get_thread_num(), &sync, flags.get()});
+      else body(Exec{});
+    }
+    if (flags->root_slept.load(std::memory_order_relaxed)) root_alone_left = kRootAloneSolves;
+  } else {
+    body(Exec{});
+  }
+}
+
+// Forward: each label's tasks (its thread's on a team), then the top chain; backward: the top
+// chain, then each label's tasks. On a team the labels wait for each other's tasks through the
+// flags and meet after the forward tasks and after the backward ones; serially, the tasks of both
+// labels run in an order that meets the same dependencies. Each label's updates of the top rows
+// and of the shared chain's rows go to its acc, added in a fixed order: the same arithmetic
+// whoever runs them.
+template <typename T, typename Init>
+void PressureSolver::Impl::substitute(const Exec& ex, std::uint32_t tag_seq, SolveWork<T>& w, const T* lx,
+                                      const T* idiag, double* p, Init&& init) {
   const std::size_t n = pore_of.size();
   const auto ns = static_cast<std::size_t>(L->nsuper);
-  const bool two = !group[0].empty() && !group[1].empty() && threads > 1;
+  const auto* super = static_cast<const int*>(L->super);
   T* y = w.y.data();
-  auto forward_group = [&](std::size_t g) {
-    std::fill(w.acc[g].begin(), w.acc[g].end(), T(0));
-    for (const auto& [lo, hi] : group[g])
-      forward_supernodes(*L, lx, idiag, lo, hi, split, y, w.acc[g].data(), w.work2[g].data());
+  const int trows = static_cast<int>(top_rows);
+  auto start = [&](int g) {
+    const auto ug = static_cast<std::size_t>(g);
+    std::fill(w.acc[ug].begin(), w.acc[ug].end(), T(0));
+    if (g == chain_owner) std::fill(w.acc_chain.begin(), w.acc_chain.end(), T(0));
+    for (const Task& t : fwd_tasks[ug])
+      init(static_cast<std::size_t>(super[t.lo]), static_cast<std::size_t>(super[t.hi]));
   };
-  auto backward_group = [&](std::size_t g) {
-    for (auto it = group[g].rbegin(); it != group[g].rend(); ++it)
-      backward_supernodes(*L, lx, idiag, it->first, it->second, y, w.work2[g].data(), w.dots2[g].data(),
-                          pore_perm.data(), p);
+  auto forward = [&](int g, const Task& t) {
+    const auto ug = static_cast<std::size_t>(g);
+    if (t.chain) {
+      const T* other = w.acc[1 - ug].data() + top_rows;
+      for (int k = 0; k < chain_len; ++k) y[chain_lo + k] -= other[k];
+    }
+    forward_supernodes(*L, lx, idiag, t.lo, t.hi, split, y, t.chain ? w.acc_chain.data() : w.acc[ug].data(),
+                       w.work2[ug].data(), chain_lo, g == chain_owner ? 0 : chain_len, trows);
   };
-  two_way(two, [&](int g) { forward_group(static_cast<std::size_t>(g)); });
-  const auto s0 = static_cast<std::size_t>(split);
-  for (std::size_t k = s0; k < n; ++k) y[k] -= w.acc[0][k - s0] + w.acc[1][k - s0];
-  if (dense_root) {
-    root_solve(w, lx, idiag, p);  // on this thread (see root_solve)
+  auto backward = [&](int g, const Task& t) {
+    const auto ug = static_cast<std::size_t>(g);
+    backward_supernodes(*L, lx, idiag, t.lo, t.hi, y, w.work2[ug].data(), w.dots2[ug].data(), pore_perm.data(), p);
+  };
+  auto own_list = [&](const std::array<std::vector<Task>, 2>& lists, std::array<TeamFlags::Line, 2>& fl,
+                      auto&& work) {
+    const auto me = static_cast<std::size_t>(ex.me);
+    const auto& list = lists[me];
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (list[i].need > 0) fl[1 - me].f.wait_for(Flag::tag(tag_seq, list[i].need));
+      work(ex.me, list[i]);
+      fl[me].f.set(Flag::tag(tag_seq, static_cast<int>(i) + 1));
+    }
+  };
+  if (ex.me < 0) {
+    start(0);
+    start(1);
+    for (const auto& [g, t] : serial_fwd) forward(g, t);
   } else {
-    forward_supernodes(*L, lx, idiag, top_begin, ns, static_cast<int>(n), y, static_cast<T*>(nullptr), w.gather.data());
-    backward_supernodes(*L, lx, idiag, top_begin, ns, y, w.gather.data(), w.dots.data(), pore_perm.data(), p);
+    start(ex.me);
+    own_list(fwd_tasks, ex.flags->fwd, forward);
   }
-  two_way(two, [&](int g) { backward_group(static_cast<std::size_t>(g)); });
+  ex.meet();
+  if (dense_root && (ex.me < 0 || root_team)) {
+    root_forward(ex.me, tag_seq, w, lx, idiag, init);
+    root_backward(ex.me, tag_seq, w, lx, idiag, p);
+    // label 1's tasks read the root's unknowns: wait for label 0's last block
+    if (ex.me == 1)
+      ex.flags->root[0].f.wait_for(Flag::tag(tag_seq, 2 * static_cast<int>(root_fcut.size())));
+  } else if (dense_root) {
+    if (ex.me == 0) {
+      root_forward(-1, tag_seq, w, lx, idiag, init);
+      root_backward(-1, tag_seq, w, lx, idiag, p);
+    }
+    ex.meet();
+  } else if (top_begin < ns) {
+    if (ex.is_master()) {
+      init(static_cast<std::size_t>(split), n);
+      const auto s0 = static_cast<std::size_t>(split);
+      if (chain_len > 0)
+        for (std::size_t k = s0; k < n; ++k) y[k] -= (w.acc[0][k - s0] + w.acc[1][k - s0]) + w.acc_chain[k - s0];
+      else
+        for (std::size_t k = s0; k < n; ++k) y[k] -= w.acc[0][k - s0] + w.acc[1][k - s0];
+      forward_supernodes(*L, lx, idiag, top_begin, ns, static_cast<int>(n), y, static_cast<T*>(nullptr),
+                         w.gather.data(), 0, 0, 0);
+      backward_supernodes(*L, lx, idiag, top_begin, ns, y, w.gather.data(), w.dots.data(), pore_perm.data(), p);
+    }
+    ex.meet();
+  }
+  if (ex.me < 0) {
+    for (auto it = serial_fwd.rbegin(); it != serial_fwd.rend(); ++it) backward(it->first, it->second);
+  } else {
+    own_list(bwd_tasks, ex.flags->bwd, backward);
+  }
+  ex.meet();
 }
 
-// The dense root, forward then backward, in column blocks of 64, on the calling thread. Forward
-// per block: its diagonal triangle, then the rows below it in two fixed halves. Backward per
-// block, from the last: the dot products of its columns with the rows below in the same two
-// halves (two partial sums), then its diagonal triangle. It once ran the halves on two threads,
-// with 4 barriers per block; under the passive wait policy (app/main.cpp) those barriers cost
-// more than the second thread saved (2.9 -> 1.6 s of solves in a two-level paper run), so only
-// the one-thread path is left, with the same halves and so the same arithmetic.
-template <typename T>
-void PressureSolver::Impl::root_solve(SolveWork<T>& w, const T* lx, const T* idiag, double* p) {
-  constexpr int kBlock = 64;
+// The dense root, forward, in column blocks of kRootBlock: per block its diagonal triangle, then
+// the rows below it minus the block's columns times its solved unknowns. Serially all of it; on a
+// team label 0 the triangles and the rows [j1, fcut), label 1 the rows [fcut, nt), each block's
+// after label 0's triangle (flag root[0] = blocks solved), label 0 a row's update after label
+// 1's of the earlier blocks (flag root[1] = blocks updated). Each row gets the same updates in
+// the same order (and the same row ranges) either way. The top rows' right-hand side and the
+// subtrees' updates of them are put in first: label 0 those of rows [0, fcut of block 0), label
+// 1 the others.
+template <typename T, typename Init>
+void PressureSolver::Impl::root_forward(int me, std::uint32_t tag_seq, SolveWork<T>& w, const T* lx,
+                                        const T* idiag, Init&& init) {
   const auto ns = static_cast<std::size_t>(L->nsuper);
-  const int nt = static_cast<int>(pore_of.size()) - split;
+  const int nt = static_cast<int>(top_rows);
+  const T* blk = lx + static_cast<const int*>(L->px)[ns - 1];
+  const T* dk = idiag + split;
+  T* yr = w.y.data() + split;
+  const T* a0 = w.acc[0].data();
+  const T* a1 = w.acc[1].data();
+  const int nb = static_cast<int>(root_fcut.size());
+  const T* ac = w.acc_chain.data();
+  auto merge = [&](int lo, int hi) {
+    init(static_cast<std::size_t>(split + lo), static_cast<std::size_t>(split + hi));
+    if (chain_len > 0)
+      for (int k = lo; k < hi; ++k) yr[k] -= (a0[k] + a1[k]) + ac[k];
+    else
+      for (int k = lo; k < hi; ++k) yr[k] -= a0[k] + a1[k];
+  };
+  // the three row ranges of block b below its triangle: [j1, c1) and [c1, c2) label 0's (the
+  // second after label 1's updates of the earlier blocks), [c2, nt) label 1's
+  auto cuts = [&](int b, int j1) {
+    const int c2 = root_fcut[static_cast<std::size_t>(b)];
+    const int c1 = std::clamp(b > 0 ? root_fcut[static_cast<std::size_t>(b) - 1] : c2, j1, c2);
+    return std::pair<int, int>{c1, c2};
+  };
+  Flag* f0 = me >= 0 ? &flags->root[0].f : nullptr;
+  Flag* f1 = me >= 0 ? &flags->root[1].f : nullptr;
+  bool slept = false;
+  if (me != 1) merge(0, root_fcut[0]);
+  if (me != 0) merge(root_fcut[0], nt);
+  for (int b = 0; b < nb; ++b) {
+    const int j0 = b * kRootBlock, j1 = std::min(nt, j0 + kRootBlock);
+    const auto [c1, c2] = cuts(b, j1);
+    if (me != 1) {
+      root_diag_forward(blk, nt, dk, yr, j0, j1);
+      if (f0) f0->set(Flag::tag(tag_seq, b + 1));
+      root_update_rows(blk, nt, yr, j0, j1, j1, c1);
+      if (f1 && c1 < c2 && f1->wait_for(Flag::tag(tag_seq, b))) slept = true;
+      root_update_rows(blk, nt, yr, j0, j1, c1, c2);
+    }
+    if (me != 0) {
+      if (f0 && c2 < nt && f0->wait_for(Flag::tag(tag_seq, b + 1))) slept = true;
+      root_update_rows(blk, nt, yr, j0, j1, c2, nt);
+      if (f1) f1->set(Flag::tag(tag_seq, b + 1));
+    }
+  }
+  if (slept) flags->root_slept.store(true, std::memory_order_relaxed);
+}
+
+// The dense root, backward, blocks from the last: per block the dot products of its columns with
+// the rows below it as two partial sums, over [j1, bcut) and [bcut, nt), then its triangle with
+// their sum. On a team label 1 the second sums (after label 0 has solved the blocks they read:
+// flag root[0] = nb + blocks solved), label 0 the first and the triangle (after label 1's sum of
+// that block: flag root[1] = nb + blocks summed). The same sums either way.
+template <typename T>
+void PressureSolver::Impl::root_backward(int me, std::uint32_t tag_seq, SolveWork<T>& w, const T* lx,
+                                         const T* idiag, double* p) {
+  const auto ns = static_cast<std::size_t>(L->nsuper);
+  const int nt = static_cast<int>(top_rows);
   const T* blk = lx + static_cast<const int*>(L->px)[ns - 1];
   const T* dk = idiag + split;
   T* yr = w.y.data() + split;
   T* sa = w.root_part[0].data();
   T* sb = w.root_part[1].data();
-  for (int j0 = 0; j0 < nt; j0 += kBlock) {
-    const int j1 = std::min(nt, j0 + kBlock);
-    const int mid = j1 + (nt - j1) / 2;
-    root_diag_forward(blk, nt, dk, yr, j0, j1);
-    root_update_rows(blk, nt, yr, j0, j1, j1, mid);
-    root_update_rows(blk, nt, yr, j0, j1, mid, nt);
+  const int nb = static_cast<int>(root_bcut.size());
+  Flag* f0 = me >= 0 ? &flags->root[0].f : nullptr;
+  Flag* f1 = me >= 0 ? &flags->root[1].f : nullptr;
+  bool slept = false;
+  for (int b = nb - 1; b >= 0; --b) {
+    const int j0 = b * kRootBlock, j1 = std::min(nt, j0 + kRootBlock);
+    const int cut = root_bcut[static_cast<std::size_t>(b)];
+    const int count = nb + (nb - b);
+    if (me != 0) {
+      if (f0 && cut < nt && f0->wait_for(Flag::tag(tag_seq, nb + (nb - cut / kRootBlock)))) slept = true;
+      root_partial_dots(blk, nt, yr, j0, j1, cut, nt, sb);  // an empty range gives zeros
+      if (f1) f1->set(Flag::tag(tag_seq, count));
+    }
+    if (me != 1) {
+      root_partial_dots(blk, nt, yr, j0, j1, j1, cut, sa);
+      if (f1 && f1->wait_for(Flag::tag(tag_seq, count))) slept = true;
+      root_diag_backward(blk, nt, dk, yr, j0, j1, sa, sb);
+      if (f0) f0->set(Flag::tag(tag_seq, count));
+    }
   }
-  for (int j0 = (nt - 1) / kBlock * kBlock; j0 >= 0; j0 -= kBlock) {
-    const int j1 = std::min(nt, j0 + kBlock);
-    const int mid = j1 + (nt - j1) / 2;
-    root_partial_dots(blk, nt, yr, j0, j1, j1, mid, sa);
-    root_partial_dots(blk, nt, yr, j0, j1, mid, nt, sb);
-    root_diag_backward(blk, nt, dk, yr, j0, j1, sa, sb);
-  }
-  if (p != nullptr)
+  if (slept) flags->root_slept.store(true, std::memory_order_relaxed);
+  if (p != nullptr && me != 1)
     for (int k = 0; k < nt; ++k) p[pore_perm[static_cast<std::size_t>(split + k)]] = yr[k];
 }
 
@@ -1256,67 +1734,6 @@ void PressureSolver::Impl::make_single_copy() {
   for (auto* v : {&cg_b, &cg_x, &cg_r, &cg_z, &cg_d, &cg_q}) v->assign(n, 0.0);
 }
 
-namespace {
-
-/// Two threads meeting between the phases of the mixed solve: each waits until the other has
-/// arrived. The waiter spins for at most kSpin (the two halves of a phase end within a few
-/// microseconds of each other), then sleeps (std::atomic::wait, a futex): a spin no longer than
-/// that costs a loaded machine little, and the passive OpenMP barrier it replaces puts the waiter
-/// to sleep and wakes it at every phase (20-50 us each on this VM, docs/benchmarks.md).
-class TeamSync {
- public:
-  void operator()() {
-    const unsigned g = gen_.load(std::memory_order_acquire);
-    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == 1) {
-      arrived_.store(0, std::memory_order_relaxed);
-      gen_.store(g + 1, std::memory_order_release);
-      gen_.notify_one();
-      return;
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0;; ++i) {
-      if (gen_.load(std::memory_order_acquire) != g) return;
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();
-#endif
-      if ((i & 63) == 63 && std::chrono::steady_clock::now() - t0 > kSpin) break;
-    }
-    while (gen_.load(std::memory_order_acquire) == g) gen_.wait(g, std::memory_order_acquire);
-  }
-
- private:
-  static constexpr std::chrono::microseconds kSpin{20};
-  std::atomic<unsigned> arrived_{0};
-  std::atomic<unsigned> gen_{0};
-};
-
-/// How the mixed solve's body runs: serially (one thread does both halves of every phase, and the
-/// master parts), or as thread `me` of a team of two (its half of every phase, then a meeting).
-/// The halves and the order of every sum are the same either way.
-struct Exec {
-  int me = -1;  ///< -1: serial; 0 or 1: this thread of the team
-  TeamSync* sync = nullptr;
-  /// f(h) for this thread's halves, then (team) wait for the other thread
-  template <typename F>
-  void phase(F&& f) const {
-    if (me < 0) {
-      f(0);
-      f(1);
-    } else {
-      f(me);
-      (*sync)();
-    }
-  }
-  /// f() on one thread (the master), then (team) the other waits for it
-  template <typename F>
-  void master(F&& f) const {
-    if (me <= 0) f();
-    if (me >= 0) (*sync)();
-  }
-  [[nodiscard]] bool is_master() const { return me <= 0; }
-};
-
-}  // namespace
 
 // Conjugate gradient on P A P^T x = b in double, preconditioned by the float factor
 // (M = L_f L_f^T, applied by the float back-substitution), from x0 = the pressures in p (the last
@@ -1341,7 +1758,6 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   // (tests/coupling) allow 1e-6
   constexpr double kMassTolerance = 1e-6;
   const std::size_t n = pore_of.size();
-  const auto ns = static_cast<std::size_t>(L->nsuper);
   const int* pp = pore_perm.data();
   double* x = cg_x.data();
   double* r = cg_r.data();
@@ -1361,40 +1777,18 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     return std::pair<std::size_t, std::size_t>{h == 0 ? 0 : n / 2, h == 0 ? n / 2 : n};
   };
   auto sum = [](const Pair& s) { return s[0] + s[1]; };
-  // r scaled by a power of two (exact) to a norm near 1 into the float buffer: with the factor's
-  // scale (L_f = 2^factor_exp L, make_single_copy) no float under- or overflows whatever the units
-  auto to_float = [&](int h, double rr) {
+  // z = M^-1 r: r scaled by a power of two (exact) to a norm near 1 into the float buffer (with
+  // the factor's scale, L_f = 2^factor_exp L, make_single_copy, no float under- or overflows
+  // whatever the units), column by column as the substitution reaches it, then
+  // (L_f L_f^T)^-1 of it (a substitution's tags: 64 per solve, one per iteration)
+  const std::uint32_t seq0 = seq;
+  seq += 64;
+  auto precondition = [&](const Exec& ex, int it, double rr) {
     const double down = std::ldexp(1.0, -std::ilogb(std::sqrt(rr)));
-    const auto [lo, hi] = range(h);
-    for (std::size_t k = lo; k < hi; ++k) y[k] = static_cast<float>(r[k] * down);
-  };
-  // y := (L_f L_f^T)^-1 y: forward over the two groups (a thread each in a team), their updates
-  // of the top rows and the top chain on the master, backward over the groups
-  auto precondition = [&](const Exec& ex) {
-    ex.phase([&](int g) {
-      const auto ug = static_cast<std::size_t>(g);
-      std::fill(wf.acc[ug].begin(), wf.acc[ug].end(), 0.0F);
-      for (const auto& [lo, hi] : group[ug])
-        forward_supernodes(*L, lx, idiag, lo, hi, split, y, wf.acc[ug].data(), wf.work2[ug].data());
-    });
-    ex.master([&] {
-      const auto s0 = static_cast<std::size_t>(split);
-      for (std::size_t k = s0; k < n; ++k) y[k] -= wf.acc[0][k - s0] + wf.acc[1][k - s0];
-      if (dense_root) {
-        root_solve(wf, lx, idiag, static_cast<double*>(nullptr));
-      } else {
-        forward_supernodes(*L, lx, idiag, top_begin, ns, static_cast<int>(n), y, static_cast<float*>(nullptr),
-                           wf.gather.data());
-        backward_supernodes(*L, lx, idiag, top_begin, ns, y, wf.gather.data(), wf.dots.data(), pore_perm.data(),
-                            static_cast<double*>(nullptr));
-      }
-    });
-    ex.phase([&](int g) {
-      const auto ug = static_cast<std::size_t>(g);
-      for (auto it = group[ug].rbegin(); it != group[ug].rend(); ++it)
-        backward_supernodes(*L, lx, idiag, it->first, it->second, y, wf.work2[ug].data(), wf.dots2[ug].data(),
-                            pore_perm.data(), static_cast<double*>(nullptr));
-    });
+    substitute(ex, seq0 + static_cast<std::uint32_t>(it), wf, lx, idiag, static_cast<double*>(nullptr),
+               [&](std::size_t lo, std::size_t hi) {
+                 for (std::size_t k = lo; k < hi; ++k) y[k] = static_cast<float>(r[k] * down);
+               });
   };
   const bool kept_start = hints.same_start && start_kept;
   const bool kept_source = hints.same_source && source_kept;
@@ -1512,7 +1906,6 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     double rz_prev = 0.0, alpha_prev = 0.0;
     int it = 0;
     // converged at x0: p is already its scatter (p gathered or kept)
-    if (!done) ex.phase([&](int h) { to_float(h, rr); });
     while (!done) {
       if (it == kMaxIterations || !std::isfinite(rr)) {
         if (ex.is_master()) {
@@ -1524,7 +1917,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
         return;
       }
       // z = M^-1 r = 2^(2 factor_exp) (L_f L_f^T)^-1 r
-      precondition(ex);
+      precondition(ex, it, rr);
       const double up = std::ldexp(1.0, std::ilogb(std::sqrt(rr)) + 2 * factor_exp);
       const bool first = it == 0;
       if (first) {
@@ -1610,7 +2003,6 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
                        u * (std::sqrt(sum(s_aa)) + rho * std::sqrt(sum(x_sq))));
       rr = sum(s_rr);
       done = met(rr, sum(s_r));
-      if (!done && std::isfinite(rr)) ex.phase([&](int h) { to_float(h, rr); });
       rz_prev = rz;
       alpha_prev = alpha;
       ++it;
@@ -1620,17 +2012,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
       end_drift = drift;
     }
   };
-  const bool team = threads > 1 && !group[0].empty() && !group[1].empty();
-  if (team) {
-    TeamSync sync;
-#pragma omp parallel num_threads(2)
-    {
-      if (omp_get_num_threads() == 2) body(Exec{omp_get_thread_num(), &sync});
-      else body(Exec{});
-    }
-  } else {
-    body(Exec{});
-  }
+  run(body);
   iterations = end_iterations;
   switch (end) {
     case End::zero:
@@ -1692,20 +2074,22 @@ void PressureSolver::solve(const std::vector<double>& source, const std::vector<
       m.mixed_solve(source, rate, p, hints);
       return;
     }
-    // right-hand side gathered straight into the factor's order, solved in place, scattered
-    // back to the pores; the p = 0 pores are set apart
+    // right-hand side gathered straight into the factor's order as the substitution reaches each
+    // column, solved in place, scattered back to the pores; the p = 0 pores are set apart
     const int* pp = m.pore_perm.data();
     double* y = m.wd.y.data();
-    const bool two = m.threads > 1;
-    two_way(two, [&](int h) {
-      const std::size_t lo = h == 0 ? 0 : nu / 2, hi = h == 0 ? nu / 2 : nu;
-      for (std::size_t k = lo; k < hi; ++k) {
-        const auto c = static_cast<std::size_t>(pp[k]);
-        y[k] = source[c] - rate[c];
-      }
-    });
     m.iterations = 0;
-    m.back_substitute(m.wd, static_cast<const double*>(m.L->x), m.inv_diag.data(), p.data());
+    const std::uint32_t tag = m.seq;
+    m.seq += 64;
+    const auto* lx = static_cast<const double*>(m.L->x);
+    m.run([&](const Exec& ex) {
+      m.substitute(ex, tag, m.wd, lx, m.inv_diag.data(), p.data(), [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t k = lo; k < hi; ++k) {
+          const auto c = static_cast<std::size_t>(pp[k]);
+          y[k] = source[c] - rate[c];
+        }
+      });
+    });
     for (const int c : m.top_pores) p[static_cast<std::size_t>(c)] = 0.0;
     return;
   }

@@ -168,6 +168,34 @@ TEST(MixedPrecision, OneAndTwoThreadsGiveTheSamePressuresBitForBit) {
   }
 }
 
+TEST(MixedPrecision, TheDoubleFactorGivesTheSamePressuresOnOneAndTwoThreads) {
+  // The direct solve with the double factor runs the same two-way schedule as the preconditioner
+  // (solver.cpp, schedule(): on this packing the largest subtree under the root opened, its chain
+  // shared by the two threads, and the dense root of 737 columns in column blocks on both): the
+  // pressures must not depend on the thread count, and solve A p = b to round-off.
+  if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
+  Case a(9), b(9);
+  FlowSolver one(params(FactorPrecision::double_, 1)), two(params(FactorPrecision::double_, 2));
+  a.setup(one);
+  b.setup(two);
+  Rng ra(4), rb(4);
+  for (int solve = 0; solve < 3; ++solve) {
+    if (solve > 0) {
+      a.perturb(0.5, ra);
+      b.perturb(0.5, rb);
+    }
+    one.set_velocities(a.v);
+    two.set_velocities(b.v);
+    one.solve();
+    two.solve();
+    EXPECT_TRUE(one.pressures() == two.pressures()) << "solve " << solve << ": 1 and 2 threads, bit for bit";
+    const MassBalance mb = two.mass_balance();
+    EXPECT_LE(mb.max_residual, 1e-9 * std::abs(mb.injected))
+        << "continuity sum_j g_ij (p_i - p_j) = Q_i - dV_i/dt in every pore, to round-off of the injected flux, solve "
+        << solve;
+  }
+}
+
 TEST(MixedPrecision, ZeroRightHandSideGivesZeroAtOnce) {
   if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
   Case c(7);
