@@ -48,9 +48,18 @@ struct FlowMesh::State {
   // coef = {force per Pa, torque per Pa} summed over the throats of s that bound c (+ on the
   // throat's first pore, - on its second) and p_ref the pressure of the first pore of s. Each
   // pore appears once per sphere, so the operator is smaller than the throat list (about 24
-  // entries of 6 doubles per sphere against 36 throat slots) and the pass only gathers.
-  std::vector<int> fop_ptr, fop_pore;
-  std::vector<std::array<double, 6>> fop_coef;
+  // entries per sphere against 36 throat slots) and the pass only gathers. An entry is 40 bytes:
+  // the force coefficients in double, the torque ones (the viscous share's moment, summed in
+  // double at the build) rounded to float, and the pore (52 bytes with the torque in double: the
+  // pass is bound by the bytes it reads).
+  struct ForceEntry {
+    std::array<double, 3> force;
+    std::array<float, 3> torque;
+    int pore;
+  };
+  static_assert(sizeof(ForceEntry) == 40);
+  std::vector<int> fop_ptr;
+  std::vector<ForceEntry> fop;
   void build_force_operator(int threads);
   std::vector<std::size_t> wall_throats;  // throats with a viscous share on a wall
   std::vector<std::size_t> top_throats;   // throats between a free pore and a p = 0 pore
@@ -191,8 +200,8 @@ void FlowMesh::State::build_force_operator(int threads) {
     ++fop_ptr[s + 1];
   });
   for (std::size_t s = 0; s < nspheres; ++s) fop_ptr[s + 1] += fop_ptr[s];
-  fop_pore.assign(static_cast<std::size_t>(fop_ptr[nspheres]), 0);
-  fop_coef.assign(fop_pore.size(), std::array<double, 6>{});
+  std::vector<int> fop_pore(static_cast<std::size_t>(fop_ptr[nspheres]), 0);
+  std::vector<std::array<double, 6>> fop_coef(fop_pore.size(), std::array<double, 6>{});
   std::vector<int> next(fop_ptr.begin(), fop_ptr.end() - 1);  // next free entry of each sphere
   each_sphere([&](std::size_t s, std::size_t pore, std::size_t q, std::size_t side, std::vector<int>& seen,
                   std::vector<int>& where) {
@@ -213,6 +222,13 @@ void FlowMesh::State::build_force_operator(int threads) {
     c[4] += sg * tq.y;
     c[5] += sg * tq.z;
   });
+  fop.resize(fop_pore.size());
+  for (std::size_t q = 0; q < fop.size(); ++q) {
+    const auto& c = fop_coef[q];
+    fop[q].force = {c[0], c[1], c[2]};
+    fop[q].torque = {static_cast<float>(c[3]), static_cast<float>(c[4]), static_cast<float>(c[5])};
+    fop[q].pore = fop_pore[q];
+  }
 }
 
 void FlowSolver::remesh(std::span<const Vec3> centers, std::span<const double> radii,
@@ -499,11 +515,12 @@ void FlowSolver::compute_forces() {
         const auto b = static_cast<std::size_t>(m.fop_ptr[s]), e = static_cast<std::size_t>(m.fop_ptr[s + 1]);
         double a[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
         if (b < e) {
-          const double ref = p[m.fop_pore[b]];
+          const double ref = p[m.fop[b].pore];
           for (std::size_t q = b; q < e; ++q) {
-            const double d = p[m.fop_pore[q]] - ref;
-            const auto& cf = m.fop_coef[q];
-            for (int k = 0; k < 6; ++k) a[k] += d * cf[static_cast<std::size_t>(k)];
+            const auto& en = m.fop[q];
+            const double d = p[en.pore] - ref;
+            for (std::size_t k = 0; k < 3; ++k) a[k] += d * en.force[k];
+            for (std::size_t k = 0; k < 3; ++k) a[k + 3] += d * static_cast<double>(en.torque[k]);
           }
         }
         m.force[s] = Vec3{a[0], a[1], a[2]};

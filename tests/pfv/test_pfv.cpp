@@ -240,6 +240,44 @@ TEST(PfvNetwork, InvariantUnderPeriodicTranslationAndRelabelling) {
   EXPECT_LT(err, 1e-8 * fmax) << "per-sphere force invariant under translation and relabelling";
 }
 
+TEST(PfvNetwork, TorquesInvariantUnderPeriodicTranslationAndRelabelling) {
+  // The fluid torques (the moment of each throat's viscous share about the sphere's centre) of
+  // the packing above and of its translated, relabelled copy. The force operator keeps their
+  // coefficients in float (flow.cpp, ForceEntry: summed in double at the build, then rounded),
+  // so each torque sums ~24 terms rounded to 2^-24 relative, which partly cancel: measured
+  // 2.4e-7 of the largest torque apart, against 4.6e-12 with double coefficients (the forces stay
+  // in double: 1e-8 in the test above).
+  const Packing p = small_packing();
+  Packing q = p;
+  const double tx = 0.37 * p.period_x, tz = 0.61 * p.period_z;
+  for (auto& c : q.centers) {
+    c.x = std::fmod(c.x + tx, p.period_x);
+    c.z = std::fmod(c.z + tz, p.period_z);
+  }
+  std::reverse(q.centers.begin(), q.centers.end());
+  std::reverse(q.radii.begin(), q.radii.end());
+  auto torques_of = [](const Packing& pk, double x0) {
+    FlowSolver f(FlowParams{});
+    f.remesh(pk.centers, pk.radii, {pk.period_x, pk.period_z, 0.0});
+    f.set_injection({Aperture::band, x0, 0, 0.25 * pk.period_x, 1e-5});
+    f.solve();
+    f.compute_forces();
+    return f.torques();
+  };
+  const auto t0 = torques_of(p, 0.2 * p.period_x);
+  const auto t1 = torques_of(q, std::fmod(0.2 * p.period_x + tx, p.period_x));
+  double tmax = 0, err = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t j = p.size() - 1 - i;
+    tmax = std::max(tmax, norm(t0[i]));
+    err = std::max(err, norm(t0[i] - t1[j]));
+  }
+  RecordProperty("relative_torque_difference", fmt::format("{:.2e}", err / tmax));
+  EXPECT_GT(tmax, 0.0) << "the viscous shares give torques";
+  EXPECT_LT(err, 1e-6 * tmax) << "per-sphere torque invariant under translation and relabelling to the float "
+                                 "rounding of its coefficients (2^-24 relative per term, ~24 terms)";
+}
+
 TEST(PfvPermeability, DensePackingWithinFactor15OfKozenyCarman) {
   for (std::uint64_t seed : {11u, 12u}) {
     const Packing p = testing::fcc_packing(6, 5, 3, kD, 1.06, 0.01, seed);
