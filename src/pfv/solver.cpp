@@ -352,11 +352,46 @@ struct TeamFlags {
   alignas(64) std::atomic<bool> root_slept{false};
 };
 
+/// The end of a two-thread parallel region: the calling thread (0) waits, spinning for at most
+/// kSpin, until thread 1 has left its work, so that it is thread 1 that reaches the region's
+/// closing barrier first and sleeps there (the passive wait policy), not the caller, which a
+/// futex would then have to wake (tens of us on this VM) before it can go on.
+class LeaveLast {
+ public:
+  void operator()(int me) {
+    if (me != 0) {
+      left_.store(true, std::memory_order_release);
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; !left_.load(std::memory_order_acquire); ++i) {
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+      if ((i & 63) == 63 && std::chrono::steady_clock::now() - t0 > kSpin) return;
+    }
+  }
+
+ private:
+  static constexpr std::chrono::microseconds kSpin{20};
+  std::atomic<bool> left_{false};
+};
+
 /// The most tasks a label may have in one list (the flags count them in 16 bits).
 constexpr std::size_t kMaxTasks = 30000;
 /// Columns per block of the dense root (root_forward, root_backward): a multiple of 4, as the
 /// kernels' groups of columns.
 constexpr int kRootBlock = 64;
+
+/// The two halves of a phase that either thread of a team may do: each does its own half unless
+/// the other has taken it, then the other's if still free, then waits until both are done. The
+/// first phase after the fork: the calling thread starts at once, while the other is still waking
+/// (a passive wait: tens of us on this VM), and goes on as soon as both halves are done, whoever
+/// did them; each half's arithmetic is the same whoever does it.
+struct Claims {
+  std::array<std::atomic<bool>, 2> taken{};
+  std::atomic<std::uint32_t> done{0};
+};
 
 /// How the mixed solve's body runs: serially (one thread does both halves of every phase, and the
 /// master parts), or as thread `me` of a team of two (its half of every phase, then a meeting;
@@ -378,6 +413,33 @@ struct Exec {
     } else {
       f(me);
       (*sync)();
+    }
+  }
+  /// f(h) for both halves as in phase(), but on a team each half by whichever thread takes it
+  /// first (Claims), and no meeting: each thread goes on once both halves are done
+  template <typename F>
+  void claimed_phase(F&& f, Claims& c) const {
+    if (me < 0) {
+      f(0);
+      f(1);
+      return;
+    }
+    for (const int h : {me, 1 - me}) {
+      if (c.taken[static_cast<std::size_t>(h)].exchange(true, std::memory_order_acq_rel)) continue;
+      f(h);
+      c.done.fetch_add(1, std::memory_order_acq_rel);
+      c.done.notify_all();
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; c.done.load(std::memory_order_acquire) < 2; ++i) {
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+      if ((i & 63) == 63 && std::chrono::steady_clock::now() - t0 > std::chrono::microseconds{20}) {
+        for (std::uint32_t v = c.done.load(std::memory_order_acquire); v < 2; v = c.done.load(std::memory_order_acquire))
+          c.done.wait(v, std::memory_order_acquire);
+        break;
+      }
     }
   }
   [[nodiscard]] bool is_master() const { return me <= 0; }
@@ -1443,10 +1505,15 @@ void PressureSolver::Impl::run(Body&& body) {
     root_team = root_alone_left == 0;
     if (root_alone_left > 0) --root_alone_left;
     flags->root_slept.store(false, std::memory_order_relaxed);
+    LeaveLast leave;
 #pragma omp parallel num_threads(2)
     {
-      if (omp_get_num_threads() == 2) body(Exec{omp_get_thread_num(), &sync, flags.get()});
-      else body(Exec{});
+      if (omp_get_num_threads() == 2) {
+        body(Exec{omp_get_thread_num(), &sync, flags.get()});
+        leave(omp_get_thread_num());
+      } else {
+        body(Exec{});
+      }
     }
     if (flags->root_slept.load(std::memory_order_relaxed)) root_alone_left = kRootAloneSolves;
   } else {
@@ -1818,6 +1885,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   Pair s_dd{}, s_qq{}, s_aa{}, x_sq{};
   // what the master reports (the other thread of a team reaches the same values)
   enum class End { converged, zero, no_convergence, breakdown };
+  std::array<Claims, 3> claims;  // the gather of x0 and (at most two) first passes
   End end = End::converged;
   double end_rr = 0.0, end_bb = 0.0, end_dq = 0.0, end_drift = 0.0;
   int end_iterations = 0;
@@ -1825,10 +1893,10 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     // x0: the last solution as the solver left it (cg_x, of which p is the scatter: the same
     // values), or gathered from p
     if (!kept_start)
-      ex.phase([&](int h) {
+      ex.claimed_phase([&](int h) {
         const auto [lo, hi] = range(h);
         for (std::size_t k = lo; k < hi; ++k) x[k] = p[static_cast<std::size_t>(pp[k])];
-      });
+      }, claims[0]);
     // A x0 carried when it belongs to x0; else a true product (drift 0), kept for the next solve
     bool carried = ax_belongs;
     double drift = carried ? ax_drift : 0.0;
@@ -1837,8 +1905,9 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
     // kept for the next solve), and the sums of b^2, r^2, r and dV/dt, each in the four
     // interleaved partial sums of sum4 (the same values as four separate sum4 passes). From
     // x0 = 0 the product is exactly 0, so r = b, as if it were skipped.
+    int passes = 0;
     auto first_pass = [&] {
-      ex.phase([&](int h) {
+      ex.claimed_phase([&](int h) {
         const auto [lo, hi] = range(h);
         const auto uh = static_cast<std::size_t>(h);
         if (!kept_source) {
@@ -1865,7 +1934,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
         s_rr[uh] = s[1];
         s_r[uh] = s[2];
         s_rate[uh] = s[3];
-      });
+      }, claims[static_cast<std::size_t>(1 + passes++)]);
     };
     first_pass();
     const double bb = sum(s_bb);
