@@ -529,8 +529,20 @@ void FlowSolver::compute_forces() {
     }
   };
   if (m.threads() > 1 && chunks > 1) {
+    // the calling thread leaves last (at most 20 us of spin): the other sleeps at the closing
+    // barrier, not the caller, which a futex would then have to wake (as the solve, solver.cpp)
+    std::atomic<bool> left{false};
 #pragma omp parallel num_threads(2)
-    work();
+    {
+      work();
+      if (omp_get_thread_num() != 0) {
+        left.store(true, std::memory_order_release);
+      } else if (omp_get_num_threads() == 2) {
+        const auto w0 = Clock::now();
+        for (int i = 0; !left.load(std::memory_order_acquire); ++i)
+          if ((i & 63) == 63 && Clock::now() - w0 > std::chrono::microseconds{20}) break;
+      }
+    }
   } else {
     work();
   }

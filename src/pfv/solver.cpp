@@ -306,8 +306,9 @@ class TeamSync {
 
 
 /// A count that one thread of a team raises and the other waits on (the dependencies of the
-/// two-way back-substitution): a tag (substitution << 16) + tasks done, compared modulo 2^32, so
-/// that it never needs resetting; the waiter spins for at most kSpin, then sleeps, as TeamSync.
+/// two-way back-substitution): a tag (substitution << 16) + tasks done, where substitution counts
+/// from 1 in each solve (set back to 0 before each solve's region, Impl::run: at most 50
+/// iterations, so no tag wraps); the waiter spins for at most kSpin, then sleeps, as TeamSync.
 class Flag {
  public:
   static std::uint32_t tag(std::uint32_t seq, int count) {
@@ -495,7 +496,6 @@ struct PressureSolver::Impl {
   bool dense_root = false;                 // the top chain is one dense root (see root_forward)
   std::vector<int> root_fcut, root_bcut;   // per column block of the dense root (see root_cuts)
   std::unique_ptr<TeamFlags> flags = std::make_unique<TeamFlags>();
-  std::uint32_t seq = 0;                   // substitutions started (the flags' tags)
   // The dense root on both threads of a team (root_forward: two flags per column block each way)
   // or on the first alone while the other waits at a meeting: the same arithmetic. On a loaded
   // machine the other thread is often away, and every block would wait for it: after a
@@ -1505,6 +1505,8 @@ void PressureSolver::Impl::run(Body&& body) {
     root_team = root_alone_left == 0;
     if (root_alone_left > 0) --root_alone_left;
     flags->root_slept.store(false, std::memory_order_relaxed);
+    for (auto* lines : {&flags->fwd, &flags->root, &flags->bwd})
+      for (auto& l : *lines) l.f.set(0);  // no thread waits yet: each solve's tags start afresh
     LeaveLast leave;
 #pragma omp parallel num_threads(2)
     {
@@ -1847,12 +1849,10 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
   // z = M^-1 r: r scaled by a power of two (exact) to a norm near 1 into the float buffer (with
   // the factor's scale, L_f = 2^factor_exp L, make_single_copy, no float under- or overflows
   // whatever the units), column by column as the substitution reaches it, then
-  // (L_f L_f^T)^-1 of it (a substitution's tags: 64 per solve, one per iteration)
-  const std::uint32_t seq0 = seq;
-  seq += 64;
+  // (L_f L_f^T)^-1 of it (the flags' tags: 1 + the iteration)
   auto precondition = [&](const Exec& ex, int it, double rr) {
     const double down = std::ldexp(1.0, -std::ilogb(std::sqrt(rr)));
-    substitute(ex, seq0 + static_cast<std::uint32_t>(it), wf, lx, idiag, static_cast<double*>(nullptr),
+    substitute(ex, 1 + static_cast<std::uint32_t>(it), wf, lx, idiag, static_cast<double*>(nullptr),
                [&](std::size_t lo, std::size_t hi) {
                  for (std::size_t k = lo; k < hi; ++k) y[k] = static_cast<float>(r[k] * down);
                });
@@ -2148,8 +2148,7 @@ void PressureSolver::solve(const std::vector<double>& source, const std::vector<
     const int* pp = m.pore_perm.data();
     double* y = m.wd.y.data();
     m.iterations = 0;
-    const std::uint32_t tag = m.seq;
-    m.seq += 64;
+    const std::uint32_t tag = 1;
     const auto* lx = static_cast<const double*>(m.L->x);
     m.run([&](const Exec& ex) {
       m.substitute(ex, tag, m.wd, lx, m.inv_diag.data(), p.data(), [&](std::size_t lo, std::size_t hi) {
