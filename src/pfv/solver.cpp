@@ -26,7 +26,6 @@
 
 #include "pfv/factor.hpp"
 #include "pfv/ordering.hpp"
-#include "pfv/two_way.hpp"
 
 namespace fluidize::pfv::detail {
 
@@ -1803,7 +1802,6 @@ void PressureSolver::Impl::make_single_copy() {
   for (auto* v : {&cg_b, &cg_x, &cg_r, &cg_z, &cg_d, &cg_q}) v->assign(n, 0.0);
 }
 
-
 // Conjugate gradient on P A P^T x = b in double, preconditioned by the float factor
 // (M = L_f L_f^T, applied by the float back-substitution), from x0 = the pressures in p (the last
 // solution; with hints.same_start, the solver's own copy of it in the factor's order, the same
@@ -1815,10 +1813,11 @@ void PressureSolver::Impl::make_single_copy() {
 // The preconditioner is applied in rounded arithmetic, so beta is the flexible (Polak-Ribiere)
 // one, z_k+1 . (r_k+1 - r_k) / z_k . r_k. Every loop runs over two fixed halves of the unknowns
 // and every sum adds the halves' partial sums in a fixed order. On two threads the whole solve is
-// one parallel region: each thread does its half of every vector phase and its group of the
-// elimination tree in the back-substitution, the master the dense root, and the two meet between
-// phases (TeamSync); both compute the same scalars from the same partial sums, so they take the
-// same decisions. On one thread the same halves run one after the other: the result does not
+// one parallel region: each thread does its half of every vector phase (the first one taken by
+// whichever thread comes first, Exec::claimed_phase) and its label's tasks of the elimination
+// tree in the back-substitution (substitute: flags between the tasks, the dense root on both),
+// and the two meet between phases (TeamSync); both compute the same scalars from the same partial
+// sums, so they take the same decisions. On one thread the same halves run one after the other: the result does not
 // depend on the thread count.
 void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const std::vector<double>& rate,
                                        std::vector<double>& p, SolveHints hints) {
