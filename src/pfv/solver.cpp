@@ -379,6 +379,8 @@ class LeaveLast {
 
 /// The most tasks a label may have in one list (the flags count them in 16 bits).
 constexpr std::size_t kMaxTasks = 30000;
+/// The cost of a supernode's row in the two-way schedule, in factor entries (schedule()).
+constexpr double kRowCost = 18.0;
 /// Columns per block of the dense root (root_forward, root_backward): a multiple of 4, as the
 /// kernels' groups of columns.
 constexpr int kRootBlock = 64;
@@ -1255,7 +1257,14 @@ void PressureSolver::Impl::schedule() {
     const int nrow = pi[sn + 1] - pi[sn];
     if (nrow > ncol) parent[sn] = col_super[static_cast<std::size_t>(ls[pi[sn] + ncol])];
     first[sn] = static_cast<int>(sn);
-    own[sn] = static_cast<double>(ncol) * nrow;
+    // the cost of a supernode in both passes: the entries it uses (its block less the unused
+    // upper triangle of its diagonal block) and kRowCost per row (the gather or scatter of its
+    // rows and the loops' set-up). Thread CPU time per task on the paper packing (bench pfv, load
+    // 7): the subtrees 0.17-0.18 us per thousand stored entries, the shared chain (one supernode
+    // of 241 columns and 689 rows) 0.086; dealt by stored entries the labels were 12-14 % apart
+    // in thread CPU time per pass, with this cost 1-9 %.
+    const double used = static_cast<double>(ncol) * nrow - 0.5 * static_cast<double>(ncol) * (ncol - 1);
+    own[sn] = used + kRowCost * nrow;
     subtree[sn] += own[sn];
   }
   for (std::size_t sn = 0; sn < ns; ++sn) {
