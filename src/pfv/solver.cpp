@@ -1236,12 +1236,12 @@ FLUIDIZE_KERNELS(float)
 // is a contiguous range. From the root, follow single children down to the first supernode with
 // several children: that chain is the top, [top_begin, nsuper); the subtrees of its lowest node's
 // children (the kids) tile [0, top_begin). A forest (several roots) has an empty top and its
-// trees are the kids. The kids are dealt to two thread labels, or, when that balances the
-// entries better, the largest kid is opened: its own chain (the shared chain) and the subtrees
-// below it are dealt instead, the chain to the label that then finishes last the latest (it
-// waits, forward, for the other label's subtrees below it; backward, that label's subtrees below
-// it wait for it). On the paper packing the kids hold 1.53 M, 0.68 M and 0.62 M entries: dealt
-// whole, 1.53 M against 1.30 M; with the first opened, 1.42 M against 1.41 M.
+// trees are the kids. The kids are dealt to two thread labels, or, when that balances their
+// cost (own[]: entries and rows) better, the largest kid is opened: its own chain (the shared
+// chain) and the subtrees below it are dealt instead, the chain to the label for which both
+// labels finish earliest (it waits, forward, for the other label's subtrees below it; backward,
+// that label's subtrees below it wait for it). On the paper packing the kids hold 1.53 M, 0.68 M
+// and 0.62 M stored entries: dealt whole, one label gets 1.53 M and the other 1.30 M.
 void PressureSolver::Impl::schedule() {
   const auto ns = static_cast<std::size_t>(L->nsuper);
   const auto* super = static_cast<const int*>(L->super);
