@@ -5,23 +5,28 @@
 //     exceeds skin/2 (checked exactly every step in the integration loop);
 //   * the contact history (tangential force, last normal, normal force, overlap) lives in the
 //     list entry and is carried to the new list on a rebuild;
-//   * OpenMP: the pair loop's owners are cut into chunks of about equal list entries, shared by
-//     pairs of threads from both ends (split_owners); each contact's force is written to its own
-//     slot and each particle sums its slots in a fixed order in the integration: no atomics, and
-//     the result does not depend on the thread count or on which thread computed what;
+//   * threads: the System owns T - 1 helper threads (Team: they live with it and meet the caller
+//     at each step with a short adaptive spin instead of a sleep); the pair loop's owners are cut
+//     into chunks of about equal list entries, shared by pairs of threads from both ends
+//     (split_owners); each contact's force is written to its own slot and each particle sums its
+//     slots in a fixed order in the integration: no atomics, and the result does not depend on
+//     the thread count or on which thread computed what;
 //   * nothing is allocated in step() apart from a (rare) list rebuild growing its vectors.
 #include "dem/system.hpp"
 
-#include <omp.h>
+#include <pthread.h>
+#include <signal.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "core/binary.hpp"
 #include "core/constants.hpp"
@@ -69,7 +74,7 @@ struct Wall {
   double sign = 1.0;   ///< +1: particles live at coordinate > pos
   std::int32_t code = ContactForce::kBottom;
   std::vector<std::uint32_t> candidates;
-  std::vector<WallHist> hist;  ///< one per particle
+  std::vector<WallHist> hist;  ///< one per particle (un = 0 for every particle not a candidate)
 };
 
 inline double wrap_delta(double d, double L, double half) {
@@ -83,6 +88,131 @@ inline double sgn(double a) { return static_cast<double>((a > 0.0) - (a < 0.0));
 void check(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("dem::System: " + what);
 }
+
+/// Waits until `pred()` holds: spins (with a pause) for at most `budget_us`, then sleeps on `a`
+/// (C++20 atomic wait: a futex) until a store to `a` that is notified. The budget follows the
+/// waits it serves: a wait that ended within `max_us` (the other thread was running and arrived
+/// soon: a spin catches it without a sleep and a wake-up) doubles it, up to max_us; a longer one
+/// (the other thread had lost its core, or the next step came late) halves it. Idle, the
+/// threads of a step meet without sleeping; on a busy machine the budget falls to almost
+/// nothing and a waiting thread sleeps at once, as under the passive OpenMP wait policy.
+template <typename A, typename Pred>
+void adaptive_wait(const A& a, double& budget_us, double max_us, Pred&& pred) {
+  if (pred()) return;
+  const auto t0 = Clock::now();
+  const auto spin = std::chrono::duration<double, std::micro>(budget_us);
+  bool met = false;
+  for (int i = 0;; ++i) {
+    if (pred()) {
+      met = true;
+      break;
+    }
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+    if ((i & 31) == 31 && Clock::now() - t0 > spin) break;
+  }
+  if (!met) {
+    for (;;) {
+      const auto seen = a.load(std::memory_order_acquire);
+      if (pred()) break;
+      a.wait(seen, std::memory_order_acquire);
+    }
+  }
+  const double waited = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+  budget_us = waited <= max_us ? std::min(max_us, 2.0 * budget_us + 1.0) : 0.5 * budget_us;
+}
+
+/// The threads of the step (2..T): created once with the System, they live until it is
+/// destroyed, and run `job(t)` for t = 1..T-1 each time the master (t = 0, the caller of
+/// run(job)) runs job(0); run() returns when all have finished. Between two runs a helper waits for the
+/// next one (the next DEM step usually follows within microseconds: the fluid is solved every few
+/// steps). A barrier() meets all T inside a job. No OpenMP here: under the program's passive wait
+/// policy an OpenMP region wakes its sleeping pool thread at each step and its barrier puts the
+/// first thread to sleep at once, a futex wake and a scheduling latency each time, three times a
+/// step; here every wait spins first within an adaptive budget (adaptive_wait). The helpers
+/// block every signal (the caller polls its own).
+class Team {
+ public:
+  static constexpr double kMaxSpinUs = 20.0;
+
+  explicit Team(int threads) : T_(threads), budget_(static_cast<std::size_t>(threads)) {
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, &old);
+    try {
+      for (int t = 1; t < T_; ++t) helpers_.emplace_back([this, t] { helper(t); });
+    } catch (...) {
+      pthread_sigmask(SIG_SETMASK, &old, nullptr);
+      stop_all();
+      throw;
+    }
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  }
+  ~Team() { stop_all(); }
+  Team(const Team&) = delete;
+  Team& operator=(const Team&) = delete;
+
+  /// job(t) on every thread t of the team; `job` must not throw.
+  template <typename Job>
+  void run(Job&& job) {
+    const std::function<void(int)> f = std::ref(job);
+    job_ = &f;
+    done_.store(0, std::memory_order_relaxed);
+    go_.fetch_add(1, std::memory_order_release);
+    go_.notify_all();
+    f(0);
+    const auto want = static_cast<unsigned>(T_ - 1);
+    adaptive_wait(done_, budget_[0].meet, kMaxSpinUs, [&] { return done_.load(std::memory_order_acquire) == want; });
+  }
+
+  /// All T threads of the running job meet here; `t` the caller's thread.
+  void barrier(int t) {
+    const unsigned g = gen_.load(std::memory_order_acquire);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == static_cast<unsigned>(T_ - 1)) {
+      arrived_.store(0, std::memory_order_relaxed);
+      gen_.store(g + 1, std::memory_order_release);
+      gen_.notify_all();
+      return;
+    }
+    adaptive_wait(gen_, budget_[static_cast<std::size_t>(t)].meet, kMaxSpinUs,
+                  [&] { return gen_.load(std::memory_order_acquire) != g; });
+  }
+
+ private:
+  void helper(int t) {
+    unsigned seen = 0;
+    Budget& b = budget_[static_cast<std::size_t>(t)];
+    for (;;) {
+      adaptive_wait(go_, b.idle, kMaxSpinUs, [&] { return go_.load(std::memory_order_acquire) != seen; });
+      seen = go_.load(std::memory_order_acquire);
+      if (stop_.load(std::memory_order_acquire)) return;
+      (*job_)(t);
+      if (done_.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<unsigned>(T_ - 1)) done_.notify_one();
+    }
+  }
+  void stop_all() {
+    stop_.store(true, std::memory_order_release);
+    go_.fetch_add(1, std::memory_order_release);
+    go_.notify_all();
+    for (std::thread& h : helpers_) h.join();
+    helpers_.clear();
+  }
+
+  struct alignas(64) Budget {
+    double meet = kMaxSpinUs;  ///< [us] spin of this thread at a meeting
+    double idle = kMaxSpinUs;  ///< [us] spin of a helper waiting for the next job
+  };
+  int T_;
+  const std::function<void(int)>* job_ = nullptr;  ///< the job of the current run()
+  std::vector<Budget> budget_;
+  std::vector<std::thread> helpers_;
+  alignas(64) std::atomic<unsigned> go_{0};    ///< bumped by run(): a new job
+  alignas(64) std::atomic<unsigned> done_{0};  ///< helpers done with the current job
+  alignas(64) std::atomic<unsigned> arrived_{0};
+  alignas(64) std::atomic<unsigned> gen_{0};   ///< barrier generation
+  std::atomic<bool> stop_{false};
+};
 
 }  // namespace
 
@@ -212,6 +342,10 @@ struct System::Impl {
     nstart.assign(n + 1, 0);
     split_owners();
     dt = c.dt_factor * critical_dt();
+    if (T > 1) {
+      disp.assign(static_cast<std::size_t>(T), Disp{});
+      team = std::make_unique<Team>(T);
+    }
   }
 
   void set_friction(double deg) {
@@ -329,9 +463,7 @@ struct System::Impl {
     // concatenated in owner order. Each owner's partners j > i are sorted: the list does not
     // depend on the scan order or the thread count.
     tl_j.resize(static_cast<std::size_t>(T));
-#pragma omp parallel num_threads(T) if (T > 1)
-    {
-      const int t = omp_get_thread_num();
+    each_thread([&](int t) {
       const std::size_t i0 = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
       const std::size_t i1 = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(T);
       std::vector<std::uint32_t>& lj = tl_j[static_cast<std::size_t>(t)];
@@ -379,14 +511,12 @@ struct System::Impl {
         nstart[i + 1] = static_cast<std::uint32_t>(cnt - before);  // count, summed below
       }
       lj.resize(cnt);
-    }
+    });
     nstart[0] = 0;
     for (std::size_t i = 0; i < n; ++i) nstart[i + 1] += nstart[i];
     nj.resize(nstart[n]);
     hist.resize(nj.size());
-#pragma omp parallel num_threads(T) if (T > 1)
-    {
-      const int t = omp_get_thread_num();
+    each_thread([&](int t) {
       const std::size_t i0 = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
       const std::size_t i1 = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(T);
       const std::vector<std::uint32_t>& lj = tl_j[static_cast<std::size_t>(t)];
@@ -403,7 +533,7 @@ struct System::Impl {
           }
         }
       }
-    }
+    });
     // Per-contact forces and the reverse lists (contacts by partner, in increasing k).
     // zero: the pair loop of this step writes every touching entry before the sums read them
     own_sum.assign(n, EntryForce{});
@@ -586,6 +716,17 @@ struct System::Impl {
     const double d = cfg.local_damping, h = dt, hh = 0.5 * dt;
     const bool damp = d > 0.0;
     double disp2 = 0.0;
+    // Each wall's candidates (increasing particle index) are walked beside i: only a candidate
+    // can touch its wall, so the others never read their 80-byte history.
+    constexpr std::size_t kMaxWalls = 6;
+    const std::size_t nw = walls.size();
+    const std::uint32_t* cand[kMaxWalls];
+    const std::uint32_t* cand_end[kMaxWalls];
+    for (std::size_t k = 0; k < nw; ++k) {
+      const std::vector<std::uint32_t>& cv = walls[k].candidates;
+      cand[k] = std::lower_bound(cv.data(), cv.data() + cv.size(), static_cast<std::uint32_t>(i0));
+      cand_end[k] = cv.data() + cv.size();
+    }
     for (std::size_t i = i0; i < i1; ++i) {
       Vec3 F = ext_f[i];
       F.y -= weight[i];
@@ -596,8 +737,10 @@ struct System::Impl {
       }
       F += own_sum[i].f;
       Tt += own_sum[i].t;
-      for (const Wall& wl : walls) {
-        const WallHist& wh = wl.hist[i];
+      for (std::size_t k = 0; k < nw; ++k) {
+        if (cand[k] == cand_end[k] || *cand[k] != i) continue;
+        ++cand[k];
+        const WallHist& wh = walls[k].hist[i];
         if (wh.un == 0.0) continue;
         F += wh.f;
         Tt += wh.t;
@@ -656,6 +799,26 @@ struct System::Impl {
     }
   }
 
+  // The threads of a step (T > 1): forces, all meet, integration (each its own particles).
+  struct alignas(64) Disp {
+    double v = 0.0;
+  };
+  std::vector<Disp> disp;  ///< per thread: its largest squared displacement since the last build
+  Clock::time_point* step_tc = nullptr;
+  void step_job(int t) {
+    forces(t);
+    team->barrier(t);
+    if (t == 0) *step_tc = Clock::now();
+    disp[static_cast<std::size_t>(t)].v = integrate(t);
+  }
+  std::unique_ptr<Team> team;  ///< last member: its threads stop before the rest is destroyed
+  /// f(t) for every thread t of the step, on the team (T > 1) or here.
+  template <typename F>
+  void each_thread(F&& f) {
+    if (T == 1) f(0);
+    else team->run(f);
+  }
+
   void step() {
     const auto t0 = Clock::now();
     if (dirty) rebuild();
@@ -668,15 +831,9 @@ struct System::Impl {
       vmax2 = integrate(0);
     } else {
       for (int g = 0; g < (T + 1) / 2; ++g) claims[static_cast<std::size_t>(g)].taken.store(0, std::memory_order_relaxed);
-#pragma omp parallel num_threads(T) reduction(max : vmax2)
-      {
-        const int t = omp_get_thread_num();
-        forces(t);
-#pragma omp barrier
-#pragma omp master
-        tc = Clock::now();
-        vmax2 = std::max(vmax2, integrate(t));
-      }
+      step_tc = &tc;
+      team->run([this](int t) { step_job(t); });
+      for (int t = 0; t < T; ++t) vmax2 = std::max(vmax2, disp[static_cast<std::size_t>(t)].v);
     }
     const auto t2 = Clock::now();
     tim.neighbour_s += seconds(t0, t1);
