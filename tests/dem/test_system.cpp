@@ -191,6 +191,34 @@ TEST(DemInvariants, ParallelStepMatchesSerial) {
   }
 }
 
+TEST(DemInvariants, MovedSystemStepsOnWithItsThreads) {
+  // The threads of a step belong to the System (created with it, joined when it is destroyed):
+  // a System moved (constructed and assigned) halfway keeps stepping on them, and ends where the
+  // serial one does, bit for bit; the System moved from and the one assigned over are destroyed
+  // without a hang.
+  const Packing p = small_cloud(0.08, 0.08, 0.25, false);
+  SystemConfig c;
+  c.local_damping = 0.2;
+  System a(p, c);
+  a.run(3000);
+  ASSERT_GT(a.pair_contact_count(), 0u) << "the test needs contacts";
+  c.threads = 2;
+  System b(p, c);
+  b.run(1000);
+  System moved(std::move(b));
+  moved.run(1000);
+  System assigned(p, c);
+  assigned.run(10);
+  assigned = std::move(moved);
+  assigned.run(1000);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    differ += a.positions()[i].x != assigned.positions()[i].x || a.positions()[i].y != assigned.positions()[i].y ||
+              a.positions()[i].z != assigned.positions()[i].z;
+  EXPECT_EQ(differ, 0u) << "a 2-thread System moved twice gives the serial trajectory bit for bit";
+  EXPECT_EQ(assigned.steps(), 3000) << "steps carried through the moves";
+}
+
 TEST(DemCheckpoint, LoadedStateStepsOnBitForBit) {
   // A System saved mid-fall (contacts sliding, a Verlet list with history, walls) and loaded into
   // a System built from the same packing and configuration must follow the original's trajectory
