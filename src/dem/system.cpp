@@ -15,12 +15,13 @@
 #include "dem/system.hpp"
 
 #include <pthread.h>
-#include <signal.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <exception>
 #include <functional>
 #include <limits>
 #include <numeric>
@@ -161,7 +162,11 @@ class Team {
     done_.store(0, std::memory_order_relaxed);
     go_.fetch_add(1, std::memory_order_release);
     go_.notify_all();
-    f(0);
+    try {
+      f(0);
+    } catch (...) {  // the helpers still use f: as an exception escaping an OpenMP region
+      std::terminate();
+    }
     const auto want = static_cast<unsigned>(T_ - 1);
     adaptive_wait(done_, budget_[0].meet, kMaxSpinUs, [&] { return done_.load(std::memory_order_acquire) == want; });
   }
