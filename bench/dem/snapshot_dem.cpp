@@ -8,7 +8,8 @@
 // SORT = 1 re-sorts the spheres by cells of one mean diameter first (dem::sort_spatially's key):
 // the locality experiment. Prints one line: a hash of the final positions (bit-identity across
 // builds and thread counts), wall and CPU us per particle-step, the DEM's split, the rebuilds,
-// list entries and contacts per sphere, and the mean |i - j| of the pair contacts.
+// list entries and contacts per sphere, the mean |i - j| of the pair contacts, and the 10th
+// percentile and the median of the steps' wall times in microseconds.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -80,8 +81,17 @@ int main(int argc, char** argv) {
   sys.reset_timings();
   const double c0 = cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
-  sys.run(steps);
+  // each step timed too: on a shared machine the fastest tenth of the steps (p10) shows the cost
+  // of a step whose threads kept their cores, the median what the load made of it
+  std::vector<double> step_us(static_cast<std::size_t>(steps));
+  for (long k = 0; k < steps; ++k) {
+    const auto a = std::chrono::steady_clock::now();
+    sys.step();
+    step_us[static_cast<std::size_t>(k)] = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count();
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::sort(step_us.begin(), step_us.end());
+  const auto pct = [&](double frac) { return step_us[static_cast<std::size_t>(frac * static_cast<double>(steps - 1))]; };
   const double cpu = cpu_seconds() - c0;
   const dem::StepTimings& tm = sys.timings();
   const double ps = static_cast<double>(n) * static_cast<double>(steps) / 1e6;
@@ -99,9 +109,10 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "hash=%016llx threads=%d sort=%d us/ps=%.4f cpu_us/ps=%.4f neighbour=%.4f contacts=%.4f integration=%.4f "
-      "rebuilds=%ld entries/p=%.2f contacts/p=%.2f mean|i-j|=%.0f\n",
+      "rebuilds=%ld entries/p=%.2f contacts/p=%.2f mean|i-j|=%.0f step_us_p10=%.1f p50=%.1f\n",
       h, cfg.granular.threads, sort ? 1 : 0, wall / ps, cpu / ps, tm.neighbour_s / ps, tm.contacts_s / ps,
       tm.integration_s / ps, tm.rebuilds, static_cast<double>(sys.neighbour_entries()) / static_cast<double>(n),
-      2.0 * static_cast<double>(pairs) / static_cast<double>(n), pairs ? dij / static_cast<double>(pairs) : 0.0);
+      2.0 * static_cast<double>(pairs) / static_cast<double>(n), pairs ? dij / static_cast<double>(pairs) : 0.0,
+      pct(0.1), pct(0.5));
   return 0;
 }
