@@ -203,40 +203,56 @@ TEST(PfvForces, MomentumBalanceUnderUniformFlow) {
       << "vertical force = inlet pressure drop x section area";
 }
 
+// The packing translated by (tx, tz) = (0.37, 0.61) of the periods and relabelled in reverse
+// (sphere i of p is sphere n - 1 - i of the copy), and the band injection moved with it.
+constexpr double kShiftX = 0.37, kShiftZ = 0.61, kBandX0 = 0.2;
+Packing shifted_and_relabelled(const Packing& p) {
+  Packing q = p;
+  for (auto& c : q.centers) {
+    c.x = std::fmod(c.x + kShiftX * p.period_x, p.period_x);
+    c.z = std::fmod(c.z + kShiftZ * p.period_z, p.period_z);
+  }
+  std::reverse(q.centers.begin(), q.centers.end());
+  std::reverse(q.radii.begin(), q.radii.end());
+  return q;
+}
+
+/// The fluid forces and torques per sphere under a band injection at x0 (a quarter of the period wide).
+struct SphereLoads {
+  std::vector<Vec3> force, torque;
+};
+SphereLoads band_loads(const Packing& pk, double x0) {
+  FlowSolver f(FlowParams{});
+  f.remesh(pk.centers, pk.radii, {pk.period_x, pk.period_z, 0.0});
+  f.set_injection({Aperture::band, x0, 0, 0.25 * pk.period_x, 1e-5});
+  f.solve();
+  f.compute_forces();
+  return {f.forces(), f.torques()};
+}
+
+/// max_i |a_i - b_(n-1-i)| and max_i |a_i|: the largest difference under the relabelling.
+std::pair<double, double> relabelled_difference(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  double amax = 0, err = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    amax = std::max(amax, norm(a[i]));
+    err = std::max(err, norm(a[i] - b[a.size() - 1 - i]));
+  }
+  return {err, amax};
+}
+
 TEST(PfvNetwork, InvariantUnderPeriodicTranslationAndRelabelling) {
   const Packing p = small_packing();
   const auto base = measure_permeability(p.centers, p.radii, p.period_x, p.period_z, FlowParams{});
-  Packing q = p;
-  const double tx = 0.37 * p.period_x, tz = 0.61 * p.period_z;
-  for (auto& c : q.centers) {
-    c.x = std::fmod(c.x + tx, p.period_x);
-    c.z = std::fmod(c.z + tz, p.period_z);
-  }
-  // reverse the labels as well
-  std::reverse(q.centers.begin(), q.centers.end());
-  std::reverse(q.radii.begin(), q.radii.end());
+  const Packing q = shifted_and_relabelled(p);
   const auto moved = measure_permeability(q.centers, q.radii, q.period_x, q.period_z, FlowParams{});
   EXPECT_EQ(moved.cells, base.cells) << "same number of pores";
   EXPECT_EQ(moved.throats, base.throats) << "same number of throats";
   EXPECT_NEAR(moved.K, base.K, 1e-9 * base.K) << "K invariant under translation and relabelling";
 
   // forces per sphere under the same band injection (band moved with the packing)
-  auto forces_of = [](const Packing& pk, double x0) {
-    FlowSolver f(FlowParams{});
-    f.remesh(pk.centers, pk.radii, {pk.period_x, pk.period_z, 0.0});
-    f.set_injection({Aperture::band, x0, 0, 0.25 * pk.period_x, 1e-5});
-    f.solve();
-    f.compute_forces();
-    return f.forces();
-  };
-  const auto f0 = forces_of(p, 0.2 * p.period_x);
-  const auto f1 = forces_of(q, std::fmod(0.2 * p.period_x + tx, p.period_x));
-  double fmax = 0, err = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const std::size_t j = p.size() - 1 - i;
-    fmax = std::max(fmax, norm(f0[i]));
-    err = std::max(err, norm(f0[i] - f1[j]));
-  }
+  const auto f0 = band_loads(p, kBandX0 * p.period_x).force;
+  const auto f1 = band_loads(q, std::fmod((kBandX0 + kShiftX) * p.period_x, p.period_x)).force;
+  const auto [err, fmax] = relabelled_difference(f0, f1);
   EXPECT_LT(err, 1e-8 * fmax) << "per-sphere force invariant under translation and relabelling";
 }
 
@@ -248,30 +264,10 @@ TEST(PfvNetwork, TorquesInvariantUnderPeriodicTranslationAndRelabelling) {
   // 2.4e-7 of the largest torque apart, against 4.6e-12 with double coefficients (the forces stay
   // in double: 1e-8 in the test above).
   const Packing p = small_packing();
-  Packing q = p;
-  const double tx = 0.37 * p.period_x, tz = 0.61 * p.period_z;
-  for (auto& c : q.centers) {
-    c.x = std::fmod(c.x + tx, p.period_x);
-    c.z = std::fmod(c.z + tz, p.period_z);
-  }
-  std::reverse(q.centers.begin(), q.centers.end());
-  std::reverse(q.radii.begin(), q.radii.end());
-  auto torques_of = [](const Packing& pk, double x0) {
-    FlowSolver f(FlowParams{});
-    f.remesh(pk.centers, pk.radii, {pk.period_x, pk.period_z, 0.0});
-    f.set_injection({Aperture::band, x0, 0, 0.25 * pk.period_x, 1e-5});
-    f.solve();
-    f.compute_forces();
-    return f.torques();
-  };
-  const auto t0 = torques_of(p, 0.2 * p.period_x);
-  const auto t1 = torques_of(q, std::fmod(0.2 * p.period_x + tx, p.period_x));
-  double tmax = 0, err = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const std::size_t j = p.size() - 1 - i;
-    tmax = std::max(tmax, norm(t0[i]));
-    err = std::max(err, norm(t0[i] - t1[j]));
-  }
+  const Packing q = shifted_and_relabelled(p);
+  const auto t0 = band_loads(p, kBandX0 * p.period_x).torque;
+  const auto t1 = band_loads(q, std::fmod((kBandX0 + kShiftX) * p.period_x, p.period_x)).torque;
+  const auto [err, tmax] = relabelled_difference(t0, t1);
   RecordProperty("relative_torque_difference", fmt::format("{:.2e}", err / tmax));
   EXPECT_GT(tmax, 0.0) << "the viscous shares give torques";
   EXPECT_LT(err, 1e-6 * tmax) << "per-sphere torque invariant under translation and relabelling to the float "
