@@ -456,6 +456,17 @@ io::Snapshot disc_snapshot(const dem::System& sys, double d) {
   return s;
 }
 
+/// The experiment's smoke layer (257 beads of 20 mm between the four walls) after `steps` DEM
+/// steps of settling.
+dem::System walled_smoke_layer(long steps) {
+  const Packing p = io::read_packing(std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/experiment/smoke_packing.csv");
+  dem::SystemConfig sc = testing::settle_config();
+  sc.boundaries.periodic_x = sc.boundaries.periodic_z = false;
+  dem::System sys(p, sc);
+  sys.run(steps);
+  return sys;
+}
+
 TEST(LevelMeasures, DiscOrificeInTheWalledBoxReadsTheSlabThroughItsCentre) {
   // the experiment's smoke layer (257 beads of 20 mm between the four walls) settled at rest
   Packing p = io::read_packing(std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/experiment/smoke_packing.csv");
@@ -511,11 +522,7 @@ TEST(LevelMeasures, SlotAgainstItsReferenceReadsTheWholeDepth) {
   // above, measured as a band orifice, against itself. This is the path where the zone map was a
   // reference into the level's table of fields while the table grew (heap-use-after-free found by
   // ASan in a coupled smoke run); the sanitized suite runs it.
-  Packing p = io::read_packing(std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/experiment/smoke_packing.csv");
-  dem::SystemConfig sc = testing::settle_config();
-  sc.boundaries.periodic_x = sc.boundaries.periodic_z = false;
-  dem::System sys(p, sc);
-  sys.run(3000);
+  const dem::System sys = walled_smoke_layer(3000);
   MeasureParams mp;
   mp.kernel_width = 0.5;
   mp.motion_threshold = 0.005;
@@ -535,11 +542,7 @@ TEST(LevelMeasures, OneTwoAndThreeThreadsGiveTheSameMapsBitForBit) {
   // them at once (level.cpp): every map and scalar must equal the one-thread reading exactly.
   // The static layer as a band orifice with pores (centres on a lattice through the layer,
   // pressure falling linearly with height) and a closed form (q*_k > 0), so that every map is made.
-  Packing p = io::read_packing(std::filesystem::path(FLUIDIZE_SOURCE_DIR) / "studies/experiment/smoke_packing.csv");
-  dem::SystemConfig sc = testing::settle_config();
-  sc.boundaries.periodic_x = sc.boundaries.periodic_z = false;
-  dem::System sys(p, sc);
-  sys.run(1000);
+  const dem::System sys = walled_smoke_layer(1000);
   io::Snapshot s = disc_snapshot(sys, 0.014);
   s.shape = "band";
   s.qk_pfv_star = 0.3;
