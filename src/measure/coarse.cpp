@@ -45,6 +45,29 @@ void erf_sse(const double* x, double* out, std::size_t n) {
 const bool kAvx2 = __builtin_cpu_supports("avx2");
 #endif
 
+/// out[k] = erf((e_k - c) s) at the cell edges e_k = clamp((i0 + k) h, a, b), k < n, plus the
+/// kernel's images mirrored at 0 (centre -c) when `lo` and at `len` (centre 2 len - c) when `hi`,
+/// in that order; one erf_batch over the blocks [direct, at 0, at len] that count. arg and val
+/// are scratch.
+void mirrored_edge_erf(int i0, double h, double a, double b, double c, double len, bool lo, bool hi, double s,
+                       std::size_t n, std::vector<double>& arg, std::vector<double>& val, double* out) {
+  arg.resize(3 * n);
+  val.resize(3 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double e = std::clamp((i0 + static_cast<int>(k)) * h, a, b);
+    arg[k] = (e - c) * s;
+    arg[n + k] = (e + c) * s;
+    arg[2 * n + k] = (e - (2.0 * len - c)) * s;
+  }
+  erf_batch(arg.data(), val.data(), (hi ? 3 : lo ? 2 : 1) * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    double v = val[k];
+    if (lo) v += val[n + k];
+    if (hi) v += val[2 * n + k];
+    out[k] = v;
+  }
+}
+
 }  // namespace
 
 void erf_batch(const double* x, double* out, std::size_t n) {
@@ -175,22 +198,7 @@ CoarseGrainer::CoarseGrainer(const GridSpec& grid, double width, std::span<const
       if (!grid.periodic_x) {  // walls at 0 and l: the kernel reflected at both, like y below
         const double xa = std::max(0.0, x - cut), xb = std::min(l, x + cut);
         const bool lo_w = x < cut, hi_w = l - x < cut;
-        const auto ne = static_cast<std::size_t>(ib - ia + 2);
-        arg.resize(3 * ne);
-        val.resize(3 * ne);
-        for (std::size_t k = 0; k < ne; ++k) {
-          const double e = std::clamp((ia + static_cast<int>(k)) * grid.hx, xa, xb);
-          arg[k] = (e - x) * s;
-          arg[ne + k] = (e + x) * s;
-          arg[2 * ne + k] = (e - (2.0 * l - x)) * s;
-        }
-        erf_batch(arg.data(), val.data(), (hi_w ? 3 : lo_w ? 2 : 1) * ne);
-        for (std::size_t k = 0; k < ne; ++k) {
-          double v = val[k];
-          if (lo_w) v += val[ne + k];
-          if (hi_w) v += val[2 * ne + k];
-          ex[k] = v;
-        }
+        mirrored_edge_erf(ia, grid.hx, xa, xb, x, l, lo_w, hi_w, s, ex.size(), arg, val, ex.data());
         for (int k = 0; k <= ib - ia; ++k) {
           const double m = ex[static_cast<std::size_t>(k) + 1] - ex[static_cast<std::size_t>(k)];
           wx[k] = m;
@@ -200,11 +208,10 @@ CoarseGrainer::CoarseGrainer(const GridSpec& grid, double width, std::span<const
       } else {
         // a kernel wider than the period folds onto the nx columns
         const int span_cells = ni_[p];
-        const auto ne = static_cast<std::size_t>(ib - ia + 2);
-        arg.resize(ne);
-        for (std::size_t k = 0; k < ne; ++k)
+        arg.resize(ex.size());
+        for (std::size_t k = 0; k < ex.size(); ++k)
           arg[k] = (std::clamp((ia + static_cast<int>(k)) * grid.hx, x - cut, x + cut) - x) * s;
-        erf_batch(arg.data(), ex.data(), ne);
+        erf_batch(arg.data(), ex.data(), ex.size());
         for (int k = 0; k <= ib - ia; ++k) {
           const double m = ex[static_cast<std::size_t>(k) + 1] - ex[static_cast<std::size_t>(k)];
           wx[k % span_cells] += m;
@@ -218,32 +225,8 @@ CoarseGrainer::CoarseGrainer(const GridSpec& grid, double width, std::span<const
       const double ya = std::max(0.0, y - cut), yb = std::min(grid.y_top, y + cut);
       const int ja = f.ja, jb = f.jb;
       const bool low = y < cut, high = grid.y_top - y < cut;
-      const auto ney = static_cast<std::size_t>(jb - ja + 2);
-      ey.resize(ney);
-      arg.resize(3 * ney);
-      val.resize(3 * ney);
-      for (std::size_t k = 0; k < ney; ++k) {
-        const double e = std::clamp((ja + static_cast<int>(k)) * grid.hy, ya, yb);
-        arg[k] = (e - y) * s;
-        arg[ney + k] = (e + y) * s;
-        arg[2 * ney + k] = (e - (2.0 * grid.y_top - y)) * s;
-      }
-      if (low && !high) {  // the images that count, next to each other: [direct, below]
-        erf_batch(arg.data(), val.data(), 2 * ney);
-      } else if (high && !low) {  // [direct, above]: the second block moves into the first's place
-        std::copy(arg.begin() + static_cast<std::ptrdiff_t>(2 * ney), arg.end(), arg.begin() + static_cast<std::ptrdiff_t>(ney));
-        erf_batch(arg.data(), val.data(), 2 * ney);
-        std::copy(val.begin() + static_cast<std::ptrdiff_t>(ney), val.begin() + static_cast<std::ptrdiff_t>(2 * ney),
-                  val.begin() + static_cast<std::ptrdiff_t>(2 * ney));
-      } else {
-        erf_batch(arg.data(), val.data(), (low ? 3 : 1) * ney);
-      }
-      for (std::size_t k = 0; k < ney; ++k) {
-        double v = val[k];
-        if (low) v += val[ney + k];
-        if (high) v += val[2 * ney + k];
-        ey[k] = v;
-      }
+      ey.resize(static_cast<std::size_t>(jb - ja + 2));
+      mirrored_edge_erf(ja, grid.hy, ya, yb, y, grid.y_top, low, high, s, ey.size(), arg, val, ey.data());
       double* wy = wy_.data() + ystart_[p];
       double ytotal = 0.0;
       for (int k = 0; k <= jb - ja; ++k) {

@@ -147,25 +147,35 @@ TEST(MixedPrecision, ColdAndWarmSolvesMatchTheDoubleFactor) {
   }
 }
 
-TEST(MixedPrecision, OneAndTwoThreadsGiveTheSamePressuresBitForBit) {
-  if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
-  Case a(5), b(5);
-  FlowSolver one(params(FactorPrecision::single, 1)), two(params(FactorPrecision::single, 2));
+/// Three solves of the same case on a one-thread and a two-thread solver, the velocities perturbed
+/// by `change` between solves with the same random sequence; check(one, two, solve) after each.
+template <typename Check>
+void on_one_and_two_threads(FactorPrecision precision, std::uint64_t case_seed, std::uint64_t rng_seed, double change,
+                            Check&& check) {
+  Case a(case_seed), b(case_seed);
+  FlowSolver one(params(precision, 1)), two(params(precision, 2));
   a.setup(one);
   b.setup(two);
-  Rng ra(2), rb(2);
+  Rng ra(rng_seed), rb(rng_seed);
   for (int solve = 0; solve < 3; ++solve) {
     if (solve > 0) {
-      a.perturb(0.05, ra);
-      b.perturb(0.05, rb);
+      a.perturb(change, ra);
+      b.perturb(change, rb);
     }
     one.set_velocities(a.v);
     two.set_velocities(b.v);
     one.solve();
     two.solve();
+    check(one, two, solve);
+  }
+}
+
+TEST(MixedPrecision, OneAndTwoThreadsGiveTheSamePressuresBitForBit) {
+  if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
+  on_one_and_two_threads(FactorPrecision::single, 5, 2, 0.05, [](const FlowSolver& one, const FlowSolver& two, int solve) {
     EXPECT_TRUE(one.pressures() == two.pressures()) << "solve " << solve << ": 1 and 2 threads, bit for bit";
     EXPECT_EQ(one.timings().solve_iterations, two.timings().solve_iterations);
-  }
+  });
 }
 
 TEST(MixedPrecision, TheDoubleFactorGivesTheSamePressuresOnOneAndTwoThreads) {
@@ -174,26 +184,13 @@ TEST(MixedPrecision, TheDoubleFactorGivesTheSamePressuresOnOneAndTwoThreads) {
   // shared by the two threads, and the dense root of 737 columns in column blocks on both): the
   // pressures must not depend on the thread count, and solve A p = b to round-off.
   if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
-  Case a(9), b(9);
-  FlowSolver one(params(FactorPrecision::double_, 1)), two(params(FactorPrecision::double_, 2));
-  a.setup(one);
-  b.setup(two);
-  Rng ra(4), rb(4);
-  for (int solve = 0; solve < 3; ++solve) {
-    if (solve > 0) {
-      a.perturb(0.5, ra);
-      b.perturb(0.5, rb);
-    }
-    one.set_velocities(a.v);
-    two.set_velocities(b.v);
-    one.solve();
-    two.solve();
+  on_one_and_two_threads(FactorPrecision::double_, 9, 4, 0.5, [](const FlowSolver& one, const FlowSolver& two, int solve) {
     EXPECT_TRUE(one.pressures() == two.pressures()) << "solve " << solve << ": 1 and 2 threads, bit for bit";
     const MassBalance mb = two.mass_balance();
     EXPECT_LE(mb.max_residual, 1e-9 * std::abs(mb.injected))
         << "continuity sum_j g_ij (p_i - p_j) = Q_i - dV_i/dt in every pore, to round-off of the injected flux, solve "
         << solve;
-  }
+  });
 }
 
 TEST(MixedPrecision, ZeroRightHandSideGivesZeroAtOnce) {
