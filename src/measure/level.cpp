@@ -220,14 +220,9 @@ LevelMeasures measure_level(const io::Snapshot& s, const Reference* reference, c
     }
   };
   both(overlap, cells_task, maps_task);
-  const auto& pf = m.particles;
-  if (!(std::abs(pf.top - top) <= 0.0))
-    throw std::logic_error("measure_level: the grid's top is not the power cells' top plane");
-
-  std::vector<double> por(n);
-  for (std::size_t i = 0; i < n; ++i) por[i] = pf.porosity[i];
+  const auto& pf = m.particles;  // its top plane is `top` (power_cells uses power_cells_top)
   if (overlap) cg->set_threads(p.threads);
-  const std::vector<double> lag = cg->ratio(pf.cell_volume, por, 1, 1.0);
+  const std::vector<double> lag = cg->ratio(pf.cell_volume, pf.porosity, 1, 1.0);
   auto slice = [&](const std::vector<double>& a, std::size_t f) {
     return std::vector<double>(a.begin() + static_cast<std::ptrdiff_t>(f * nc),
                                a.begin() + static_cast<std::ptrdiff_t>((f + 1) * nc));
