@@ -1,4 +1,6 @@
+find_package(Threads REQUIRED)  # ThreadTeam (team.cpp)
 add_library(fluidize_core
+  team.cpp
   error.cpp
   params.cpp
   run.cpp
@@ -8,4 +10,4 @@ target_include_directories(fluidize_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>  # core/version.hpp
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fluidize>)
-target_link_libraries(fluidize_core PUBLIC fmt::fmt PRIVATE fluidize_warnings)
+target_link_libraries(fluidize_core PUBLIC fmt::fmt Threads::Threads PRIVATE fluidize_warnings)

@@ -585,6 +585,9 @@ InjectSetup prepare_inject(const InjectConfig& c, const InjectOptions& opt) {
     io::remove_stale_temporaries(opt.out);
   }
   st.flow = std::make_unique<PfvFlow>(c.flow, st.inlet, flow_box);
+  // one team of threads for the whole step: the DEM's serves the fluid's parallel parts too
+  // (core/team.hpp: two pools on two cores made the two-thread step bimodal)
+  if (auto team = st.granular->system().team()) st.flow->solver().share_team(std::move(team));
   if (c.injection.shape == InletShape::band)
     res.analytic_slope = analytic::band_inlet_pressure(
         analytic::make_band(res.aperture_star, std::clamp(res.aspect, 0.02, 50.0), 1.0));

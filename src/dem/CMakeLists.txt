@@ -6,4 +6,4 @@ add_library(fluidize_dem
   deposit.cpp
   deposit_scenario.cpp
 )
-target_link_libraries(fluidize_dem PUBLIC fluidize_core PRIVATE OpenMP::OpenMP_CXX fluidize_warnings)
+target_link_libraries(fluidize_dem PUBLIC fluidize_core PRIVATE fluidize_warnings)

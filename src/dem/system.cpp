@@ -5,8 +5,9 @@
 //     exceeds skin/2 (checked exactly every step in the integration loop);
 //   * the contact history (tangential force, last normal, normal force, overlap) lives in the
 //     list entry and is carried to the new list on a rebuild;
-//   * threads: the System owns T - 1 helper threads (Team: they live with it and meet the caller
-//     at each step with a short adaptive spin instead of a sleep); the pair loop's owners are cut
+//   * threads: a step runs on a ThreadTeam of T threads (core/team.hpp: created with the System,
+//     or shared with the run's fluid; its helpers meet the caller at each step with a short
+//     adaptive spin instead of a sleep); the pair loop's owners are cut
 //     into chunks of about equal list entries, shared by pairs of threads from both ends
 //     (split_owners); each contact's force is written to its own slot and each particle sums its
 //     slots in a fixed order in the integration: no atomics, and the result does not depend on
@@ -14,23 +15,19 @@
 //   * nothing is allocated in step() apart from a (rare) list rebuild growing its vectors.
 #include "dem/system.hpp"
 
-#include <pthread.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <exception>
-#include <functional>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include "core/binary.hpp"
 #include "core/constants.hpp"
+#include "core/team.hpp"
 #include "dem/contact.hpp"
 #include "dem/params.hpp"
 
@@ -89,135 +86,6 @@ inline double sgn(double a) { return static_cast<double>((a > 0.0) - (a < 0.0));
 void check(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("dem::System: " + what);
 }
-
-/// Waits until `pred()` holds: spins (with a pause) for at most `budget_us`, then sleeps on `a`
-/// (C++20 atomic wait: a futex) until a store to `a` that is notified. The budget follows the
-/// waits it serves: a wait that ended within `max_us` (the other thread was running and arrived
-/// soon: a spin catches it without a sleep and a wake-up) doubles it, up to max_us; a longer one
-/// (the other thread had lost its core, or the next step came late) halves it. Idle, the
-/// threads of a step meet without sleeping; on a busy machine the budget falls to almost
-/// nothing and a waiting thread sleeps at once, as under the passive OpenMP wait policy.
-template <typename A, typename Pred>
-void adaptive_wait(const A& a, double& budget_us, double max_us, Pred&& pred) {
-  if (pred()) return;
-  const auto t0 = Clock::now();
-  const auto spin = std::chrono::duration<double, std::micro>(budget_us);
-  bool met = false;
-  for (int i = 0;; ++i) {
-    if (pred()) {
-      met = true;
-      break;
-    }
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#endif
-    if ((i & 31) == 31 && Clock::now() - t0 > spin) break;
-  }
-  if (!met) {
-    for (;;) {
-      const auto seen = a.load(std::memory_order_acquire);
-      if (pred()) break;
-      a.wait(seen, std::memory_order_acquire);
-    }
-  }
-  const double waited = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-  budget_us = waited <= max_us ? std::min(max_us, 2.0 * budget_us + 1.0) : 0.5 * budget_us;
-}
-
-/// The threads of the step (2..T): created once with the System, they live until it is
-/// destroyed, and run `job(t)` for t = 1..T-1 each time the master (t = 0, the caller of
-/// run(job)) runs job(0); run() returns when all have finished. Between two runs a helper waits for the
-/// next one (the next DEM step usually follows within microseconds: the fluid is solved every few
-/// steps). A barrier() meets all T inside a job. No OpenMP here: under the program's passive wait
-/// policy an OpenMP region wakes its sleeping pool thread at each step and its barrier puts the
-/// first thread to sleep at once, a futex wake and a scheduling latency each time, three times a
-/// step; here every wait spins first within an adaptive budget (adaptive_wait). The helpers
-/// block every signal (the caller polls its own).
-class Team {
- public:
-  static constexpr double kMaxSpinUs = 20.0;
-
-  explicit Team(int threads) : T_(threads), budget_(static_cast<std::size_t>(threads)) {
-    sigset_t all, old;
-    sigfillset(&all);
-    pthread_sigmask(SIG_SETMASK, &all, &old);
-    try {
-      for (int t = 1; t < T_; ++t) helpers_.emplace_back([this, t] { helper(t); });
-    } catch (...) {
-      pthread_sigmask(SIG_SETMASK, &old, nullptr);
-      stop_all();
-      throw;
-    }
-    pthread_sigmask(SIG_SETMASK, &old, nullptr);
-  }
-  ~Team() { stop_all(); }
-  Team(const Team&) = delete;
-  Team& operator=(const Team&) = delete;
-
-  /// job(t) on every thread t of the team; `job` must not throw.
-  template <typename Job>
-  void run(Job&& job) {
-    const std::function<void(int)> f = std::ref(job);
-    job_ = &f;
-    done_.store(0, std::memory_order_relaxed);
-    go_.fetch_add(1, std::memory_order_release);
-    go_.notify_all();
-    try {
-      f(0);
-    } catch (...) {  // the helpers still use f: as an exception escaping an OpenMP region
-      std::terminate();
-    }
-    const auto want = static_cast<unsigned>(T_ - 1);
-    adaptive_wait(done_, budget_[0].meet, kMaxSpinUs, [&] { return done_.load(std::memory_order_acquire) == want; });
-  }
-
-  /// All T threads of the running job meet here; `t` the caller's thread.
-  void barrier(int t) {
-    const unsigned g = gen_.load(std::memory_order_acquire);
-    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == static_cast<unsigned>(T_ - 1)) {
-      arrived_.store(0, std::memory_order_relaxed);
-      gen_.store(g + 1, std::memory_order_release);
-      gen_.notify_all();
-      return;
-    }
-    adaptive_wait(gen_, budget_[static_cast<std::size_t>(t)].meet, kMaxSpinUs,
-                  [&] { return gen_.load(std::memory_order_acquire) != g; });
-  }
-
- private:
-  void helper(int t) {
-    unsigned seen = 0;
-    Budget& b = budget_[static_cast<std::size_t>(t)];
-    for (;;) {
-      adaptive_wait(go_, b.idle, kMaxSpinUs, [&] { return go_.load(std::memory_order_acquire) != seen; });
-      seen = go_.load(std::memory_order_acquire);
-      if (stop_.load(std::memory_order_acquire)) return;
-      (*job_)(t);
-      if (done_.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<unsigned>(T_ - 1)) done_.notify_one();
-    }
-  }
-  void stop_all() {
-    stop_.store(true, std::memory_order_release);
-    go_.fetch_add(1, std::memory_order_release);
-    go_.notify_all();
-    for (std::thread& h : helpers_) h.join();
-    helpers_.clear();
-  }
-
-  struct alignas(64) Budget {
-    double meet = kMaxSpinUs;  ///< [us] spin of this thread at a meeting
-    double idle = kMaxSpinUs;  ///< [us] spin of a helper waiting for the next job
-  };
-  int T_;
-  const std::function<void(int)>* job_ = nullptr;  ///< the job of the current run()
-  std::vector<Budget> budget_;
-  std::vector<std::thread> helpers_;
-  alignas(64) std::atomic<unsigned> go_{0};    ///< bumped by run(): a new job
-  alignas(64) std::atomic<unsigned> done_{0};  ///< helpers done with the current job
-  alignas(64) std::atomic<unsigned> arrived_{0};
-  alignas(64) std::atomic<unsigned> gen_{0};   ///< barrier generation
-  std::atomic<bool> stop_{false};
-};
 
 }  // namespace
 
@@ -349,7 +217,7 @@ struct System::Impl {
     dt = c.dt_factor * critical_dt();
     if (T > 1) {
       disp.assign(static_cast<std::size_t>(T), Disp{});
-      team = std::make_unique<Team>(T);
+      team = std::make_shared<ThreadTeam>(T);
     }
   }
 
@@ -816,7 +684,8 @@ struct System::Impl {
     if (t == 0) *step_tc = Clock::now();
     disp[static_cast<std::size_t>(t)].v = integrate(t);
   }
-  std::unique_ptr<Team> team;  ///< last member: its threads stop before the rest is destroyed
+  /// last member: if the System is its last owner, its threads stop before the rest is destroyed
+  std::shared_ptr<ThreadTeam> team;
   /// f(t) for every thread t of the step, on the team (T > 1) or here.
   template <typename F>
   void each_thread(F&& f) {
@@ -882,6 +751,7 @@ std::span<const Vec3> System::forces() const { return impl_->f_out; }
 std::span<const Vec3> System::torques() const { return impl_->t_out; }
 std::span<Vec3> System::external_forces() { return impl_->ext_f; }
 std::span<Vec3> System::external_torques() { return impl_->ext_t; }
+std::shared_ptr<ThreadTeam> System::team() const { return impl_->team; }
 
 void System::set_position(std::size_t i, const Vec3& p) {
   Impl& s = *impl_;

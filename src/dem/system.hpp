@@ -45,6 +45,7 @@
 namespace fluidize {
 class ByteWriter;
 class ByteReader;
+class ThreadTeam;
 }  // namespace fluidize
 
 namespace fluidize::dem {
@@ -76,7 +77,7 @@ struct SystemConfig {
   double dt_factor = 0.3;         ///< c in dt = c min_i sqrt(m_i / (E r_i)); (0, 1]
   double skin = 0.1;              ///< Verlet skin as a fraction of the mean diameter; (0, 2]
   double local_damping = 0.0;     ///< YADE-style local damping d; [0, 1)
-  int threads = 1;                ///< OpenMP threads for step(); >= 1
+  int threads = 1;                ///< threads of step() (a ThreadTeam of that size); >= 1
 };
 
 /// One contact of the current state (after the last step).
@@ -147,6 +148,10 @@ class System {
   /// Added to each particle every step; the caller fills them (persist between steps).
   [[nodiscard]] std::span<Vec3> external_forces();
   [[nodiscard]] std::span<Vec3> external_torques();
+  /// The team of threads step() runs on (null for one thread). The fluid of a coupled run is
+  /// handed the same team, so that its parallel parts and the DEM's keep one helper per core
+  /// awake between them (core/team.hpp); only the thread that steps this System may run it.
+  [[nodiscard]] std::shared_ptr<ThreadTeam> team() const;
 
   /// Kinematic constraints: a particle with fixed translation (rotation) keeps its velocity
   /// (spin) whatever the forces; its position still advances with that velocity.

@@ -20,6 +20,7 @@
 #include "pfv/geometry.hpp"
 #include "pfv/mesh.hpp"
 #include "pfv/solver.hpp"
+#include "core/team.hpp"
 #include "pfv/two_way.hpp"
 
 namespace fluidize::pfv {
@@ -91,6 +92,13 @@ struct FlowSolver::Impl : FlowMesh::State {
   std::vector<double> pressure;  // per pore
   std::vector<Vec3> force, torque;
   [[nodiscard]] int threads() const { return params.threads > 0 ? params.threads : omp_get_max_threads(); }
+  // the team of the solve path (share_team, or made here at the first use when threads() > 1)
+  std::shared_ptr<ThreadTeam> team;
+  ThreadTeam* solve_team() {
+    if (threads() < 2) return nullptr;
+    if (!team) team = std::make_shared<ThreadTeam>(2);
+    return team.get();
+  }
   std::array<Vec3, detail::kPlanes> wall_force{};  // per plane index (-id - 1)
   FlowTimings timings;
 
@@ -151,6 +159,7 @@ FlowSolver::FlowSolver(const FlowParams& params) : impl_(std::make_unique<Impl>(
   impl_->params = params;
 }
 FlowSolver::~FlowSolver() = default;
+void FlowSolver::share_team(std::shared_ptr<ThreadTeam> team) { impl_->team = std::move(team); }
 FlowSolver::FlowSolver(FlowSolver&&) noexcept = default;
 FlowSolver& FlowSolver::operator=(FlowSolver&&) noexcept = default;
 
@@ -402,7 +411,7 @@ void FlowSolver::set_velocities(std::span<const Vec3> velocities) {
   // two fixed halves of the pores (on two threads when allowed); each half also sums its free
   // pores' rates for global_balance(), the halves added in a fixed order
   double half_sum[2] = {0.0, 0.0};
-  detail::two_way(m.threads() > 1, [&](int h) {
+  detail::two_way(m.solve_team(), [&](int h) {
     const std::size_t lo = h == 0 ? 0 : n / 2, hi = h == 0 ? n / 2 : n;
     double sum = 0.0;
     for (std::size_t c = lo; c < hi; ++c) {
@@ -431,7 +440,7 @@ const std::vector<double>& FlowSolver::solve() {
   if (!m.meshed) throw std::logic_error("pfv::solve before remesh");
   const auto t0 = Clock::now();
   const double c0 = cpu_now();
-  m.solver.solve(m.source, m.rate, m.pressure, {m.source_unchanged, m.pressure_unchanged});
+  m.solver.solve(m.source, m.rate, m.pressure, {m.source_unchanged, m.pressure_unchanged}, m.solve_team());
   m.source_unchanged = m.pressure_unchanged = true;
   m.restored_product = {};
   m.timings.solve_s = seconds_since(t0);
@@ -528,21 +537,10 @@ void FlowSolver::compute_forces() {
       }
     }
   };
-  if (m.threads() > 1 && chunks > 1) {
-    // the calling thread leaves last (at most 20 us of spin): the other sleeps at the closing
-    // barrier, not the caller, which a futex would then have to wake (as the solve, solver.cpp)
-    std::atomic<bool> left{false};
-#pragma omp parallel num_threads(2)
-    {
-      work();
-      if (omp_get_thread_num() != 0) {
-        left.store(true, std::memory_order_release);
-      } else if (omp_get_num_threads() == 2) {
-        const auto w0 = Clock::now();
-        for (int i = 0; !left.load(std::memory_order_acquire); ++i)
-          if ((i & 63) == 63 && Clock::now() - w0 > std::chrono::microseconds{20}) break;
-      }
-    }
+  if (ThreadTeam* team = m.solve_team(); team != nullptr && chunks > 1) {
+    team->run([&](int t) {
+      if (t < 2) work();
+    });
   } else {
     work();
   }

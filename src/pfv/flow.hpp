@@ -44,6 +44,10 @@
 #include "pfv/params.hpp"
 #include "pfv/types.hpp"
 
+namespace fluidize {
+class ThreadTeam;
+}  // namespace fluidize
+
 namespace fluidize::pfv {
 
 using fluidize::PoreNetwork;
@@ -167,6 +171,14 @@ class FlowSolver {
   };
   [[nodiscard]] OrderingState ordering_state() const;
   void restore_ordering(OrderingState s);
+
+  /// The team of threads of set_velocities(), solve() and compute_forces() (they use two of its
+  /// threads; core/team.hpp). A coupled run hands the DEM's team here, so that one helper per
+  /// core serves every parallel part of the step; without one, a solver with params().threads
+  /// > 1 makes its own team of two at its first use. The results do not depend on the team.
+  /// Only the thread that calls those three may run the team (build() on another thread never
+  /// uses it).
+  void share_team(std::shared_ptr<ThreadTeam> team);
 
   /// Sets the injection (may be called before or after remesh; redistributes Q over pores).
   void set_injection(const Injection& injection);

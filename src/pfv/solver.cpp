@@ -24,6 +24,7 @@
 #include <utility>
 #include <stdexcept>
 
+#include "core/team.hpp"
 #include "pfv/factor.hpp"
 #include "pfv/ordering.hpp"
 
@@ -271,14 +272,28 @@ class PoreIndex {
 
 namespace {
 
+/// The longest spin of a wait in a two-thread solve before it sleeps (std::atomic::wait, a
+/// futex), per thread an adaptive budget (fluidize::adaptive_wait, core/team.hpp): a wait that
+/// ends within it doubles the budget, a longer one halves it. Idle, the two halves of a phase
+/// end within a few tens of microseconds of each other, but just after a remesh (cold caches)
+/// and when the host places the two vCPUs far apart they drift by more: with a fixed 20 us
+/// spin a thread then slept at 5-7 of the meetings of each solve, and each futex wake-up made
+/// the next drift larger (a solve of 1.3-2.0 ms instead of 0.7 for several solves after every
+/// remesh, bench side_by_side scenario, 2026-12-24); at 150 us no meeting sleeps there. On a
+/// loaded machine the waits outlast it and the budget falls to almost nothing: a waiting thread
+/// then sleeps at once.
+constexpr double kSolveSpinUs = 150.0;
+
+/// A spin budget of one thread, on its own cache line.
+struct alignas(64) SpinBudget {
+  double us = kSolveSpinUs;
+};
+
 /// Two threads meeting between the phases of the mixed solve: each waits until the other has
-/// arrived. The waiter spins for at most kSpin (the two halves of a phase end within a few
-/// microseconds of each other), then sleeps (std::atomic::wait, a futex): a spin no longer than
-/// that costs a loaded machine little, and the passive OpenMP barrier it replaces puts the waiter
-/// to sleep and wakes it at every phase (20-50 us each on this VM, docs/benchmarks.md).
+/// arrived, spinning within its budget, then sleeping.
 class TeamSync {
  public:
-  void operator()() {
+  void operator()(SpinBudget& budget) {
     const unsigned g = gen_.load(std::memory_order_acquire);
     if (arrived_.fetch_add(1, std::memory_order_acq_rel) == 1) {
       arrived_.store(0, std::memory_order_relaxed);
@@ -286,28 +301,18 @@ class TeamSync {
       gen_.notify_one();
       return;
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0;; ++i) {
-      if (gen_.load(std::memory_order_acquire) != g) return;
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();
-#endif
-      if ((i & 63) == 63 && std::chrono::steady_clock::now() - t0 > kSpin) break;
-    }
-    while (gen_.load(std::memory_order_acquire) == g) gen_.wait(g, std::memory_order_acquire);
+    adaptive_wait(gen_, budget.us, kSolveSpinUs, [&] { return gen_.load(std::memory_order_acquire) != g; });
   }
 
  private:
-  static constexpr std::chrono::microseconds kSpin{20};
-  std::atomic<unsigned> arrived_{0};
-  std::atomic<unsigned> gen_{0};
+  alignas(64) std::atomic<unsigned> arrived_{0};
+  alignas(64) std::atomic<unsigned> gen_{0};
 };
-
 
 /// A count that one thread of a team raises and the other waits on (the dependencies of the
 /// two-way back-substitution): a tag (substitution << 16) + tasks done, where substitution counts
 /// from 1 in each solve (set back to 0 before each solve's region, Impl::run: at most 50
-/// iterations, so no tag wraps); the waiter spins for at most kSpin, then sleeps, as TeamSync.
+/// iterations, so no tag wraps); the waiter spins within its budget, then sleeps, as TeamSync.
 class Flag {
  public:
   static std::uint32_t tag(std::uint32_t seq, int count) {
@@ -318,31 +323,20 @@ class Flag {
     v_.notify_all();
   }
   /// Returns whether it waited longer than its spin (the other thread was away: a loaded machine).
-  bool wait_for(std::uint32_t target) const {
-    auto reached = [&](std::uint32_t v) { return static_cast<std::int32_t>(v - target) >= 0; };
-    if (reached(v_.load(std::memory_order_acquire))) return false;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0;; ++i) {
-      if (reached(v_.load(std::memory_order_acquire))) return false;
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();
-#endif
-      if ((i & 63) == 63 && std::chrono::steady_clock::now() - t0 > kSpin) break;
-    }
-    for (;;) {
-      const std::uint32_t v = v_.load(std::memory_order_acquire);
-      if (reached(v)) return true;
-      v_.wait(v, std::memory_order_acquire);
-    }
+  bool wait_for(std::uint32_t target, SpinBudget& budget) const {
+    auto reached = [&] { return static_cast<std::int32_t>(v_.load(std::memory_order_acquire) - target) >= 0; };
+    if (reached()) return false;
+    const double spin = budget.us;
+    return adaptive_wait(v_, budget.us, kSolveSpinUs, reached) > spin;
   }
 
  private:
-  static constexpr std::chrono::microseconds kSpin{20};
   std::atomic<std::uint32_t> v_{0};
 };
 
 /// The flags of a team, each raised by one label only: forward tasks, dense-root blocks (see
-/// root_forward) and backward tasks done; each on its own cache line.
+/// root_forward) and backward tasks done; each on its own cache line. With the meeting and the
+/// spin budget of each thread: they persist from solve to solve.
 struct TeamFlags {
   struct alignas(64) Line {
     Flag f;
@@ -350,31 +344,8 @@ struct TeamFlags {
   std::array<Line, 2> fwd, root, bwd;
   /// a wait of the dense root's blocks outlasted its spin in this substitution (see root_team)
   alignas(64) std::atomic<bool> root_slept{false};
-};
-
-/// The end of a two-thread parallel region: the calling thread (0) waits, spinning for at most
-/// kSpin, until thread 1 has left its work, so that it is thread 1 that reaches the region's
-/// closing barrier first and sleeps there (the passive wait policy), not the caller, which a
-/// futex would then have to wake (tens of us on this VM) before it can go on.
-class LeaveLast {
- public:
-  void operator()(int me) {
-    if (me != 0) {
-      left_.store(true, std::memory_order_release);
-      return;
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; !left_.load(std::memory_order_acquire); ++i) {
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();
-#endif
-      if ((i & 63) == 63 && std::chrono::steady_clock::now() - t0 > kSpin) return;
-    }
-  }
-
- private:
-  static constexpr std::chrono::microseconds kSpin{20};
-  std::atomic<bool> left_{false};
+  TeamSync sync;
+  std::array<SpinBudget, 2> spin;
 };
 
 /// The most tasks a label may have in one list (the flags count them in 16 bits).
@@ -401,10 +372,11 @@ struct Claims {
 /// The halves and the order of every sum are the same either way.
 struct Exec {
   int me = -1;  ///< -1: serial; 0 or 1: this thread of the team
-  TeamSync* sync = nullptr;
   TeamFlags* flags = nullptr;
+  /// this thread's spin budget (team only)
+  [[nodiscard]] SpinBudget& spin() const { return flags->spin[static_cast<std::size_t>(me)]; }
   void meet() const {
-    if (me >= 0) (*sync)();
+    if (me >= 0) flags->sync(spin());
   }
   /// f(h) for this thread's halves, then (team) wait for the other thread
   template <typename F>
@@ -414,7 +386,18 @@ struct Exec {
       f(1);
     } else {
       f(me);
-      (*sync)();
+      flags->sync(spin());
+    }
+  }
+  /// f(h) for this thread's halves with no meeting after it: the last phase of a region, whose
+  /// end joins the threads
+  template <typename F>
+  void last_phase(F&& f) const {
+    if (me < 0) {
+      f(0);
+      f(1);
+    } else {
+      f(me);
     }
   }
   /// f(h) for both halves as in phase(), but on a team each half by whichever thread takes it
@@ -432,17 +415,7 @@ struct Exec {
       c.done.fetch_add(1, std::memory_order_acq_rel);
       c.done.notify_all();
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; c.done.load(std::memory_order_acquire) < 2; ++i) {
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();
-#endif
-      if ((i & 63) == 63 && std::chrono::steady_clock::now() - t0 > std::chrono::microseconds{20}) {
-        for (std::uint32_t v = c.done.load(std::memory_order_acquire); v < 2; v = c.done.load(std::memory_order_acquire))
-          c.done.wait(v, std::memory_order_acquire);
-        break;
-      }
-    }
+    adaptive_wait(c.done, spin().us, kSolveSpinUs, [&] { return c.done.load(std::memory_order_acquire) >= 2; });
   }
   [[nodiscard]] bool is_master() const { return me <= 0; }
 };
@@ -493,6 +466,7 @@ struct PressureSolver::Impl {
   std::size_t top_rows = 0;                // columns of the top chain
   int threads = 1;                         // threads allowed to the back-substitution
   std::vector<int> pore_perm;     // factor order -> pore (pore_of[Perm[k]])
+  std::vector<int> pos_of_pore;   // its inverse: pore -> factor order (-1: a p = 0 pore)
   std::vector<int> top_pores;     // pores held at p = 0
   bool dense_root = false;                 // the top chain is one dense root (see root_forward)
   std::vector<int> root_fcut, root_bcut;   // per column block of the dense root (see root_cuts)
@@ -519,7 +493,8 @@ struct PressureSolver::Impl {
   void root_forward(int me, std::uint32_t tag_seq, SolveWork<T>& w, const T* lx, const T* idiag, Init&& init);
   template <typename T>
   void root_backward(int me, std::uint32_t tag_seq, SolveWork<T>& w, const T* lx, const T* idiag, double* p);
-  // body(ex) on a team of two threads when team_ok(), else serially
+  // body(ex) on two threads of `team` when there is one and team_ok(), else serially
+  ThreadTeam* team = nullptr;  // the current solve's (solve())
   template <typename Body>
   void run(Body&& body);
   void make_single_copy();
@@ -875,6 +850,8 @@ void PressureSolver::setup(const Geometry& geo, const FlowParams& params, const 
     const auto* perm = static_cast<const int*>(m.L->Perm);
     m.pore_perm.resize(nu);
     for (std::size_t k = 0; k < nu; ++k) m.pore_perm[k] = m.pore_of[static_cast<std::size_t>(perm[k])];
+    m.pos_of_pore.assign(m.unknown.size(), -1);
+    for (std::size_t k = 0; k < nu; ++k) m.pos_of_pore[static_cast<std::size_t>(m.pore_perm[k])] = static_cast<int>(k);
     m.last_rank.clear();
     m.last_parent.clear();
     if (params.ordering_reuse > 0.0 && m.L->is_super) {
@@ -1483,23 +1460,15 @@ void PressureSolver::Impl::schedule() {
 
 template <typename Body>
 void PressureSolver::Impl::run(Body&& body) {
-  if (team_ok()) {
-    TeamSync sync;
+  if (team != nullptr && team->size() >= 2 && team_ok()) {
     root_team = root_alone_left == 0;
     if (root_alone_left > 0) --root_alone_left;
     flags->root_slept.store(false, std::memory_order_relaxed);
     for (auto* lines : {&flags->fwd, &flags->root, &flags->bwd})
       for (auto& l : *lines) l.f.set(0);  // no thread waits yet: each solve's tags start afresh
-    LeaveLast leave;
-#pragma omp parallel num_threads(2)
-    {
-      if (omp_get_num_threads() == 2) {
-        body(Exec{omp_get_thread_num(), &sync, flags.get()});
-        leave(omp_get_thread_num());
-      } else {
-        body(Exec{});
-      }
-    }
+    team->run([&](int t) {
+      if (t < 2) body(Exec{t, flags.get()});
+    });
     if (flags->root_slept.load(std::memory_order_relaxed)) root_alone_left = kRootAloneSolves;
   } else {
     body(Exec{});
@@ -1545,7 +1514,7 @@ void PressureSolver::Impl::substitute(const Exec& ex, std::uint32_t tag_seq, Sol
     const auto me = static_cast<std::size_t>(ex.me);
     const auto& list = lists[me];
     for (std::size_t i = 0; i < list.size(); ++i) {
-      if (list[i].need > 0) fl[1 - me].f.wait_for(Flag::tag(tag_seq, list[i].need));
+      if (list[i].need > 0) fl[1 - me].f.wait_for(Flag::tag(tag_seq, list[i].need), ex.spin());
       work(ex.me, list[i]);
       fl[me].f.set(Flag::tag(tag_seq, static_cast<int>(i) + 1));
     }
@@ -1564,7 +1533,7 @@ void PressureSolver::Impl::substitute(const Exec& ex, std::uint32_t tag_seq, Sol
     root_backward(ex.me, tag_seq, w, lx, idiag, p);
     // label 1's tasks read the root's unknowns: wait for label 0's last block
     if (ex.me == 1)
-      ex.flags->root[0].f.wait_for(Flag::tag(tag_seq, 2 * static_cast<int>(root_fcut.size())));
+      ex.flags->root[0].f.wait_for(Flag::tag(tag_seq, 2 * static_cast<int>(root_fcut.size())), ex.spin());
   } else if (dense_root) {
     if (ex.me == 0) {
       root_forward(-1, tag_seq, w, lx, idiag, init);
@@ -1639,11 +1608,11 @@ void PressureSolver::Impl::root_forward(int me, std::uint32_t tag_seq, SolveWork
       root_diag_forward(blk, nt, dk, yr, j0, j1);
       if (f0) f0->set(Flag::tag(tag_seq, b + 1));
       root_update_rows(blk, nt, yr, j0, j1, j1, c1);
-      if (f1 && c1 < c2 && f1->wait_for(Flag::tag(tag_seq, b))) slept = true;
+      if (f1 && c1 < c2 && f1->wait_for(Flag::tag(tag_seq, b), flags->spin[0])) slept = true;
       root_update_rows(blk, nt, yr, j0, j1, c1, c2);
     }
     if (me != 0) {
-      if (f0 && c2 < nt && f0->wait_for(Flag::tag(tag_seq, b + 1))) slept = true;
+      if (f0 && c2 < nt && f0->wait_for(Flag::tag(tag_seq, b + 1), flags->spin[1])) slept = true;
       root_update_rows(blk, nt, yr, j0, j1, c2, nt);
       if (f1) f1->set(Flag::tag(tag_seq, b + 1));
     }
@@ -1675,13 +1644,13 @@ void PressureSolver::Impl::root_backward(int me, std::uint32_t tag_seq, SolveWor
     const int cut = root_bcut[static_cast<std::size_t>(b)];
     const int count = nb + (nb - b);
     if (me != 0) {
-      if (f0 && cut < nt && f0->wait_for(Flag::tag(tag_seq, nb + (nb - cut / kRootBlock)))) slept = true;
+      if (f0 && cut < nt && f0->wait_for(Flag::tag(tag_seq, nb + (nb - cut / kRootBlock)), flags->spin[1])) slept = true;
       root_partial_dots(blk, nt, yr, j0, j1, cut, nt, sb);  // an empty range gives zeros
       if (f1) f1->set(Flag::tag(tag_seq, count));
     }
     if (me != 1) {
       root_partial_dots(blk, nt, yr, j0, j1, j1, cut, sa);
-      if (f1 && f1->wait_for(Flag::tag(tag_seq, count))) slept = true;
+      if (f1 && f1->wait_for(Flag::tag(tag_seq, count), flags->spin[0])) slept = true;
       root_diag_backward(blk, nt, dk, yr, j0, j1, sa, sb);
       if (f0) f0->set(Flag::tag(tag_seq, count));
     }
@@ -2028,8 +1997,7 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
         return;
       }
       const double alpha = rz / dq;
-      // x and r updated, and x handed to the pores in the same pass (the last iterate is the
-      // solution: an iterate that does not stop is overwritten by the next one)
+      // x and r updated (x is handed to the pores after the last iteration)
       ex.phase([&](int h) {
         const auto [lo, hi] = range(h);
         const auto s = sum4n<4>(lo, hi, [&](std::size_t k) {
@@ -2039,7 +2007,6 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
           x[k] = xk;
           r[k] = rk;
           axf[k] = ak;
-          p[static_cast<std::size_t>(pp[k])] = xk;
           return std::array<double, 4>{rk * rk, rk, xk * xk, ak * ak};
         });
         const auto uh = static_cast<std::size_t>(h);
@@ -2059,6 +2026,16 @@ void PressureSolver::Impl::mixed_solve(const std::vector<double>& source, const 
       alpha_prev = alpha;
       ++it;
     }
+    // p from x, each thread its half of the pores (written in pore order: a scatter from the
+    // factor's order by both threads wrote into the same cache lines of p, which then moved
+    // between the cores at every solve); the region's end is the meeting
+    if (it > 0)
+      ex.last_phase([&](int h) {
+        const std::size_t np = p.size();
+        const int* pos = pos_of_pore.data();
+        for (std::size_t c = h == 0 ? 0 : np / 2, e = h == 0 ? np / 2 : np; c < e; ++c)
+          if (pos[c] >= 0) p[c] = x[pos[c]];
+      });
     if (ex.is_master()) {
       end_iterations = it;
       end_drift = drift;
@@ -2113,8 +2090,9 @@ void PressureSolver::restore_product(const Product& prod) {
 }
 
 void PressureSolver::solve(const std::vector<double>& source, const std::vector<double>& rate,
-                           std::vector<double>& p, SolveHints hints) {
+                           std::vector<double>& p, SolveHints hints, ThreadTeam* team) {
   Impl& m = *impl_;
+  m.team = m.threads > 1 ? team : nullptr;
   const std::size_t nu = m.pore_of.size();
   if (p.size() != m.unknown.size()) {
     p.assign(m.unknown.size(), 0.0);

@@ -10,6 +10,10 @@
 #include "pfv/types.hpp"
 #include "pfv/geometry.hpp"
 
+namespace fluidize {
+class ThreadTeam;
+}  // namespace fluidize
+
 namespace fluidize::pfv::detail {
 
 /// What the last setup did about the fill-reducing ordering (FlowParams::ordering_reuse).
@@ -47,8 +51,10 @@ class PressureSolver {
              int factor_threads = 0);
   /// p (size = pores) from the sources and volume rates per pore; p = 0 in top pores. The
   /// iterative solves start from p. The result does not depend on `hints` (only the work does).
+  /// `team`: two of its threads substitute when FlowParams::threads > 1 (else, or null, one
+  /// thread); the result does not depend on it either.
   void solve(const std::vector<double>& source, const std::vector<double>& rate,
-             std::vector<double>& p, SolveHints hints = {});
+             std::vector<double>& p, SolveHints hints = {}, ThreadTeam* team = nullptr);
   /// The mixed solve's carried product A p of the last solution (per pore, 0 in the p = 0 pores)
   /// with the bound of its drift from the exact A p; `ax` empty when there is none (another
   /// solver kind, or no solve since setup or a restore).

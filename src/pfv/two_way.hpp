@@ -1,13 +1,30 @@
 // Internal to the pfv module: run `work(0)` and `work(1)` — two halves of a job that write to
-// separate places — on two OpenMP threads when `parallel` is true, else one after the other. If
-// the runtime grants fewer threads than asked (OMP_THREAD_LIMIT, nesting), the one thread does
-// both. Callers keep their arithmetic independent of which thread runs which half, so results do
-// not depend on the thread count.
+// separate places — on two threads, else one after the other. Callers keep their arithmetic
+// independent of which thread runs which half, so results do not depend on the thread count.
+//   * on a ThreadTeam (the solve path: volume rates, substitution, forces; core/team.hpp), when
+//     it is given and has two threads or more;
+//   * on two OpenMP threads when `parallel` is true (the remesh's factorization, which may run on
+//     the background build's thread, away from the team); if the runtime grants fewer threads
+//     than asked (OMP_THREAD_LIMIT, nesting), the one thread does both.
 #pragma once
 
 #include <omp.h>
 
+#include "core/team.hpp"
+
 namespace fluidize::pfv::detail {
+
+template <typename Work>
+void two_way(ThreadTeam* team, Work&& work) {
+  if (team != nullptr && team->size() >= 2) {
+    team->run([&](int t) {
+      if (t < 2) work(t);
+    });
+  } else {
+    work(0);
+    work(1);
+  }
+}
 
 template <typename Work>
 void two_way(bool parallel, Work&& work) {

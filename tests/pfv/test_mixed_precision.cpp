@@ -14,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "core/team.hpp"
 #include "io/packing_file.hpp"
 #include "pfv/flow.hpp"
 #include "pfv/geometry.hpp"
@@ -253,6 +254,7 @@ TEST(MixedPrecision, KeptSourcesGiveTheSamePressuresAsGatheredOnes) {
   gathered.setup(g, params(FactorPrecision::single, 1, 1e-8), nullptr);
   std::vector<double> source(g.pores(), 0.0), rate(g.pores()), pk(g.pores(), 0.0), pg(g.pores(), 0.0);
   for (auto& r : rate) r = rng.uniform(-1.0, 1.0);
+  ThreadTeam team(2);
   for (int solve = 0; solve < 5; ++solve) {
     bool same_source = true;
     if (solve > 0)
@@ -261,11 +263,12 @@ TEST(MixedPrecision, KeptSourcesGiveTheSamePressuresAsGatheredOnes) {
       for (std::size_t c = 0; c < 10; ++c) source[c] += 0.5;
       same_source = false;
     }
-    kept.solve(source, rate, pk, {solve > 0 && same_source, false});
+    kept.solve(source, rate, pk, {solve > 0 && same_source, false}, &team);
     gathered.solve(source, rate, pg);
     EXPECT_TRUE(pk == pg) << "solve " << solve << ": kept sources (2 threads) against gathered (1 thread), bit for bit";
     EXPECT_EQ(kept.last_iterations(), gathered.last_iterations()) << "solve " << solve;
   }
+  EXPECT_GE(team.jobs(), 5) << "the two-thread solves ran on the team";
 }
 
 TEST(MixedPrecision, CarriedProductStaysWithinItsDriftBoundAndTheRuleHolds) {

@@ -13,6 +13,7 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "core/team.hpp"
 #include "io/packing_file.hpp"
 #include "pfv/flow.hpp"
 #include "pfv/geometry.hpp"
@@ -329,7 +330,9 @@ TEST(PfvSolve, SupernodalBackSubstitutionSolvesAHighContrastLattice) {
   detail::PressureSolver parallel;
   parallel.setup(g, two, nullptr);
   std::vector<double> p2(g.pores());
-  parallel.solve(source, rate, p2);
+  ThreadTeam team(2);
+  parallel.solve(source, rate, p2, {}, &team);
+  EXPECT_EQ(team.jobs(), 1) << "the substitution ran on the team";
   EXPECT_TRUE(p2 == p) << "back-substitution on 2 threads equals 1 thread bit for bit";
 }
 

@@ -1,0 +1,115 @@
+// A team of threads that lives as long as its owner and runs one job at a time on all of them.
+//
+// The coupled step has several short parallel parts (the DEM's contact forces and integration,
+// the volume rates, the pressure substitution, the fluid forces), each a fraction of a
+// millisecond. Run on two pools of helper threads on two cores (the DEM's own and OpenMP's),
+// whichever pool ran last has its helper awake and the other's must be woken: a futex wake and a
+// scheduling latency per part, and runs that settle in a slow mode (docs/benchmarks.md,
+// 2026-12-24). One team handed from part to part keeps one helper per core, spinning for a short
+// adaptive budget between jobs and sleeping only when the next job is late (a loaded machine).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <thread>
+#include <vector>
+
+namespace fluidize {
+
+/// Waits until `pred()` holds: spins (with a pause) for at most `budget_us`, then sleeps on `a`
+/// (C++20 atomic wait: a futex) until a store to `a` that is notified. The budget follows the
+/// waits it serves: a wait that ended within `max_us` (the other thread was running and arrived
+/// soon: a spin catches it without a sleep and a wake-up) doubles it, up to max_us; a longer one
+/// (the other thread had lost its core, or the next job came late) halves it. Idle, the threads
+/// meet without sleeping; on a busy machine the budget falls to almost nothing and a waiting
+/// thread sleeps at once, as under the passive OpenMP wait policy. Returns the wait in us.
+template <typename A, typename Pred>
+double adaptive_wait(const A& a, double& budget_us, double max_us, Pred&& pred) {
+  if (pred()) return 0.0;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const auto spin = std::chrono::duration<double, std::micro>(budget_us);
+  bool met = false;
+  for (int i = 0;; ++i) {
+    if (pred()) {
+      met = true;
+      break;
+    }
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+    if ((i & 31) == 31 && Clock::now() - t0 > spin) break;
+  }
+  if (!met) {
+    for (;;) {
+      const auto seen = a.load(std::memory_order_acquire);
+      if (pred()) break;
+      a.wait(seen, std::memory_order_acquire);
+    }
+  }
+  const double waited = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+  budget_us = waited <= max_us ? std::min(max_us, 2.0 * budget_us + 1.0) : 0.5 * budget_us;
+  return waited;
+}
+
+/// T threads: the caller of run() (thread 0) and T - 1 helpers created with the team, which live
+/// until it is destroyed. run(job) runs job(t) on every thread t and returns when all have
+/// finished; barrier(t) meets all T inside a job. Between two jobs a helper spins for its
+/// adaptive budget (at most kMaxSpinUs), then sleeps until the next. One job at a time, started
+/// by one thread at a time (the team's owner): run() from inside a job, or while another thread's
+/// job runs, throws std::logic_error. A job must not throw (std::terminate, as an exception
+/// escaping an OpenMP region). The helpers block every signal (the owner polls its own). They do
+/// not survive fork().
+class ThreadTeam {
+ public:
+  /// The longest spin of a wait [us], at a meeting or for the next job. Idle, the threads of a
+  /// coupled step meet within a few tens of microseconds, but more after a remesh (cold caches)
+  /// or when the host has placed the two vCPUs far apart (a cache line's round trip between
+  /// them 80-430 ns on this VM, over the day): 20 us made them sleep at several meetings of
+  /// each step there, and each wake-up (tens of us) widened the next gap.
+  static constexpr double kMaxSpinUs = 150.0;
+
+  explicit ThreadTeam(int threads);  ///< threads >= 1 (1: run() calls job(0) here)
+  ~ThreadTeam();
+  ThreadTeam(const ThreadTeam&) = delete;
+  ThreadTeam& operator=(const ThreadTeam&) = delete;
+
+  [[nodiscard]] int size() const { return T_; }
+
+  template <typename Job>
+  void run(Job&& job) {
+    const std::function<void(int)> f = std::ref(job);
+    run_function(f);
+  }
+  void barrier(int t);
+
+  /// Jobs run so far, and the helpers' waits for a job that outlasted their spin (they slept):
+  /// what tells an idle machine from a busy one.
+  [[nodiscard]] long jobs() const { return jobs_; }
+  [[nodiscard]] long helper_sleeps() const;
+
+ private:
+  void run_function(const std::function<void(int)>& f);
+  void helper(int t);
+  void stop_all();
+
+  struct alignas(64) Budget {
+    double meet = kMaxSpinUs;  ///< [us] spin of this thread at a meeting
+    double idle = kMaxSpinUs;  ///< [us] spin of a helper waiting for the next job
+    std::atomic<long> sleeps{0};
+  };
+  int T_;
+  long jobs_ = 0;
+  const std::function<void(int)>* job_ = nullptr;  ///< the job of the current run()
+  std::vector<Budget> budget_;
+  std::vector<std::thread> helpers_;
+  alignas(64) std::atomic<unsigned> go_{0};    ///< bumped by run(): a new job
+  alignas(64) std::atomic<unsigned> done_{0};  ///< helpers done with the current job
+  alignas(64) std::atomic<unsigned> arrived_{0};
+  alignas(64) std::atomic<unsigned> gen_{0};  ///< barrier generation
+  std::atomic<bool> busy_{false};
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace fluidize
