@@ -6,7 +6,7 @@ const ParamTable<RunParams>& run_table() {
   static const auto table =  // immutable, built once
       ParamTable<RunParams>("run", "Execution.")
           .integer("threads", &RunParams::threads, closed(1, 256),
-                   "OpenMP threads of the DEM and of the pore flow (its back-substitution uses at most 2)");
+                   "threads of a step (one team: the DEM's, and two of them for the pore flow's rates, solve and forces) and of the remesh's OpenMP parts");
   return table;
 }
 

@@ -6,7 +6,7 @@
 namespace fluidize {
 
 struct RunParams {
-  int threads = 1;  ///< OpenMP threads of the DEM and of the pore flow
+  int threads = 1;  ///< threads of a step (one team for the DEM and the pore flow) and of the remesh
 };
 
 /// [run]: threads.

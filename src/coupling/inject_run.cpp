@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "core/version.hpp"
+#include "core/team.hpp"
 #include "coupling/adapters.hpp"
 #include "coupling/run_measures.hpp"
 #include "dem/deposit.hpp"
@@ -514,6 +515,11 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
     const dem::StepTimings& d = granular.system().timings();
     j["dem_split_s"] = {{"neighbour", d.neighbour_s}, {"contacts", d.contacts_s},
                         {"integration", d.integration_s}, {"rebuilds", d.rebuilds}};
+  }
+  if (const auto team = granular.system().team()) {
+    // the one team of the step (DEM, volume rates, solve, forces: core/team.hpp); a helper that
+    // often slept before a job shows a machine busy with other work
+    j["thread_team"] = {{"threads", team->size()}, {"jobs", team->jobs()}, {"helper_sleeps", team->helper_sleeps()}};
   }
   j["step_ms"] = t.steps ? 1e3 * t.total_s / static_cast<double>(t.steps) : 0.0;
   if (!opt.scenario.is_null()) j["scenario"] = opt.scenario;

@@ -41,7 +41,7 @@ const ParamTable<FlowParams>& model_table() {
                 "than this fraction over the last fresh ordering (0: order afresh at every remesh)")
           .integer("pcg_max_iterations", &FlowParams::pcg_max_iterations, closed(1, 1e9),
                    "iteration cap of the PCG option")
-          .integer("threads", &FlowParams::threads, closed(0, 256), "OpenMP threads (0: OMP_NUM_THREADS)");
+          .integer("threads", &FlowParams::threads, closed(0, 256), "threads: OpenMP for the geometry and factorization, a thread team (two used) for the rates, solve and forces (0: OMP_NUM_THREADS)");
   return t;
 }
 

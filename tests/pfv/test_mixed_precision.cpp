@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -192,6 +193,42 @@ TEST(MixedPrecision, TheDoubleFactorGivesTheSamePressuresOnOneAndTwoThreads) {
         << "continuity sum_j g_ij (p_i - p_j) = Q_i - dV_i/dt in every pore, to round-off of the injected flux, solve "
         << solve;
   });
+}
+
+TEST(MixedPrecision, ASharedTeamRunsTheRatesTheSolveAndTheForcesWithTheSameResults) {
+  // The coupled run hands the DEM's team (run.threads threads; here three) to the fluid
+  // (FlowSolver::share_team): the volume rates, the substitution and the forces then run on two
+  // of its threads, one job each, and give what one thread gives, bit for bit.
+  if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
+  Case a(7), b(7);
+  FlowSolver one(params(FactorPrecision::single, 1)), two(params(FactorPrecision::single, 2));
+  auto team = std::make_shared<ThreadTeam>(3);
+  two.share_team(team);
+  a.setup(one);
+  b.setup(two);
+  Rng ra(3), rb(3);
+  for (int solve = 0; solve < 3; ++solve) {
+    if (solve > 0) {
+      a.perturb(1e-2, ra);
+      b.perturb(1e-2, rb);
+    }
+    const long before = team->jobs();
+    for (FlowSolver* f : {&one, &two}) {
+      f->set_velocities(f == &one ? a.v : b.v);
+      f->solve();
+      f->compute_forces();
+    }
+    EXPECT_EQ(team->jobs() - before, 3) << "rates, solve and forces: one job each on the shared team, solve " << solve;
+    EXPECT_TRUE(one.pressures() == two.pressures()) << "solve " << solve << ": 1 thread and the shared team, bit for bit";
+    auto same = [](const std::vector<Vec3>& x, const std::vector<Vec3>& y) {
+      if (x.size() != y.size()) return false;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (x[i].x != y[i].x || x[i].y != y[i].y || x[i].z != y[i].z) return false;
+      return true;
+    };
+    EXPECT_TRUE(same(one.forces(), two.forces()) && same(one.torques(), two.torques()))
+        << "solve " << solve << ": forces and torques, bit for bit";
+  }
 }
 
 TEST(MixedPrecision, ZeroRightHandSideGivesZeroAtOnce) {
