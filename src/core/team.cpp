@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 
+#include <bit>
 #include <csignal>
 #include <exception>
 #include <stdexcept>
@@ -40,6 +41,19 @@ void ThreadTeam::run_function(const std::function<void(int)>& f) {
     busy_.store(false, std::memory_order_release);
     return;
   }
+  if (alone_left_ > 0) {
+    --alone_left_;
+    ++jobs_alone_;
+    try {
+      f(kAlone);
+    } catch (...) {
+      busy_.store(false, std::memory_order_release);
+      throw;
+    }
+    busy_.store(false, std::memory_order_release);
+    return;
+  }
+  long_wait_.store(false, std::memory_order_relaxed);
   job_ = &f;
   done_.store(0, std::memory_order_relaxed);
   go_.fetch_add(1, std::memory_order_release);
@@ -50,11 +64,19 @@ void ThreadTeam::run_function(const std::function<void(int)>& f) {
     std::terminate();
   }
   const auto want = static_cast<unsigned>(T_ - 1);
-  adaptive_wait(done_, budget_[0].meet, kMaxSpinUs, [&] { return done_.load(std::memory_order_acquire) == want; });
+  note_wait(adaptive_wait(done_, budget_[0].meet, kMaxSpinUs, [&] { return done_.load(std::memory_order_acquire) == want; }));
+  // the busy-machine rule (see the class comment), over the last kWindow jobs run on the team
+  recent_ = (recent_ << 1) | (long_wait_.load(std::memory_order_relaxed) ? 1U : 0U);
+  if constexpr (kWindow < 64) recent_ &= (std::uint64_t{1} << kWindow) - 1;
+  if (allow_alone_ && std::popcount(recent_) >= kBusyJobs) {
+    alone_left_ = kAloneJobs;
+    recent_ = 0;
+  }
   busy_.store(false, std::memory_order_release);
 }
 
 void ThreadTeam::barrier(int t) {
+  if (t == kAlone) throw std::logic_error("ThreadTeam::barrier: a job run alone must not meet (it has every share)");
   if (T_ == 1) return;
   const unsigned g = gen_.load(std::memory_order_acquire);
   if (arrived_.fetch_add(1, std::memory_order_acq_rel) == static_cast<unsigned>(T_ - 1)) {
@@ -63,8 +85,8 @@ void ThreadTeam::barrier(int t) {
     gen_.notify_all();
     return;
   }
-  adaptive_wait(gen_, budget_[static_cast<std::size_t>(t)].meet, kMaxSpinUs,
-                [&] { return gen_.load(std::memory_order_acquire) != g; });
+  note_wait(adaptive_wait(gen_, budget_[static_cast<std::size_t>(t)].meet, kMaxSpinUs,
+                          [&] { return gen_.load(std::memory_order_acquire) != g; }));
 }
 
 void ThreadTeam::helper(int t) {

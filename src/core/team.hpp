@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <thread>
 #include <vector>
@@ -61,6 +62,16 @@ double adaptive_wait(const A& a, double& budget_us, double max_us, Pred&& pred) 
 /// job runs, throws std::logic_error. A job must not throw (std::terminate, as an exception
 /// escaping an OpenMP region). The helpers block every signal (the owner polls its own). They do
 /// not survive fork().
+///
+/// Alone: a job is also ready to be called once as job(kAlone), on the caller only, to do all of
+/// it (every t's share, in an order that meets its meetings); barrier(kAlone) throws
+/// std::logic_error (a job that is not ready to run alone).
+/// The team runs its jobs that way for a while when the machine is busy with other work: when
+/// kBusyJobs of the last kWindow jobs had a wait of more than kLongWaitUs inside them (a thread
+/// that lost its core: on two cores shared with other work, a two-thread step waited a scheduler
+/// slice at its meetings and took 5-12 ms where one thread takes 2-3), the next kAloneJobs jobs
+/// run alone, then the team tries again. Results must not depend on it (the callers' shares sum
+/// in a fixed order whoever computes them).
 class ThreadTeam {
  public:
   /// The longest spin of a wait [us], at a meeting or for the next job. Idle, the threads of a
@@ -69,6 +80,10 @@ class ThreadTeam {
   /// them 80-430 ns on this VM, over the day): 20 us made them sleep at several meetings of
   /// each step there, and each wake-up (tens of us) widened the next gap.
   static constexpr double kMaxSpinUs = 150.0;
+  static constexpr int kAlone = -1;              ///< the t of a job run alone
+  static constexpr double kLongWaitUs = 1000.0;  ///< a wait this long: the partner lost its core
+  static constexpr int kWindow = 64, kBusyJobs = 4;
+  static constexpr long kAloneJobs = 4096;       ///< about 1000 coupled steps
 
   explicit ThreadTeam(int threads);  ///< threads >= 1 (1: run() calls job(0) here)
   ~ThreadTeam();
@@ -83,11 +98,22 @@ class ThreadTeam {
     run_function(f);
   }
   void barrier(int t);
+  /// A wait of `us` microseconds inside the current job, by any of its threads (the team times
+  /// its own meetings; a caller's own meetings report theirs here).
+  void note_wait(double us) {
+    if (us > kLongWaitUs) long_wait_.store(true, std::memory_order_relaxed);
+  }
 
-  /// Jobs run so far, and the helpers' waits for a job that outlasted their spin (they slept):
-  /// what tells an idle machine from a busy one.
+  /// Jobs run so far, the helpers' waits for a job that outlasted their spin (they slept), and
+  /// the jobs run alone: what tells an idle machine from a busy one.
   [[nodiscard]] long jobs() const { return jobs_; }
   [[nodiscard]] long helper_sleeps() const;
+  [[nodiscard]] long jobs_alone() const { return jobs_alone_; }
+  /// Whether the next job runs alone, and (tests) making the next `jobs` jobs run alone.
+  [[nodiscard]] bool alone() const { return T_ == 1 || alone_left_ > 0; }
+  void run_alone_for(long jobs) { alone_left_ = jobs; }
+  /// Whether a busy machine makes the team run alone (default true); false: always all threads.
+  void allow_alone(bool allow) { allow_alone_ = allow; }
 
  private:
   void run_function(const std::function<void(int)>& f);
@@ -100,7 +126,11 @@ class ThreadTeam {
     std::atomic<long> sleeps{0};
   };
   int T_;
-  long jobs_ = 0;
+  long jobs_ = 0, jobs_alone_ = 0;
+  long alone_left_ = 0;
+  bool allow_alone_ = true;
+  std::uint64_t recent_ = 0;  ///< bit i: job (jobs_ - i) had a long wait (the last kWindow)
+  std::atomic<bool> long_wait_{false};
   const std::function<void(int)>* job_ = nullptr;  ///< the job of the current run()
   std::vector<Budget> budget_;
   std::vector<std::thread> helpers_;

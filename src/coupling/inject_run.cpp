@@ -518,8 +518,11 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
   }
   if (const auto team = granular.system().team()) {
     // the one team of the step (DEM, volume rates, solve, forces: core/team.hpp); a helper that
-    // often slept before a job shows a machine busy with other work
-    j["thread_team"] = {{"threads", team->size()}, {"jobs", team->jobs()}, {"helper_sleeps", team->helper_sleeps()}};
+    // often slept before a job, or jobs run alone, show a machine busy with other work
+    j["thread_team"] = {{"threads", team->size()},
+                        {"jobs", team->jobs()},
+                        {"helper_sleeps", team->helper_sleeps()},
+                        {"jobs_alone", team->jobs_alone()}};
   }
   j["step_ms"] = t.steps ? 1e3 * t.total_s / static_cast<double>(t.steps) : 0.0;
   if (!opt.scenario.is_null()) j["scenario"] = opt.scenario;

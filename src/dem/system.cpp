@@ -679,6 +679,12 @@ struct System::Impl {
   std::vector<Disp> disp;  ///< per thread: its largest squared displacement since the last build
   Clock::time_point* step_tc = nullptr;
   void step_job(int t) {
+    if (t == ThreadTeam::kAlone) {  // the team runs alone (a busy machine): every share here
+      for (int u = 0; u < T; ++u) forces(u);
+      *step_tc = Clock::now();
+      for (int u = 0; u < T; ++u) disp[static_cast<std::size_t>(u)].v = integrate(u);
+      return;
+    }
     forces(t);
     team->barrier(t);
     if (t == 0) *step_tc = Clock::now();
@@ -686,11 +692,21 @@ struct System::Impl {
   }
   /// last member: if the System is its last owner, its threads stop before the rest is destroyed
   std::shared_ptr<ThreadTeam> team;
-  /// f(t) for every thread t of the step, on the team (T > 1) or here.
+  /// f(t) for every thread t of the step, on the team (T > 1) or here (one after the other when
+  /// the team runs alone: f has no meeting).
   template <typename F>
   void each_thread(F&& f) {
-    if (T == 1) f(0);
-    else team->run(f);
+    if (T == 1) {
+      f(0);
+      return;
+    }
+    team->run([&](int t) {
+      if (t == ThreadTeam::kAlone) {
+        for (int u = 0; u < T; ++u) f(u);
+      } else {
+        f(t);
+      }
+    });
   }
 
   void step() {

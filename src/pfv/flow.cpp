@@ -539,7 +539,7 @@ void FlowSolver::compute_forces() {
   };
   if (ThreadTeam* team = m.solve_team(); team != nullptr && chunks > 1) {
     team->run([&](int t) {
-      if (t < 2) work();
+      if (t < 2) work();  // t = kAlone (a busy machine): this thread claims every chunk
     });
   } else {
     work();

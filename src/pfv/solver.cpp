@@ -284,9 +284,14 @@ namespace {
 /// then sleeps at once.
 constexpr double kSolveSpinUs = 150.0;
 
-/// A spin budget of one thread, on its own cache line.
+/// A spin budget of one thread, on its own cache line, with the team its waits are reported to
+/// (ThreadTeam::note_wait: the team runs its jobs alone on a busy machine).
 struct alignas(64) SpinBudget {
   double us = kSolveSpinUs;
+  ThreadTeam* team = nullptr;
+  void waited(double w) const {
+    if (team != nullptr) team->note_wait(w);
+  }
 };
 
 /// Two threads meeting between the phases of the mixed solve: each waits until the other has
@@ -301,7 +306,7 @@ class TeamSync {
       gen_.notify_one();
       return;
     }
-    adaptive_wait(gen_, budget.us, kSolveSpinUs, [&] { return gen_.load(std::memory_order_acquire) != g; });
+    budget.waited(adaptive_wait(gen_, budget.us, kSolveSpinUs, [&] { return gen_.load(std::memory_order_acquire) != g; }));
   }
 
  private:
@@ -327,7 +332,9 @@ class Flag {
     auto reached = [&] { return static_cast<std::int32_t>(v_.load(std::memory_order_acquire) - target) >= 0; };
     if (reached()) return false;
     const double spin = budget.us;
-    return adaptive_wait(v_, budget.us, kSolveSpinUs, reached) > spin;
+    const double w = adaptive_wait(v_, budget.us, kSolveSpinUs, reached);
+    budget.waited(w);
+    return w > spin;
   }
 
  private:
@@ -415,7 +422,7 @@ struct Exec {
       c.done.fetch_add(1, std::memory_order_acq_rel);
       c.done.notify_all();
     }
-    adaptive_wait(c.done, spin().us, kSolveSpinUs, [&] { return c.done.load(std::memory_order_acquire) >= 2; });
+    spin().waited(adaptive_wait(c.done, spin().us, kSolveSpinUs, [&] { return c.done.load(std::memory_order_acquire) >= 2; }));
   }
   [[nodiscard]] bool is_master() const { return me <= 0; }
 };
@@ -1466,8 +1473,10 @@ void PressureSolver::Impl::run(Body&& body) {
     flags->root_slept.store(false, std::memory_order_relaxed);
     for (auto* lines : {&flags->fwd, &flags->root, &flags->bwd})
       for (auto& l : *lines) l.f.set(0);  // no thread waits yet: each solve's tags start afresh
+    for (SpinBudget& b : flags->spin) b.team = team;
     team->run([&](int t) {
-      if (t < 2) body(Exec{t, flags.get()});
+      if (t == ThreadTeam::kAlone) body(Exec{});  // a busy machine: all of it on this thread
+      else if (t < 2) body(Exec{t, flags.get()});
     });
     if (flags->root_slept.load(std::memory_order_relaxed)) root_alone_left = kRootAloneSolves;
   } else {

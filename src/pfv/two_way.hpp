@@ -18,7 +18,12 @@ template <typename Work>
 void two_way(ThreadTeam* team, Work&& work) {
   if (team != nullptr && team->size() >= 2) {
     team->run([&](int t) {
-      if (t < 2) work(t);
+      if (t == ThreadTeam::kAlone) {  // the team runs alone (a busy machine)
+        work(0);
+        work(1);
+      } else if (t < 2) {
+        work(t);
+      }
     });
   } else {
     work(0);

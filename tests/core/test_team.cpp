@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -15,6 +16,7 @@ using fluidize::ThreadTeam;
 TEST(ThreadTeam, EveryThreadRunsEveryJobOnceAndTheBarrierHoldsThemAll) {
   for (const int T : {1, 2, 3}) {
     ThreadTeam team(T);
+    team.allow_alone(false);  // every job on all threads, even if the machine is busy (ctest -j)
     ASSERT_EQ(team.size(), T);
     std::vector<int> ran(static_cast<std::size_t>(T), 0);
     std::vector<std::thread::id> ids(static_cast<std::size_t>(T));
@@ -48,6 +50,7 @@ TEST(ThreadTeam, EveryThreadRunsEveryJobOnceAndTheBarrierHoldsThemAll) {
 
 TEST(ThreadTeam, ANestedRunIsRefusedAndTheTeamStaysUsable) {
   ThreadTeam team(2);
+  team.allow_alone(false);
   bool refused = false;
   team.run([&](int t) {
     if (t != 0) return;
@@ -70,10 +73,53 @@ TEST(ThreadTeam, AHelperLeftIdleSleepsAndWakesForTheNextJob) {
   // a job that comes long after the last outlasts the helper's spin (at most kMaxSpinUs): the
   // helper sleeps on a futex and the next run() wakes it
   ThreadTeam team(2);
+  team.allow_alone(false);
   std::atomic<int> ran{0};
   team.run([&](int) { ran.fetch_add(1); });
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   team.run([&](int) { ran.fetch_add(1); });
   EXPECT_EQ(ran.load(), 4);
   EXPECT_GE(team.helper_sleeps(), 1) << "a 20 ms gap is longer than the " << ThreadTeam::kMaxSpinUs << " us spin";
+}
+
+TEST(ThreadTeam, LongWaitsInsideJobsMakeTheTeamRunAloneForAWhile) {
+  // a partner that loses its core makes the others wait at the meetings: here the helper sleeps
+  // 3 ms (> kLongWaitUs) before the barrier of each job. After kBusyJobs such jobs the team runs
+  // its jobs on the caller alone, as job(kAlone), for kAloneJobs jobs.
+  ThreadTeam team(2);
+  int ran_alone = 0;
+  int job = 0;
+  for (; job < ThreadTeam::kBusyJobs && !team.alone(); ++job) {
+    team.run([&](int t) {
+      ASSERT_NE(t, ThreadTeam::kAlone) << "job " << job << " is still run by the team";
+      if (t == 1) std::this_thread::sleep_for(std::chrono::milliseconds(3));
+      team.barrier(t);
+    });
+  }
+  EXPECT_EQ(job, ThreadTeam::kBusyJobs) << "the team goes alone after " << ThreadTeam::kBusyJobs << " jobs with a long wait";
+  EXPECT_TRUE(team.alone());
+  std::atomic<int> calls{0};
+  team.run([&](int t) {
+    calls.fetch_add(1);
+    if (t == ThreadTeam::kAlone) ++ran_alone;
+  });
+  EXPECT_EQ(calls.load(), 1) << "a job run alone is called once";
+  EXPECT_EQ(ran_alone, 1) << "with t = kAlone";
+  EXPECT_EQ(team.jobs_alone(), 1);
+  // a job run alone that meets is refused, not a hang
+  EXPECT_THROW(team.run([&](int t) { team.barrier(t); }), std::logic_error);
+  // a team not allowed to go alone keeps its threads; a test can make it run alone
+  ThreadTeam idle(2);
+  idle.allow_alone(false);
+  for (int k = 0; k < ThreadTeam::kBusyJobs; ++k)
+    idle.run([&](int t) {
+      if (t == 1) std::this_thread::sleep_for(std::chrono::milliseconds(3));
+      idle.barrier(t);
+    });
+  EXPECT_FALSE(idle.alone()) << "allow_alone(false)";
+  idle.run_alone_for(2);
+  int alone_calls = 0;
+  for (int k = 0; k < 3; ++k) idle.run([&](int t) { alone_calls += t == ThreadTeam::kAlone ? 1 : 0; });
+  EXPECT_EQ(alone_calls, 2);
+  EXPECT_FALSE(idle.alone());
 }

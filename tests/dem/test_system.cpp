@@ -10,6 +10,7 @@
 #include "core/binary.hpp"
 #include "core/constants.hpp"
 #include "core/rng.hpp"
+#include "core/team.hpp"
 #include "dem/deposit.hpp"
 #include "dem/system.hpp"
 #include "measure/bed.hpp"
@@ -217,6 +218,32 @@ TEST(DemInvariants, MovedSystemStepsOnWithItsThreads) {
               a.positions()[i].z != assigned.positions()[i].z;
   EXPECT_EQ(differ, 0u) << "a 2-thread System moved twice gives the serial trajectory bit for bit";
   EXPECT_EQ(assigned.steps(), 3000) << "steps carried through the moves";
+}
+
+TEST(DemInvariants, ThreeThreadsRunAloneForAWhileGiveTheSerialTrajectory) {
+  // On a busy machine the step's team runs its jobs on the caller alone (core/team.hpp), each
+  // step doing every thread's share in turn, list rebuilds included: the trajectory is the
+  // serial one bit for bit, across the switches both ways.
+  const Packing p = small_cloud(0.08, 0.08, 0.25, false);
+  SystemConfig c;
+  c.local_damping = 0.2;
+  System a(p, c);
+  a.run(3000);
+  ASSERT_GT(a.pair_contact_count(), 0u) << "the test needs contacts";
+  c.threads = 3;
+  System b(p, c);
+  ASSERT_TRUE(b.team() != nullptr);
+  b.run(1000);
+  b.team()->run_alone_for(1000);  // steps 1000-1999 (and the rebuilds among them) alone
+  b.run(1000);
+  EXPECT_GE(b.team()->jobs_alone(), 1000);
+  EXPECT_FALSE(b.team()->alone());
+  b.run(1000);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    differ += a.positions()[i].x != b.positions()[i].x || a.positions()[i].y != b.positions()[i].y ||
+              a.positions()[i].z != b.positions()[i].z;
+  EXPECT_EQ(differ, 0u) << "3 threads with 1000 steps alone give the serial trajectory bit for bit";
 }
 
 TEST(DemCheckpoint, LoadedStateStepsOnBitForBit) {

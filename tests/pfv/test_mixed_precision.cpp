@@ -198,7 +198,8 @@ TEST(MixedPrecision, TheDoubleFactorGivesTheSamePressuresOnOneAndTwoThreads) {
 TEST(MixedPrecision, ASharedTeamRunsTheRatesTheSolveAndTheForcesWithTheSameResults) {
   // The coupled run hands the DEM's team (run.threads threads; here three) to the fluid
   // (FlowSolver::share_team): the volume rates, the substitution and the forces then run on two
-  // of its threads, one job each, and give what one thread gives, bit for bit.
+  // of its threads, one job each, and give what one thread gives, bit for bit; so do they when
+  // the team runs them alone (a busy machine, core/team.hpp).
   if (!std::filesystem::exists(kPacking)) GTEST_SKIP() << "packing not found: " << kPacking;
   Case a(7), b(7);
   FlowSolver one(params(FactorPrecision::single, 1)), two(params(FactorPrecision::single, 2));
@@ -212,6 +213,7 @@ TEST(MixedPrecision, ASharedTeamRunsTheRatesTheSolveAndTheForcesWithTheSameResul
       a.perturb(1e-2, ra);
       b.perturb(1e-2, rb);
     }
+    if (solve == 1) team->run_alone_for(3);  // as on a busy machine: this solve's three jobs alone
     const long before = team->jobs();
     for (FlowSolver* f : {&one, &two}) {
       f->set_velocities(f == &one ? a.v : b.v);
@@ -219,6 +221,7 @@ TEST(MixedPrecision, ASharedTeamRunsTheRatesTheSolveAndTheForcesWithTheSameResul
       f->compute_forces();
     }
     EXPECT_EQ(team->jobs() - before, 3) << "rates, solve and forces: one job each on the shared team, solve " << solve;
+    EXPECT_EQ(team->jobs_alone(), solve >= 1 ? 3 : 0) << "solve " << solve;
     EXPECT_TRUE(one.pressures() == two.pressures()) << "solve " << solve << ": 1 thread and the shared team, bit for bit";
     auto same = [](const std::vector<Vec3>& x, const std::vector<Vec3>& y) {
       if (x.size() != y.size()) return false;
