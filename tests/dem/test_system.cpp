@@ -233,10 +233,11 @@ TEST(DemInvariants, ThreeThreadsRunAloneForAWhileGiveTheSerialTrajectory) {
   c.threads = 3;
   System b(p, c);
   ASSERT_TRUE(b.team() != nullptr);
+  b.team()->allow_alone(false);  // alone only where the test says (not when ctest -j loads the machine)
   b.run(1000);
-  b.team()->run_alone_for(1000);  // steps 1000-1999 (and the rebuilds among them) alone
+  b.team()->run_alone_for(1000);  // the next 1000 jobs (steps and list rebuilds) alone
   b.run(1000);
-  EXPECT_GE(b.team()->jobs_alone(), 1000);
+  EXPECT_EQ(b.team()->jobs_alone(), 1000);
   EXPECT_FALSE(b.team()->alone());
   b.run(1000);
   std::size_t differ = 0;

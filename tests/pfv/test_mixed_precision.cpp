@@ -204,6 +204,7 @@ TEST(MixedPrecision, ASharedTeamRunsTheRatesTheSolveAndTheForcesWithTheSameResul
   Case a(7), b(7);
   FlowSolver one(params(FactorPrecision::single, 1)), two(params(FactorPrecision::single, 2));
   auto team = std::make_shared<ThreadTeam>(3);
+  team->allow_alone(false);  // alone only where the test says
   two.share_team(team);
   a.setup(one);
   b.setup(two);
