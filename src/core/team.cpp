@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 
+#include <algorithm>
 #include <bit>
 #include <csignal>
 #include <exception>
@@ -68,8 +69,11 @@ void ThreadTeam::run_function(const std::function<void(int)>& f) {
   // the busy-machine rule (see the class comment), over the last kWindow jobs run on the team
   recent_ = (recent_ << 1) | (long_wait_.load(std::memory_order_relaxed) ? 1U : 0U);
   if constexpr (kWindow < 64) recent_ &= (std::uint64_t{1} << kWindow) - 1;
+  ++team_jobs_since_alone_;
   if (allow_alone_ && std::popcount(recent_) >= kBusyJobs) {
-    alone_left_ = kAloneJobs;
+    alone_period_ = team_jobs_since_alone_ <= 2 * kWindow ? std::min(kMaxAloneJobs, 2 * alone_period_) : kMinAloneJobs;
+    alone_left_ = alone_period_;
+    team_jobs_since_alone_ = 0;
     recent_ = 0;
   }
   busy_.store(false, std::memory_order_release);

@@ -69,9 +69,12 @@ double adaptive_wait(const A& a, double& budget_us, double max_us, Pred&& pred) 
 /// The team runs its jobs that way for a while when the machine is busy with other work: when
 /// kBusyJobs of the last kWindow jobs had a wait of more than kLongWaitUs inside them (a thread
 /// that lost its core: on two cores shared with other work, a two-thread step waited a scheduler
-/// slice at its meetings and took 5-12 ms where one thread takes 2-3), the next kAloneJobs jobs
-/// run alone, then the team tries again. Results must not depend on it (the callers' shares sum
-/// in a fixed order whoever computes them).
+/// slice at its meetings and took 5-12 ms where one thread takes 2-3), the next jobs run alone,
+/// then the team tries again: kMinAloneJobs jobs at first (a passing disturbance costs about
+/// 128 coupled steps on one thread), twice as many each time the team goes alone again within
+/// 2 kWindow jobs of its return (a lasting load: the tries cost less and less), up to
+/// kMaxAloneJobs. Results must not depend on it (the callers' shares sum in a fixed order
+/// whoever computes them).
 class ThreadTeam {
  public:
   /// The longest spin of a wait [us], at a meeting or for the next job. Idle, the threads of a
@@ -83,7 +86,7 @@ class ThreadTeam {
   static constexpr int kAlone = -1;              ///< the t of a job run alone
   static constexpr double kLongWaitUs = 1000.0;  ///< a wait this long: the partner lost its core
   static constexpr int kWindow = 64, kBusyJobs = 4;
-  static constexpr long kAloneJobs = 4096;       ///< about 1000 coupled steps
+  static constexpr long kMinAloneJobs = 512, kMaxAloneJobs = 65536;
 
   explicit ThreadTeam(int threads);  ///< threads >= 1 (1: run() calls job(0) here)
   ~ThreadTeam();
@@ -128,6 +131,8 @@ class ThreadTeam {
   int T_;
   long jobs_ = 0, jobs_alone_ = 0;
   long alone_left_ = 0;
+  long alone_period_ = kMinAloneJobs;
+  long team_jobs_since_alone_ = 0;  ///< jobs on the team since the last alone period
   bool allow_alone_ = true;
   std::uint64_t recent_ = 0;  ///< bit i: job (jobs_ - i) had a long wait (the last kWindow)
   std::atomic<bool> long_wait_{false};
