@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <csignal>
 #include <exception>
 #include <stdexcept>
@@ -77,6 +78,50 @@ void ThreadTeam::run_function(const std::function<void(int)>& f) {
     recent_ = 0;
   }
   busy_.store(false, std::memory_order_release);
+}
+
+double ThreadTeam::round_trip_ns(int rounds) {
+  if (T_ < 2 || rounds < 1) return 0.0;
+  // thread 0 serves 2i + 1, thread 1 returns 2i + 2; -1 ends the probe early (at most 50 ms: on
+  // a busy machine thread 1 may wait for a core, and a round trip then lasts a slice)
+  alignas(64) std::atomic<int> ball{0};
+  double ns = 0.0;
+  const long left = alone_left_;
+  alone_left_ = 0;  // the probe needs both threads
+  auto relax = [] {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  };
+  run([&](int t) {
+    if (t == 0) {
+      using Clock = std::chrono::steady_clock;
+      const auto t0 = Clock::now();
+      const auto limit = t0 + std::chrono::milliseconds(50);
+      int done = 0;
+      for (int i = 0; i < rounds; ++i) {
+        ball.store(2 * i + 1, std::memory_order_release);
+        for (int k = 0; ball.load(std::memory_order_acquire) != 2 * i + 2; ++k) {
+          relax();
+          if ((k & 1023) == 1023 && Clock::now() > limit) break;
+        }
+        if (ball.load(std::memory_order_acquire) != 2 * i + 2) break;
+        done = i + 1;
+        if ((i & 255) == 255 && Clock::now() > limit) break;
+      }
+      ns = done > 0 ? std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / done : 0.0;
+      ball.store(-1, std::memory_order_release);
+    } else if (t == 1) {
+      for (int i = 0;; ++i) {
+        int b;
+        while ((b = ball.load(std::memory_order_acquire)) != 2 * i + 1 && b != -1) relax();
+        // a compare-exchange, so that a late return never overwrites the end (-1)
+        if (b == -1 || !ball.compare_exchange_strong(b, 2 * i + 2, std::memory_order_acq_rel)) break;
+      }
+    }
+  });
+  alone_left_ = left;
+  return ns;
 }
 
 void ThreadTeam::barrier(int t) {

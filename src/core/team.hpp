@@ -112,6 +112,12 @@ class ThreadTeam {
   [[nodiscard]] long jobs() const { return jobs_; }
   [[nodiscard]] long helper_sleeps() const;
   [[nodiscard]] long jobs_alone() const { return jobs_alone_; }
+  /// The mean round trip of a cache line between thread 0 and thread 1 of the team [ns] over
+  /// `rounds` exchanges (one job; 0 for a team of one): what the host's placement of the two
+  /// cores costs every meeting and every line that one thread writes and the other reads. On
+  /// this VM it ranged over 80-430 ns during one day, and the two-thread coupled step with it
+  /// (docs/benchmarks.md).
+  [[nodiscard]] double round_trip_ns(int rounds = 20000);
   /// Whether the next job runs alone, and (tests) making the next `jobs` jobs run alone.
   [[nodiscard]] bool alone() const { return T_ == 1 || alone_left_ > 0; }
   void run_alone_for(long jobs) { alone_left_ = jobs; }

@@ -522,9 +522,23 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
     j["thread_team"] = {{"threads", team->size()},
                         {"jobs", team->jobs()},
                         {"helper_sleeps", team->helper_sleeps()},
-                        {"jobs_alone", team->jobs_alone()}};
+                        {"jobs_alone", team->jobs_alone()},
+                        {"round_trip_ns_start", res.round_trip_ns_start},
+                        {"round_trip_ns_end", team->round_trip_ns()}};
   }
   j["step_ms"] = t.steps ? 1e3 * t.total_s / static_cast<double>(t.steps) : 0.0;
+  {
+    // per level, the coupled step (DEM + solve + forces) over all its steps and over its steady
+    // ones (not the first two on a new mesh: YADE's rule in bench/peers/yade_inject.py)
+    auto per_step = [](double s, long n) { return n > 0 ? 1e3 * s / static_cast<double>(n) : 0.0; };
+    nlohmann::json lv = nlohmann::json::array();
+    for (std::size_t l = 0; l < sum.level_timings.size(); ++l) {
+      const auto& x = sum.level_timings[l];
+      lv.push_back({{"level", l}, {"steps", x.steps}, {"step_ms", per_step(x.coupled_s, x.steps)},
+                    {"steady_steps", x.steady_steps}, {"steady_step_ms", per_step(x.steady_coupled_s, x.steady_steps)}});
+    }
+    j["level_step_ms"] = lv;
+  }
   if (!opt.scenario.is_null()) j["scenario"] = opt.scenario;
   if (!layer.deposit.is_null()) j["deposit_scenario"] = layer.deposit;
   return j;
@@ -596,7 +610,10 @@ InjectSetup prepare_inject(const InjectConfig& c, const InjectOptions& opt) {
   st.flow = std::make_unique<PfvFlow>(c.flow, st.inlet, flow_box);
   // one team of threads for the whole step: the DEM's serves the fluid's parallel parts too
   // (core/team.hpp: two pools on two cores made the two-thread step bimodal)
-  if (auto team = st.granular->system().team()) st.flow->solver().share_team(std::move(team));
+  if (auto team = st.granular->system().team()) {
+    res.round_trip_ns_start = team->round_trip_ns();  // the host's placement of the cores, for the record
+    st.flow->solver().share_team(std::move(team));
+  }
   if (c.injection.shape == InletShape::band)
     res.analytic_slope = analytic::band_inlet_pressure(
         analytic::make_band(res.aperture_star, std::clamp(res.aspect, 0.02, 50.0), 1.0));

@@ -65,6 +65,7 @@ struct InjectResult {
   double analytic_slope = 0.0;   ///< analytic inlet p* per unit q*_k (band, same a*, H/l)
   double kappa0_pfv = 0.0;       ///< K μ / D² of the initial packing by the PFV (uniform flux)
   double kappa0_kc = 0.0;        ///< Kozeny–Carman κ0 of the initial porosity above the inlet
+  double round_trip_ns_start = 0.0;  ///< ThreadTeam::round_trip_ns at the start (two threads or more)
   std::size_t particles = 0;
   double dt = 0.0;
   nlohmann::json json;           ///< what summary.json holds

@@ -116,6 +116,7 @@ void InjectionLoop::remesh() {
   f_.remesh(g_.positions(), g_.radii());
   t_.remesh_s += seconds_since(t0);
   ++t_.remeshes;
+  since_mesh_ = 0;
   const auto pos = g_.positions();
   at_remesh_.assign(pos.begin(), pos.end());
   since_remesh_ = 0;
@@ -137,6 +138,7 @@ void InjectionLoop::finish_remesh() {
   f_.finish_remesh(at_build_, g_.radii());  // waits for the build if it is not done
   t_.remesh_s += seconds_since(t0);
   ++t_.remeshes;
+  since_mesh_ = 0;
   at_remesh_.swap(at_build_);
   at_build_.clear();
   pending_ = false;
@@ -169,6 +171,8 @@ void InjectionLoop::remesh_policy() {
 
 void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_inlet) {
   const double dt = g_.time_step();
+  const double coupled0 = t_.dem_s + t_.solve_s + t_.forces_s;
+  const bool steady = since_mesh_ >= 2;
   // 1–2: fluid, every fluid_interval steps (and always first after a remesh).
   if (since_solve_ == 0 || since_solve_ >= s_.fluid_interval) {
     auto t0 = Clock::now();
@@ -201,6 +205,21 @@ void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_in
   auto t0 = Clock::now();
   g_.step();
   t_.dem_s += seconds_since(t0);
+  {
+    if (level >= 0 && static_cast<std::size_t>(level) >= level_t_.size())
+      level_t_.resize(static_cast<std::size_t>(level) + 1);
+    if (level >= 0) {
+      LevelTiming& lt = level_t_[static_cast<std::size_t>(level)];
+      const double c = t_.dem_s + t_.solve_s + t_.forces_s - coupled0;
+      ++lt.steps;
+      lt.coupled_s += c;
+      if (steady) {
+        ++lt.steady_steps;
+        lt.steady_coupled_s += c;
+      }
+    }
+  }
+  ++since_mesh_;
   ++since_solve_;
   ++since_remesh_;
   ++t_.steps;
@@ -386,6 +405,7 @@ RunSummary InjectionLoop::summary() {
   sum_.sim_time_s = sim_time_;
   t_.total_s = seconds_since(start_);
   sum_.timings = t_;
+  sum_.level_timings = level_t_;
   return sum_;
 }
 

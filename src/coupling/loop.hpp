@@ -67,6 +67,17 @@ struct Timings {
                                 ///< ordering has no earlier mesh to keep, unlike a level change's
 };
 
+/// Per level: the coupled step's wall time (DEM + solve + forces) over all its steps, and over
+/// its steady steps: those not among the first two on a new mesh (the first solve on a mesh
+/// starts with no carried solution and on cold caches). The steady mean is the rule
+/// bench/peers/yade_inject.py applies to YADE (a level's steps after its remesh step and the one
+/// after it), for a like-for-like step figure. Not in checkpoints: after a resume, the resumed
+/// part only.
+struct LevelTiming {
+  long steps = 0, steady_steps = 0;
+  double coupled_s = 0.0, steady_coupled_s = 0.0;
+};
+
 struct ProgressInfo {
   int level = 0, levels = 0;  ///< current level (0-based) and count
   double fraction = 0.0;      ///< levels done, fractional: in [level, level + 1) (the running one not done)
@@ -96,6 +107,7 @@ class LoopObserver {
 struct RunSummary {
   std::vector<LevelRecord> levels;
   Timings timings;
+  std::vector<LevelTiming> level_timings;  ///< index = level
   double initial_porosity = 0.0, final_porosity = 0.0;  ///< band above the inlet
   double initial_height = 0.0, final_height = 0.0;      ///< [m]
   double max_mass_residual = 0.0;                       ///< over every solve
@@ -140,6 +152,7 @@ class InjectionLoop {
   [[nodiscard]] double inlet_pressure() const { return p_inlet_; }  ///< last solve [Pa]
   [[nodiscard]] double time() const { return sim_time_; }           ///< simulated [s]
   [[nodiscard]] const Timings& timings() const { return t_; }
+  [[nodiscard]] const std::vector<LevelTiming>& level_timings() const { return level_t_; }
   [[nodiscard]] const LoopSettings& settings() const { return s_; }
   /// Levels held so far (the next level's index).
   [[nodiscard]] int levels_done() const { return level_; }
@@ -182,6 +195,8 @@ class InjectionLoop {
   double image_x_, image_z_;  // periods of the periodic axes, 0 for a walled axis
   std::vector<Vec3> force_, torque_, at_remesh_, at_solve_, mean_vel_;
   long since_remesh_ = 0, since_solve_ = 0;
+  long since_mesh_ = 0;  ///< steps since a mesh was put in use (timings only: LevelTiming)
+  std::vector<LevelTiming> level_t_;
   // a remesh in progress (remesh_lag > 0): the steps until its mesh is used and the positions it
   // is built on; at_remesh_ stays the positions of the mesh in use (a checkpoint rebuilds it)
   bool pending_ = false;

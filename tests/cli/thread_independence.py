@@ -48,6 +48,19 @@ rows = [list(csv.DictReader(open(os.path.join(d, "levels.csv")))) for d in (i1, 
 differ = [(k, r[k], q[k]) for r, q in zip(*rows) for k in r if "wall_time" not in k and r[k] != q[k]]
 check(len(rows[0]) == len(rows[1]) > 0 and not differ,
       "levels.csv identical except wall time (%d rows; differing cells %s)" % (len(rows[0]), differ[:3]))
+# the one team of the step (core/team.hpp) and the per-level step times in summary.json
+j1, j2 = (json.load(open(os.path.join(d, "summary.json"))) for d in (i1, i2))
+tt = j2.get("thread_team") or {}
+check("thread_team" not in j1, "one thread: no thread team in summary.json")
+check(tt.get("threads") == 2 and tt.get("jobs", 0) >= 3 * j2["solves"] + j2["steps"],
+      "two threads: the team ran the rates, solve and forces of each of the %d solves and the DEM of each of the %d "
+      "steps (jobs %s)" % (j2["solves"], j2["steps"], tt.get("jobs")))
+check(tt.get("round_trip_ns_start", 0) > 0 and tt.get("round_trip_ns_end", 0) > 0,
+      "the team's round trip measured (%s, %s ns)" % (tt.get("round_trip_ns_start"), tt.get("round_trip_ns_end")))
+lv = j2.get("level_step_ms") or []
+check(len(lv) == len(rows[0]) and all(0 <= l["steady_steps"] <= l["steps"] and l["step_ms"] > 0 for l in lv)
+      and sum(l["steps"] for l in lv) <= j2["steps"],
+      "level_step_ms: one entry per level (%d / %d), steady steps within each level's" % (len(lv), len(rows[0])))
 # the next mesh built on a second thread (remesh.background_lag, issue 14): still the same files
 lag = "remesh.background_lag=150"
 l1 = run("inject", "studies/inject/smoke.toml", 1, lag, tag="_lag")
