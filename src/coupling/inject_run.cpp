@@ -535,7 +535,8 @@ nlohmann::json summary_json(const InjectResult& res, const Layer& layer, const I
     for (std::size_t l = 0; l < sum.level_timings.size(); ++l) {
       const auto& x = sum.level_timings[l];
       lv.push_back({{"level", l}, {"steps", x.steps}, {"step_ms", per_step(x.coupled_s, x.steps)},
-                    {"steady_steps", x.steady_steps}, {"steady_step_ms", per_step(x.steady_coupled_s, x.steady_steps)}});
+                    {"steady_steps", x.steady_steps}, {"steady_step_ms", per_step(x.steady_coupled_s, x.steady_steps)},
+                    {"first_steps", x.first_steps}, {"first_step_ms", per_step(x.first_coupled_s, x.first_steps)}});
     }
     j["level_step_ms"] = lv;
   }

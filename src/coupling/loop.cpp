@@ -217,6 +217,10 @@ void InjectionLoop::do_step(double Q, int level, LoopObserver& obs, double& p_in
         ++lt.steady_steps;
         lt.steady_coupled_s += c;
       }
+      if (since_mesh_ == 0) {
+        ++lt.first_steps;
+        lt.first_coupled_s += c;
+      }
     }
   }
   ++since_mesh_;

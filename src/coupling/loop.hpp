@@ -71,11 +71,14 @@ struct Timings {
 /// its steady steps: those not among the first two on a new mesh (the first solve on a mesh
 /// starts with no carried solution and on cold caches). The steady mean is the rule
 /// bench/peers/yade_inject.py applies to YADE (a level's steps after its remesh step and the one
-/// after it), for a like-for-like step figure. Not in checkpoints: after a resume, the resumed
-/// part only.
+/// after it), for a like-for-like step figure; the first step on each new mesh is timed apart, as
+/// YADE's remesh step includes its step. Not in checkpoints: after a resume, the resumed part
+/// only.
 struct LevelTiming {
   long steps = 0, steady_steps = 0;
   double coupled_s = 0.0, steady_coupled_s = 0.0;
+  long first_steps = 0;         ///< first steps on a new mesh (YADE's remesh step's twin)
+  double first_coupled_s = 0.0;
 };
 
 struct ProgressInfo {
