@@ -123,3 +123,17 @@ TEST(ThreadTeam, LongWaitsInsideJobsMakeTheTeamRunAloneForAWhile) {
   EXPECT_EQ(alone_calls, 2);
   EXPECT_FALSE(idle.alone());
 }
+
+TEST(ThreadTeam, TheRoundTripProbeEndsAndGivesAPositiveTime) {
+  // ThreadTeam::round_trip_ns: a cache line served by thread 0 and returned by thread 1 (its
+  // value is the machine's; here only that it ends, within its 50 ms bound, and is a time)
+  ThreadTeam two(2);
+  const double ns = two.round_trip_ns(2000);
+  EXPECT_GT(ns, 0.0);
+  EXPECT_LT(ns, 5e7) << "at most the probe's 50 ms bound per round trip";
+  EXPECT_EQ(two.jobs(), 1) << "one job";
+  EXPECT_EQ(ThreadTeam(1).round_trip_ns(), 0.0) << "one thread: nothing to measure";
+  two.run_alone_for(5);
+  EXPECT_GT(two.round_trip_ns(100), 0.0) << "the probe uses both threads even while the team runs alone";
+  EXPECT_TRUE(two.alone()) << "and leaves the alone period as it was";
+}
