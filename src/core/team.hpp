@@ -79,9 +79,8 @@ class ThreadTeam {
  public:
   /// The longest spin of a wait [us], at a meeting or for the next job. Idle, the threads of a
   /// coupled step meet within a few tens of microseconds, but more after a remesh (cold caches)
-  /// or when the host has placed the two vCPUs far apart (a cache line's round trip between
-  /// them 80-430 ns on this VM, over the day): 20 us made them sleep at several meetings of
-  /// each step there, and each wake-up (tens of us) widened the next gap.
+  /// or when the host has placed the two vCPUs far apart (round_trip_ns): 20 us made them sleep
+  /// at several meetings of each step there, and each wake-up (tens of us) widened the next gap.
   static constexpr double kMaxSpinUs = 150.0;
   static constexpr int kAlone = -1;              ///< the t of a job run alone
   static constexpr double kLongWaitUs = 1000.0;  ///< a wait this long: the partner lost its core
@@ -113,10 +112,9 @@ class ThreadTeam {
   [[nodiscard]] long helper_sleeps() const;
   [[nodiscard]] long jobs_alone() const { return jobs_alone_; }
   /// The mean round trip of a cache line between thread 0 and thread 1 of the team [ns] over
-  /// `rounds` exchanges (one job; 0 for a team of one): what the host's placement of the two
-  /// cores costs every meeting and every line that one thread writes and the other reads. On
-  /// this VM it ranged over 80-430 ns during one day, and the two-thread coupled step with it
-  /// (docs/benchmarks.md).
+  /// `rounds` exchanges (one job, at most 50 ms; 0 for a team of one): what the host's placement
+  /// of the two cores costs every meeting and every line that one thread writes and the other
+  /// reads. On this VM it ranged over 45-1076 ns between runs of one day (docs/benchmarks.md).
   [[nodiscard]] double round_trip_ns(int rounds = 20000);
   /// Whether the next job runs alone, and (tests) making the next `jobs` jobs run alone.
   [[nodiscard]] bool alone() const { return T_ == 1 || alone_left_ > 0; }
