@@ -55,7 +55,8 @@ void ThreadTeam::run_function(const std::function<void(int)>& f) {
     busy_.store(false, std::memory_order_release);
     return;
   }
-  long_wait_.store(false, std::memory_order_relaxed);
+  longest_wait_us_.store(0.0, std::memory_order_relaxed);
+  const auto start = std::chrono::steady_clock::now();
   job_ = &f;
   done_.store(0, std::memory_order_relaxed);
   go_.fetch_add(1, std::memory_order_release);
@@ -68,7 +69,10 @@ void ThreadTeam::run_function(const std::function<void(int)>& f) {
   const auto want = static_cast<unsigned>(T_ - 1);
   note_wait(adaptive_wait(done_, budget_[0].meet, kMaxSpinUs, [&] { return done_.load(std::memory_order_acquire) == want; }));
   // the busy-machine rule (see the class comment), over the last kWindow jobs run on the team
-  recent_ = (recent_ << 1) | (long_wait_.load(std::memory_order_relaxed) ? 1U : 0U);
+  const double job_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  const double longest = longest_wait_us_.load(std::memory_order_relaxed);
+  const bool busy = longest > kLongWaitUs && longest > kBusyShare * job_us;
+  recent_ = (recent_ << 1) | (busy ? 1U : 0U);
   if constexpr (kWindow < 64) recent_ &= (std::uint64_t{1} << kWindow) - 1;
   ++team_jobs_since_alone_;
   if (allow_alone_ && std::popcount(recent_) >= kBusyJobs) {

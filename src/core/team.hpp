@@ -67,9 +67,11 @@ double adaptive_wait(const A& a, double& budget_us, double max_us, Pred&& pred) 
 /// it (every t's share, in an order that meets its meetings); barrier(kAlone) throws
 /// std::logic_error (a job that is not ready to run alone).
 /// The team runs its jobs that way for a while when the machine is busy with other work: when
-/// kBusyJobs of the last kWindow jobs had a wait of more than kLongWaitUs inside them (a thread
-/// that lost its core: on two cores shared with other work, a two-thread step waited a scheduler
-/// slice at its meetings and took 5-12 ms where one thread takes 2-3), the next jobs run alone,
+/// kBusyJobs of the last kWindow jobs had a wait inside them longer than kLongWaitUs and than
+/// kBusyShare of the job's time (a thread that lost its core: on two cores shared with other
+/// work, a two-thread step waited a scheduler slice at its meetings and took 5-12 ms where one
+/// thread takes 2-3; the share keeps the imbalance of long jobs out, a 20,000-sphere solve's
+/// threads may part by a millisecond or two in a job of ten), the next jobs run alone,
 /// then the team tries again: kMinAloneJobs jobs at first (a passing disturbance costs about
 /// 128 coupled steps on one thread), twice as many each time the team goes alone again within
 /// 2 kWindow jobs of its return (a lasting load: the tries cost less and less), up to
@@ -83,7 +85,8 @@ class ThreadTeam {
   /// at several meetings of each step there, and each wake-up (tens of us) widened the next gap.
   static constexpr double kMaxSpinUs = 150.0;
   static constexpr int kAlone = -1;              ///< the t of a job run alone
-  static constexpr double kLongWaitUs = 1000.0;  ///< a wait this long: the partner lost its core
+  static constexpr double kLongWaitUs = 1000.0;  ///< a wait this long, and
+  static constexpr double kBusyShare = 0.3;      ///< this share of its job: the partner lost its core
   static constexpr int kWindow = 64, kBusyJobs = 4;
   static constexpr long kMinAloneJobs = 512, kMaxAloneJobs = 65536;
 
@@ -103,7 +106,10 @@ class ThreadTeam {
   /// A wait of `us` microseconds inside the current job, by any of its threads (the team times
   /// its own meetings; a caller's own meetings report theirs here).
   void note_wait(double us) {
-    if (us > kLongWaitUs) long_wait_.store(true, std::memory_order_relaxed);
+    if (!(us > kLongWaitUs)) return;
+    double seen = longest_wait_us_.load(std::memory_order_relaxed);
+    while (us > seen && !longest_wait_us_.compare_exchange_weak(seen, us, std::memory_order_relaxed)) {
+    }
   }
 
   /// Jobs run so far, the helpers' waits for a job that outlasted their spin (they slept), and
@@ -139,7 +145,7 @@ class ThreadTeam {
   long team_jobs_since_alone_ = 0;  ///< jobs on the team since the last alone period
   bool allow_alone_ = true;
   std::uint64_t recent_ = 0;  ///< bit i: job (jobs_ - i) had a long wait (the last kWindow)
-  std::atomic<bool> long_wait_{false};
+  std::atomic<double> longest_wait_us_{0.0};  ///< in the current job, if over kLongWaitUs
   const std::function<void(int)>* job_ = nullptr;  ///< the job of the current run()
   std::vector<Budget> budget_;
   std::vector<std::thread> helpers_;

@@ -68,11 +68,17 @@ def series(data):
         for t, c in sorted(e.get("coupled", {}).items()):
             f = c.get("fluidize")
             if f:
-                add("fluidize coupled step, %s thr" % t, "ms", n, f["step_ms"])
+                # the mean over every step (as its parts below; side_by_side's step_ms_all since
+                # 2026-12-24, when its step_ms became YADE's rule: each level's steady steps, the
+                # fastest level, given in the next row) and the remesh alone (remesh_only_s; its
+                # remesh_s adds the first step on the new mesh, which the parts already count)
+                add("fluidize coupled step, %s thr" % t, "ms", n, f.get("step_ms_all", f["step_ms"]))
+                if "step_ms_all" in f:
+                    add("  by YADE's rule, %s thr" % t, "ms", n, f["step_ms"])
                 add("  DEM part, %s thr" % t, "ms", n, f.get("dem_ms"))
                 add("  solve part, %s thr" % t, "ms", n, f.get("solve_ms"))
                 add("  forces part, %s thr" % t, "ms", n, f.get("forces_ms"))
-                add("fluidize remesh, %s thr" % t, "s", n, f["remesh_s"])
+                add("fluidize remesh, %s thr" % t, "s", n, f.get("remesh_only_s", f["remesh_s"]))
                 add("fluidize peak memory, %s thr" % t, "MB", n, f.get("peak_rss_mb"))
                 add("cells", "", n, f.get("cells"))
             y = c.get("yade")
