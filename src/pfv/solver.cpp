@@ -385,17 +385,6 @@ struct Exec {
   void meet() const {
     if (me >= 0) flags->sync(spin());
   }
-  /// f(h) for this thread's halves, then (team) wait for the other thread
-  template <typename F>
-  void phase(F&& f) const {
-    if (me < 0) {
-      f(0);
-      f(1);
-    } else {
-      f(me);
-      flags->sync(spin());
-    }
-  }
   /// f(h) for this thread's halves with no meeting after it: the last phase of a region, whose
   /// end joins the threads
   template <typename F>
@@ -406,6 +395,12 @@ struct Exec {
     } else {
       f(me);
     }
+  }
+  /// f(h) for this thread's halves, then (team) wait for the other thread
+  template <typename F>
+  void phase(F&& f) const {
+    last_phase(f);
+    meet();
   }
   /// f(h) for both halves as in phase(), but on a team each half by whichever thread takes it
   /// first (Claims), and no meeting: each thread goes on once both halves are done

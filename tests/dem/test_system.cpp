@@ -192,17 +192,35 @@ TEST(DemInvariants, ParallelStepMatchesSerial) {
   }
 }
 
+/// The damped small cloud of the thread tests below and its serial trajectory over 3000 steps.
+struct SerialCloud {
+  Packing p = small_cloud(0.08, 0.08, 0.25, false);
+  SystemConfig c = [] {
+    SystemConfig k;
+    k.local_damping = 0.2;
+    return k;
+  }();
+  System serial{p, c};
+  SerialCloud() { serial.run(3000); }
+  /// Particles whose position differs from the serial run's, bit for bit.
+  [[nodiscard]] std::size_t differ(const System& b) const {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < serial.size(); ++i)
+      n += serial.positions()[i].x != b.positions()[i].x || serial.positions()[i].y != b.positions()[i].y ||
+           serial.positions()[i].z != b.positions()[i].z;
+    return n;
+  }
+};
+
 TEST(DemInvariants, MovedSystemStepsOnWithItsThreads) {
   // The threads of a step belong to the System (created with it, joined when it is destroyed):
   // a System moved (constructed and assigned) halfway keeps stepping on them, and ends where the
   // serial one does, bit for bit; the System moved from and the one assigned over are destroyed
   // without a hang.
-  const Packing p = small_cloud(0.08, 0.08, 0.25, false);
-  SystemConfig c;
-  c.local_damping = 0.2;
-  System a(p, c);
-  a.run(3000);
-  ASSERT_GT(a.pair_contact_count(), 0u) << "the test needs contacts";
+  SerialCloud cloud;
+  ASSERT_GT(cloud.serial.pair_contact_count(), 0u) << "the test needs contacts";
+  const Packing& p = cloud.p;
+  SystemConfig c = cloud.c;
   c.threads = 2;
   System b(p, c);
   b.run(1000);
@@ -212,11 +230,7 @@ TEST(DemInvariants, MovedSystemStepsOnWithItsThreads) {
   assigned.run(10);
   assigned = std::move(moved);
   assigned.run(1000);
-  std::size_t differ = 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    differ += a.positions()[i].x != assigned.positions()[i].x || a.positions()[i].y != assigned.positions()[i].y ||
-              a.positions()[i].z != assigned.positions()[i].z;
-  EXPECT_EQ(differ, 0u) << "a 2-thread System moved twice gives the serial trajectory bit for bit";
+  EXPECT_EQ(cloud.differ(assigned), 0u) << "a 2-thread System moved twice gives the serial trajectory bit for bit";
   EXPECT_EQ(assigned.steps(), 3000) << "steps carried through the moves";
 }
 
@@ -224,14 +238,11 @@ TEST(DemInvariants, ThreeThreadsRunAloneForAWhileGiveTheSerialTrajectory) {
   // On a busy machine the step's team runs its jobs on the caller alone (core/team.hpp), each
   // step doing every thread's share in turn, list rebuilds included: the trajectory is the
   // serial one bit for bit, across the switches both ways.
-  const Packing p = small_cloud(0.08, 0.08, 0.25, false);
-  SystemConfig c;
-  c.local_damping = 0.2;
-  System a(p, c);
-  a.run(3000);
-  ASSERT_GT(a.pair_contact_count(), 0u) << "the test needs contacts";
+  SerialCloud cloud;
+  ASSERT_GT(cloud.serial.pair_contact_count(), 0u) << "the test needs contacts";
+  SystemConfig c = cloud.c;
   c.threads = 3;
-  System b(p, c);
+  System b(cloud.p, c);
   ASSERT_TRUE(b.team() != nullptr);
   b.team()->allow_alone(false);  // alone only where the test says (not when ctest -j loads the machine)
   b.run(1000);
@@ -240,11 +251,7 @@ TEST(DemInvariants, ThreeThreadsRunAloneForAWhileGiveTheSerialTrajectory) {
   EXPECT_EQ(b.team()->jobs_alone(), 1000);
   EXPECT_FALSE(b.team()->alone());
   b.run(1000);
-  std::size_t differ = 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    differ += a.positions()[i].x != b.positions()[i].x || a.positions()[i].y != b.positions()[i].y ||
-              a.positions()[i].z != b.positions()[i].z;
-  EXPECT_EQ(differ, 0u) << "3 threads with 1000 steps alone give the serial trajectory bit for bit";
+  EXPECT_EQ(cloud.differ(b), 0u) << "3 threads with 1000 steps alone give the serial trajectory bit for bit";
 }
 
 TEST(DemCheckpoint, LoadedStateStepsOnBitForBit) {
