@@ -92,11 +92,6 @@ double ThreadTeam::round_trip_ns(int rounds) {
   double ns = 0.0;
   const long left = alone_left_;
   alone_left_ = 0;  // the probe needs both threads
-  auto relax = [] {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#endif
-  };
   run([&](int t) {
     if (t == 0) {
       using Clock = std::chrono::steady_clock;
@@ -106,7 +101,7 @@ double ThreadTeam::round_trip_ns(int rounds) {
       for (int i = 0; i < rounds; ++i) {
         ball.store(2 * i + 1, std::memory_order_release);
         for (int k = 0; ball.load(std::memory_order_acquire) != 2 * i + 2; ++k) {
-          relax();
+          cpu_relax();
           if ((k & 1023) == 1023 && Clock::now() > limit) break;
         }
         if (ball.load(std::memory_order_acquire) != 2 * i + 2) break;
@@ -118,7 +113,7 @@ double ThreadTeam::round_trip_ns(int rounds) {
     } else if (t == 1) {
       for (int i = 0;; ++i) {
         int b;
-        while ((b = ball.load(std::memory_order_acquire)) != 2 * i + 1 && b != -1) relax();
+        while ((b = ball.load(std::memory_order_acquire)) != 2 * i + 1 && b != -1) cpu_relax();
         // a compare-exchange, so that a late return never overwrites the end (-1)
         if (b == -1 || !ball.compare_exchange_strong(b, 2 * i + 2, std::memory_order_acq_rel)) break;
       }

@@ -18,6 +18,14 @@
 
 namespace fluidize {
 
+/// One pause of a spinning wait (x86 PAUSE: the core yields to its sibling and the loop does not
+/// flood the memory order machinery).
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
 /// Waits until `pred()` holds: spins (with a pause) for at most `budget_us`, then sleeps on `a`
 /// (C++20 atomic wait: a futex) until a store to `a` that is notified. The budget follows the
 /// waits it serves: a wait that ended within `max_us` (the other thread was running and arrived
@@ -37,9 +45,7 @@ double adaptive_wait(const A& a, double& budget_us, double max_us, Pred&& pred) 
       met = true;
       break;
     }
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#endif
+    cpu_relax();
     if ((i & 31) == 31 && Clock::now() - t0 > spin) break;
   }
   if (!met) {

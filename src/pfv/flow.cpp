@@ -506,9 +506,9 @@ void FlowSolver::compute_forces() {
   const auto t0 = Clock::now();
   const double c0 = cpu_now();
   const auto& g = m.geo;
-  // Spheres in chunks claimed by the threads as they come (on two threads when allowed): the
-  // calling thread starts at once, while the other is still waking (a passive wait: tens of us on
-  // this VM), and neither waits for a fixed half of the other. Each sphere's sum runs in the same
+  // Spheres in chunks claimed by the threads as they come (on two threads of the team when
+  // allowed): the calling thread starts at once, a helper that slept joins when it wakes, and
+  // neither waits for a fixed half of the other. Each sphere's sum runs in the same
   // order whoever computes it, so the forces do not depend on the thread count.
   const std::size_t ns = m.nspheres;
   constexpr std::size_t kChunk = 128;
